@@ -1,0 +1,67 @@
+"""The limit bump height (Eq. 18) by bracketing root-finding, and Eq. 19's estimate.
+
+Eq. 18: h_lim is the height at which the peak mid-span moment (static + dynamic,
+Eq. 17) reaches the design moment M_s. Any model's peak-moment function can be
+searched, so the engines use the same search as the method.
+"""
+
+import math
+from dataclasses import dataclass
+
+from scipy.optimize import brentq
+
+HEIGHT_TOLERANCE_M = 1e-3
+FIRST_TRIAL_HEIGHT_M = 0.05
+MAX_HEIGHT_M = 5.0
+
+# Eq. 19: h_p = 30 / phi_p * 0.215 * 90 % = 5.8 / phi_p (cm)
+EQ19_COEFFICIENT_M = 0.058
+
+
+@dataclass(frozen=True)
+class LimitHeight:
+    """h_lim [m], the peak moment reached there, and the search's bracket."""
+
+    height_m: float
+    peak_moment_Nm: float
+    design_moment_Nm: float
+    bracket_m: tuple[float, float]
+    evaluations: int
+
+
+def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = HEIGHT_TOLERANCE_M) -> LimitHeight:
+    """Solve peak_moment_Nm(h) = design_moment_Nm for h, to within tolerance_m.
+
+    The bracket starts at h = 0 and doubles from FIRST_TRIAL_HEIGHT_M until the
+    moment exceeds the design moment (error past MAX_HEIGHT_M); then Brent's method.
+    """
+    if not math.isfinite(design_moment_Nm) or design_moment_Nm <= 0:
+        raise ValueError(f"design_moment_Nm = {design_moment_Nm!r}: expected a finite moment > 0 N m")
+    calls = []
+
+    def excess(h):
+        calls.append(h)
+        return peak_moment_Nm(h) - design_moment_Nm
+
+    low, high = 0.0, FIRST_TRIAL_HEIGHT_M
+    if excess(low) >= 0:
+        raise ValueError(
+            f"design_moment_Nm = {design_moment_Nm:.6g}: the static moment {peak_moment_Nm(0.0):.6g} N m "
+            "already reaches it at h = 0; no bump height is admissible"
+        )
+    while excess(high) < 0:
+        low, high = high, 2.0 * high
+        if high > MAX_HEIGHT_M:
+            raise ValueError(
+                f"design_moment_Nm = {design_moment_Nm:.6g}: not reached for h up to {MAX_HEIGHT_M} m"
+            )
+    bracket = (low, high)
+    height = brentq(excess, low, high, xtol=tolerance_m / 2.0)
+    return LimitHeight(height, peak_moment_Nm(height), design_moment_Nm, bracket, len(calls))
+
+
+def practical_limit_height_m(distribution_coefficient: float, coefficient_m: float = EQ19_COEFFICIENT_M) -> float:
+    """Eq. 19: h_p = 5.8 / phi_p cm, i.e. coefficient_m / phi [m]."""
+    if not 0 < distribution_coefficient <= 1:
+        raise ValueError(f"distribution_coefficient = {distribution_coefficient!r}: expected a number in (0, 1]")
+    return coefficient_m / distribution_coefficient

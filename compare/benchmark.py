@@ -1,0 +1,55 @@
+"""python -m compare.benchmark: speed figures, measured in one run (not a test).
+
+Targets (issue 2): exact solver <= 1 ms for a 2 s response with 10 modes; one limit
+height search <= 10 ms. Each figure is the best of several repeats (wall time).
+"""
+
+import argparse
+import time
+
+from analytic import AnalyticModel, MethodSettings
+from models import builtin_parameter_file, load_parameters
+
+
+def best_time_s(function, repeats: int) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
+    settings = MethodSettings(mode_count=10, duration_s=2.0)
+    exact = AnalyticModel(params, settings=settings)
+    rk4 = AnalyticModel(params, settings=MethodSettings(mode_count=10, duration_s=2.0, solver="rk4", rk4_step_s=1e-4))
+    times = settings.times_s
+    design = exact.peak_midspan_moment_Nm(0.25)
+    exact_s = best_time_s(lambda: exact.dynamic_outputs(0.25, exact.midspan_rows, times), repeats)
+    build_s = best_time_s(lambda: AnalyticModel(params, settings=settings), repeats)
+    run_s = best_time_s(lambda: exact.run(0.25), repeats)
+    rk4_s = best_time_s(lambda: rk4.dynamic_outputs(0.25, rk4.midspan_rows, times), max(1, repeats // 10))
+    limit_s = best_time_s(lambda: exact.limit_height(design), repeats)
+    samples = len(times)
+    return [
+        (f"exact solver, 2 s response, 10 modes, {samples} samples", exact_s, "target <= 1 ms"),
+        ("model build (assembly + eigendecomposition, once per case)", build_s, ""),
+        ("full run() incl. peak refinement and contact check", run_s, ""),
+        ("RK4 at 0.1 ms step, same response", rk4_s, f"RK4 / exact = {rk4_s / exact_s:.0f}x"),
+        ("one limit-height search (Eq. 18, to 1 mm)", limit_s, "target <= 10 ms"),
+    ]
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m compare.benchmark", description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=50)
+    args = parser.parse_args(argv)
+    params = load_parameters(builtin_parameter_file("tan2017_section41"))
+    print(f"{'what':<62} {'time':>10}  note")
+    for what, seconds, note in analytic_rows(params, args.repeats):
+        print(f"{what:<62} {seconds * 1e3:>7.3f} ms  {note}")
+
+
+if __name__ == "__main__":
+    main()

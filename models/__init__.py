@@ -1,0 +1,10 @@
+"""Parameter sets (one TOML file per source case) and the result type shared by all models."""
+
+from .loading import ParameterError, builtin_parameter_file, load_parameters, parse_override
+from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
+from .response import ContactEvents, Response
+
+__all__ = [
+    "Bridge", "BumpTest", "ContactEvents", "ParameterError", "ParameterSet", "Response",
+    "Vehicle", "builtin_parameter_file", "load_parameters", "parse_override",
+]

@@ -1,0 +1,60 @@
+"""Command-line pieces shared by every model's CLI: --params, --set, --height, --json."""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .loading import ParameterError, builtin_parameter_file, load_parameters
+
+DEFAULT_PARAMETER_SET = "tan2017_section41"
+
+
+def add_parameter_arguments(parser: argparse.ArgumentParser, height: bool = True) -> None:
+    parser.add_argument(
+        "--params", default=DEFAULT_PARAMETER_SET, metavar="FILE",
+        help=f"parameter file (TOML, see models/README.md) or a shipped set's name (default {DEFAULT_PARAMETER_SET})",
+    )
+    parser.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", dest="overrides",
+        help="override one parameter, e.g. --set bridge.damping_ratio=0.02 (repeatable)",
+    )
+    if height:
+        parser.add_argument("--height", type=float, required=True, metavar="H", help="bump height h [m]")
+        parser.add_argument("--json", action="store_true", help="print the JSON summary")
+
+
+def resolve_parameter_path(spec: str) -> Path:
+    path = Path(spec)
+    return path if path.suffix == ".toml" or path.exists() else builtin_parameter_file(spec)
+
+
+def parameters_from_args(args):
+    """Load --params with --set overrides; exit with status 2 and the message on error."""
+    try:
+        return load_parameters(resolve_parameter_path(args.params), args.overrides)
+    except ParameterError as error:
+        fail(str(error))
+
+
+def fail(message: str):
+    print(f"error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def print_summary(summary: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(summary, indent=2, default=_plain))
+        return
+    for key, value in summary.items():
+        print(f"{key}: {value}")
+
+
+def _plain(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"cannot write {type(value).__name__} as JSON")

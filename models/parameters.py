@@ -1,0 +1,125 @@
+"""Typed, immutable parameter objects shared by every model (SI units).
+
+Geometry: x runs along the span from the pin (x = 0) to the roller (x = l).
+The rear axle stands at x = c, the front axle at x = c + a.
+"""
+
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Mapping
+
+
+@dataclass(frozen=True)
+class Bridge:
+    """One simply supported Euler-Bernoulli girder."""
+
+    span_m: float
+    second_moment_of_area_m4: float
+    youngs_modulus_Pa: float
+    density_kg_m3: float
+    cross_section_area_m2: float
+    damping_ratio: float
+    distribution_coefficient: float
+    design_moment_Nm: float | None = None
+
+    @property
+    def bending_stiffness_Nm2(self) -> float:
+        """EI [N m^2]."""
+        return self.youngs_modulus_Pa * self.second_moment_of_area_m4
+
+    @property
+    def mass_per_length_kg_m(self) -> float:
+        """m = density * A [kg/m]."""
+        return self.density_kg_m3 * self.cross_section_area_m2
+
+    def natural_frequency_rad_s(self, mode: int) -> float:
+        """omega_n = (n pi / l)^2 sqrt(EI / m) [rad/s]."""
+        wavenumber = mode * math.pi / self.span_m
+        return wavenumber**2 * math.sqrt(self.bending_stiffness_Nm2 / self.mass_per_length_kg_m)
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The 4-DOF planar half-car (Section 3.1, Fig. 2)."""
+
+    front_wheel_mass_kg: float
+    rear_wheel_mass_kg: float
+    body_mass_kg: float
+    body_pitch_inertia_kg_m2: float
+    front_tire_stiffness_N_m: float
+    rear_tire_stiffness_N_m: float
+    front_tire_damping_N_s_m: float
+    rear_tire_damping_N_s_m: float
+    front_suspension_stiffness_N_m: float
+    rear_suspension_stiffness_N_m: float
+    front_suspension_damping_N_s_m: float
+    rear_suspension_damping_N_s_m: float
+    front_axle_to_body_centre_m: float
+    rear_axle_to_body_centre_m: float
+    axle_spacing_m: float
+
+    @property
+    def total_mass_kg(self) -> float:
+        return self.front_wheel_mass_kg + self.rear_wheel_mass_kg + self.body_mass_kg
+
+    def static_axle_loads_N(self, gravity_m_s2: float) -> tuple[float, float]:
+        """(front, rear) static tire loads by the lever rule, compression positive.
+
+        The body's weight splits as r_2 / a to the front axle and r_1 / a to the rear.
+        """
+        body_weight = self.body_mass_kg * gravity_m_s2
+        share_front = self.rear_axle_to_body_centre_m / self.axle_spacing_m
+        front = self.front_wheel_mass_kg * gravity_m_s2 + body_weight * share_front
+        rear = self.rear_wheel_mass_kg * gravity_m_s2 + body_weight * (1.0 - share_front)
+        return front, rear
+
+
+@dataclass(frozen=True)
+class BumpTest:
+    """Where the obstacle stands and which heights to run."""
+
+    rear_axle_position_m: float
+    bump_heights_m: tuple[float, ...]
+    gravity_m_s2: float
+
+
+@dataclass(frozen=True)
+class ParameterSet:
+    """A bridge, a vehicle and a test, with the source of every value.
+
+    `sources` maps "section.key" to where the value came from (a paper section,
+    an assumption, or "--set" for a command-line override).
+    """
+
+    name: str
+    bridge: Bridge
+    vehicle: Vehicle
+    test: BumpTest
+    sources: Mapping[str, str] = field(default_factory=dict)
+    citation: str = ""
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "sources", MappingProxyType(dict(self.sources)))
+
+    @property
+    def rear_axle_x_m(self) -> float:
+        return self.test.rear_axle_position_m
+
+    @property
+    def front_axle_x_m(self) -> float:
+        return self.test.rear_axle_position_m + self.vehicle.axle_spacing_m
+
+    def static_axle_loads_N(self) -> tuple[float, float]:
+        """(front, rear) static tire loads of the whole vehicle [N]."""
+        return self.vehicle.static_axle_loads_N(self.test.gravity_m_s2)
+
+    def values(self) -> dict[str, float | tuple | None]:
+        """Flat "section.key" -> value mapping, in schema order."""
+        flat = {}
+        for section in ("bridge", "vehicle", "test"):
+            obj = getattr(self, section)
+            for name in obj.__dataclass_fields__:
+                flat[f"{section}.{name}"] = getattr(obj, name)
+        return flat

@@ -1,0 +1,71 @@
+"""The keys a parameter file may hold, with what each value must be.
+
+Every key carries its SI unit in its name. A *kind* says which values are
+admissible; the loader checks each value against its kind and names the file,
+the key, the value and the expectation when it fails.
+"""
+
+from dataclasses import dataclass
+
+POSITIVE = "positive"          # > 0 (masses, stiffnesses, lengths)
+NON_NEGATIVE = "non-negative"  # >= 0 (damping coefficients, heights)
+RATIO = "ratio"                # 0 <= value < 1 (damping ratio)
+SHARE = "share"                # 0 < value <= 1 (distribution coefficient phi)
+
+EXPECTED = {
+    POSITIVE: "a finite number > 0",
+    NON_NEGATIVE: "a finite number >= 0",
+    RATIO: "a finite number in [0, 1)",
+    SHARE: "a finite number in (0, 1]",
+}
+
+
+@dataclass(frozen=True)
+class Key:
+    """One admissible key: its section, name, kind, and whether it may be absent."""
+
+    section: str
+    name: str
+    kind: str
+    meaning: str
+    optional: bool = False
+    is_list: bool = False
+
+    @property
+    def path(self) -> str:
+        return f"{self.section}.{self.name}"
+
+
+KEYS = (
+    Key("bridge", "span_m", POSITIVE, "span l of the simply supported girder"),
+    Key("bridge", "second_moment_of_area_m4", POSITIVE, "I of the girder section"),
+    Key("bridge", "youngs_modulus_Pa", POSITIVE, "E of the girder material"),
+    Key("bridge", "density_kg_m3", POSITIVE, "material density"),
+    Key("bridge", "cross_section_area_m2", POSITIVE, "A; m = density * A"),
+    Key("bridge", "damping_ratio", RATIO, "damping ratio of the first bending mode"),
+    Key("bridge", "distribution_coefficient", SHARE,
+        "phi: share of the axle loads carried by the girder"),
+    Key("bridge", "design_moment_Nm", POSITIVE,
+        "design bending moment at mid-span (Eq. 18)", optional=True),
+    Key("vehicle", "front_wheel_mass_kg", POSITIVE, "m_t1"),
+    Key("vehicle", "rear_wheel_mass_kg", POSITIVE, "m_t2"),
+    Key("vehicle", "body_mass_kg", POSITIVE, "m_b"),
+    Key("vehicle", "body_pitch_inertia_kg_m2", POSITIVE, "I_b about the body's mass centre"),
+    Key("vehicle", "front_tire_stiffness_N_m", POSITIVE, "k_a1"),
+    Key("vehicle", "rear_tire_stiffness_N_m", POSITIVE, "k_a2"),
+    Key("vehicle", "front_tire_damping_N_s_m", NON_NEGATIVE, "c_a1"),
+    Key("vehicle", "rear_tire_damping_N_s_m", NON_NEGATIVE, "c_a2"),
+    Key("vehicle", "front_suspension_stiffness_N_m", POSITIVE, "k_t1"),
+    Key("vehicle", "rear_suspension_stiffness_N_m", POSITIVE, "k_t2"),
+    Key("vehicle", "front_suspension_damping_N_s_m", NON_NEGATIVE, "c_t1"),
+    Key("vehicle", "rear_suspension_damping_N_s_m", NON_NEGATIVE, "c_t2"),
+    Key("vehicle", "front_axle_to_body_centre_m", POSITIVE, "r_1"),
+    Key("vehicle", "rear_axle_to_body_centre_m", POSITIVE, "r_2"),
+    Key("vehicle", "axle_spacing_m", POSITIVE, "a; must equal r_1 + r_2"),
+    Key("test", "rear_axle_position_m", NON_NEGATIVE, "c: rear axle (obstacle) from the pin"),
+    Key("test", "bump_heights_m", NON_NEGATIVE, "obstacle heights h to run", is_list=True),
+    Key("test", "gravity_m_s2", POSITIVE, "gravitational acceleration g"),
+)
+
+KEYS_BY_PATH = {key.path: key for key in KEYS}
+SECTIONS = tuple(dict.fromkeys(key.section for key in KEYS))

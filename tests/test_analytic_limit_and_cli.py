@@ -1,0 +1,90 @@
+"""Eq. 18 by root-finding, Eq. 19, settings errors, and the analytic command line."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from analytic import AnalyticModel, MethodSettings, practical_limit_height_m, reading
+from analytic.limit import limit_height
+
+
+def test_limit_height_matches_square_root_law(section41):
+    """Peak moment = M_static + sqrt(h) D, so h_lim = ((M_d - M_static) / D)^2; found to 1 mm."""
+    model = AnalyticModel(section41)
+    static = model.static_midspan()[1]
+    dynamic_per_root_metre = model.peak_midspan_moment_Nm(1.0) - static
+    design = 1.3e6
+    found = model.limit_height(design)
+    closed = ((design - static) / dynamic_per_root_metre) ** 2
+    assert abs(found.height_m - closed) < 1e-3
+    assert found.peak_moment_Nm == pytest.approx(design, rel=5e-3)
+    assert found.bracket_m[0] <= found.height_m <= found.bracket_m[1]
+
+
+def test_limit_height_of_the_moment_at_quarter_metre_is_quarter_metre(section41):
+    model = AnalyticModel(section41)
+    assert model.limit_height(model.peak_midspan_moment_Nm(0.25)).height_m == pytest.approx(0.25, abs=1e-3)
+
+
+def test_limit_height_refuses_unreachable_design_moments(section41):
+    model = AnalyticModel(section41)
+    static = model.static_midspan()[1]
+    with pytest.raises(ValueError, match="already reaches it at h = 0"):
+        model.limit_height(0.9 * static)
+    with pytest.raises(ValueError, match="not reached"):
+        limit_height(lambda h: 1.0, 2.0)
+    with pytest.raises(ValueError, match="design_moment_Nm"):
+        model.limit_height(-1.0)
+
+
+def test_eq19_practical_height():
+    """h_p = 5.8 / phi cm: phi = 0.215 gives 26.98 cm."""
+    assert practical_limit_height_m(0.215) == pytest.approx(0.058 / 0.215, rel=1e-12)
+    with pytest.raises(ValueError, match=r"\(0, 1\]"):
+        practical_limit_height_m(0.0)
+
+
+@pytest.mark.parametrize("settings, message", [
+    (dict(mode_count=0), "mode_count"),
+    (dict(duration_s=-1.0), "duration_s"),
+    (dict(output_step_s=3.0), "exceeds duration_s"),
+    (dict(solver="euler"), "solver"),
+    (dict(solver="rk4", rk4_step_s=3e-4), "divisor of output_step_s"),
+])
+def test_bad_settings_are_refused(settings, message):
+    with pytest.raises(ValueError, match=message):
+        MethodSettings(**settings)
+
+
+def test_bad_height_and_reading_are_refused(section41):
+    with pytest.raises(ValueError, match="height_m"):
+        AnalyticModel(section41).run(-0.1)
+    with pytest.raises(ValueError, match="unknown choice"):
+        reading("paper,eq99=x")
+    with pytest.raises(ValueError, match="expected one of"):
+        reading("paper,eq16_impact=bouncy")
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "analytic", *args], capture_output=True, text=True)
+
+
+def test_cli_json_summary():
+    done = run_cli("--params", "tan2017_section41", "--height", "0.25", "--reading", "consistent",
+                   "--set", "bridge.damping_ratio=0.02", "--json")
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert summary["reading"] == "consistent"
+    assert summary["peak_midspan_deflection_m"] > summary["static_midspan_deflection_m"] > 0
+    assert summary["peak_midspan_moment_Nm"] > summary["static_midspan_moment_Nm"] > 0
+    assert summary["tensile_tire_force"] in (True, False)
+    assert math.isclose(summary["height_m"], 0.25)
+
+
+def test_cli_bad_input_exits_with_message():
+    done = run_cli("--height", "0.2", "--set", "bridge.distribution_coefficient=2")
+    assert done.returncode == 2
+    assert "bridge.distribution_coefficient = 2.0" in done.stderr and "(0, 1]" in done.stderr
