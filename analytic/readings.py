@@ -49,6 +49,14 @@ CHOICES = (
          "vehicle_at_rest": "the vehicle is at rest after impact: p1 = phi p0"},
     ),
     Choice(
+        "eq13_distribution", "Eqs. 12-15",
+        "Eq. 13 spreads the girder's momentum uniformly over the span, supports included "
+        "(audit point 5); the paper names this as the cause of its 9 % gap to the FEM.",
+        {"uniform": "m dy/dt(x, 0) = p1 / l (Eq. 13 as printed)",
+         "point_at_rear_axle": "the impulse p1 acts at the rear axle: dq_n/dt(0) = p1 phi_n(c) / s_n "
+                               "(needs eq16_impact=vehicle_at_rest)"},
+    ),
+    Choice(
         "eq16_deck_velocity", "Eq. 16 with Eqs. 13 and 3",
         "Under the plastic reading each wheel takes the deck's velocity at t = 0; Eq. 13 "
         "gives it as p1 / (m l) everywhere, while the truncated series (Eq. 3) gives a "
@@ -76,6 +84,7 @@ class Reading:
     eq10_body_lever: str = "as_printed"
     eq16_pitch_momentum: str = "included"
     eq16_impact: str = "plastic"
+    eq13_distribution: str = "uniform"
     eq16_deck_velocity: str = "eq13_uniform"
     eq5_damping: str = "mass_proportional"
 
@@ -86,6 +95,11 @@ class Reading:
                 raise ValueError(
                     f"reading {self.name!r}: {choice.name} = {option!r}; expected one of {sorted(choice.options)}"
                 )
+        if self.eq13_distribution == "point_at_rear_axle" and self.eq16_impact == "plastic":
+            raise ValueError(
+                f"reading {self.name!r}: eq13_distribution = point_at_rear_axle needs eq16_impact = vehicle_at_rest "
+                "(a wheel moving with a point-loaded deck has no finite modal velocity)"
+            )
 
     def choices(self) -> dict[str, str]:
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "name"}

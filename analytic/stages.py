@@ -48,13 +48,16 @@ def stage_one(params, height_m: float, reading: Reading) -> StageOne:
     return StageOne(inertia, energy, omega, momentum)
 
 
-def modal_velocity_per_momentum(params, mode_count: int) -> np.ndarray:
+def modal_velocity_per_momentum(params, mode_count: int, distribution: str = "uniform") -> np.ndarray:
     """Eq. 15 per unit p1: dq_n/dt(0) = int_0^l phi_n dx / (s_n l) [1/kg].
 
     With s_n = m l / 2 and int sin(n pi x / l) dx = l (1 - cos n pi) / (n pi):
     dq_n/dt(0) / p1 = 2 (1 - (-1)^n) / (n pi m l); zero for even n.
+    With distribution "point_at_rear_axle": dq_n/dt(0) / p1 = phi_n(c) / s_n.
     """
     b = params.bridge
+    if distribution == "point_at_rear_axle":
+        return mode_shapes(params.rear_axle_x_m, b.span_m, mode_count) * 2.0 / (b.mass_per_length_kg_m * b.span_m)
     modes = np.arange(1, mode_count + 1)
     return 2.0 * (1.0 - (-1.0) ** modes) / (modes * math.pi * b.mass_per_length_kg_m * b.span_m)
 
@@ -79,7 +82,7 @@ def stage_two(params, stage1: StageOne, mode_count: int, reading: Reading) -> St
 
 def _initial_velocity_per_momentum(params, mode_count: int, reading: Reading) -> np.ndarray:
     """Initial velocities of all DOFs per unit p1, under the eq16_impact reading."""
-    modal = modal_velocity_per_momentum(params, mode_count)
+    modal = modal_velocity_per_momentum(params, mode_count, reading.eq13_distribution)
     vehicle = np.zeros(4)
     if reading.eq16_impact == "plastic":
         front_deck, rear_deck = _deck_velocity_per_momentum(params, modal, reading)
