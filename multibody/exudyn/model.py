@@ -35,7 +35,7 @@ class ExudynSettings:
     """Numerical settings of the Exudyn model (see the convergence test for the defaults)."""
 
     element_count: int = 40
-    step_s: float = 5e-4
+    step_s: float = 1e-3
     duration_s: float = 2.0
     beam_damping: str = "mass_proportional"
     spectral_radius: float = 0.9
@@ -175,8 +175,8 @@ def _simulation_settings(settings: ExudynSettings):
     integration.newton.relativeTolerance = settings.newton_relative_tolerance
     integration.generalizedAlpha.spectralRadius = settings.spectral_radius
     integration.verboseMode = 0
-    simulation.solutionSettings.writeSolutionToFile = False
-    simulation.solutionSettings.sensorsWritePeriod = settings.step_s
+    simulation.solution.file.write = False
+    simulation.solution.sensors.writePeriod = settings.step_s
     return simulation
 
 

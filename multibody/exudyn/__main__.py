@@ -1,0 +1,34 @@
+"""python -m multibody.exudyn --params FILE --height H [--set KEY=VALUE] --json"""
+
+import argparse
+
+from models.cli import add_parameter_arguments, fail, parameters_from_args, print_summary
+
+from ..common import EngineError
+from .beam import BEAM_DAMPING
+from .model import ExudynSettings, simulate_drop
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m multibody.exudyn", description="Exudyn ANCF model of the bump test at one height.")
+    add_parameter_arguments(parser)
+    defaults = ExudynSettings()
+    parser.add_argument("--elements", type=int, default=defaults.element_count, help="ANCF elements")
+    parser.add_argument("--step", type=float, default=defaults.step_s, help="time step [s]")
+    parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
+    parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
+    args = parser.parse_args(argv)
+    params = parameters_from_args(args)
+    try:
+        settings = ExudynSettings(element_count=args.elements, step_s=args.step, duration_s=args.duration,
+                                  beam_damping=args.beam_damping)
+        response = simulate_drop(params, args.height, settings)
+    except (ValueError, EngineError) as error:
+        fail(str(error))
+    summary = response.summary()
+    summary.update(response.contact.summary())
+    print_summary(summary, args.json)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,93 @@
+"""Reduced Exudyn models for verification against closed forms (used by the tests).
+
+- beam_natural_frequencies_hz: the beam alone, undamped eigenvalues.
+- beam_point_load_deflection_m: the beam alone under a static point load.
+- simulate_dropped_mass: one mass on a compression-only tire spring, released from h
+  above the deck at x = c (no vehicle, no static step).
+"""
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBodyMass, NodePointGround, MarkerNodeCoordinate
+
+from ..common import engine_response
+from .beam import build_beam
+from .model import (
+    ENGINE, WHEEL_HEIGHT_M, RearTire, _force_sensor, _simulation_settings, _solve_dynamic,
+    _solve_static, _vertical_spring, _wheel,
+)
+
+COORDINATES_PER_NODE = 4  # x, y, slope x, slope y
+
+
+def beam_natural_frequencies_hz(params, settings, count: int) -> np.ndarray:
+    """The lowest `count` bending frequencies of the supported beam [Hz].
+
+    Linearised about the straight beam, bending (y, slope y) and axial (x, slope x)
+    coordinates decouple; the axial ones are held so that only bending modes remain.
+    """
+    mbs = exu.SystemContainer().AddSystem()
+    beam = build_beam(mbs, params, settings, required_x_m=[params.bridge.span_m / 2.0])
+    mbs.Assemble()
+    total = COORDINATES_PER_NODE * len(beam.nodes)
+    axial = [i for i in range(total) if i % COORDINATES_PER_NODE in (0, 2)]
+    supports = [1, total - COORDINATES_PER_NODE + 1]
+    values, _ = mbs.ComputeODE2Eigenvalues(
+        constrainedCoordinates=sorted(axial + supports), ignoreAlgebraicEquations=True, useAbsoluteValues=True)
+    return np.sqrt(np.sort(values)[:count]) / (2 * np.pi)
+
+
+def beam_point_load_deflection_m(params, settings, load_x_m: float, load_N: float, at_x_m: float) -> float:
+    """Static deflection (down) at at_x_m under a downward point load at load_x_m."""
+    mbs = exu.SystemContainer().AddSystem()
+    beam = build_beam(mbs, params, settings, required_x_m=[load_x_m, at_x_m])
+    mbs.AddLoad(LoadForceVector(markerNumber=beam.position_marker(load_x_m), loadVector=[0.0, -load_N, 0.0]))
+    mbs.Assemble()
+    _solve_static(mbs, _simulation_settings(settings))
+    node = mbs.GetNodeOutput(beam.nodes[beam.node_at(at_x_m)], exu.OutputVariableType.Displacement)
+    return -float(node[1])
+
+
+def simulate_dropped_mass(params, mass_kg: float, tire_stiffness_N_m: float, height_m: float, settings):
+    """A mass on an undamped one-sided tire spring falls from h onto the deck at x = c.
+
+    Returns the shared Response (deflection at mid-span, rear tire force).
+    """
+    mbs = exu.SystemContainer().AddSystem()
+    x = params.rear_axle_x_m
+    midspan = params.bridge.span_m / 2.0
+    beam = build_beam(mbs, params, settings, required_x_m=[x, midspan])
+    ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    wheel = _wheel(mbs, ground_x, x, mass_kg, lift_m=height_m)
+    g = params.test.gravity_m_s2
+    mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=wheel["body"])), loadVector=[0.0, -g, 0.0]))
+    tire = RearTire(0.0)
+    tire.remove_obstacle()
+    connector = _vertical_spring(mbs, beam.position_marker(x), wheel["marker"], tire_stiffness_N_m, 0.0, [0.0, WHEEL_HEIGHT_M, 0.0], tire)
+    sensors = beam.add_midspan_sensors(midspan) | {"rear": _force_sensor(mbs, connector)}
+    mbs.Assemble()
+    _solve_dynamic(mbs, _simulation_settings(settings), settings)
+    data = {name: mbs.GetSensorStoredData(sensor) for name, sensor in sensors.items()}
+    rear = -data["rear"][:, 2]
+    return engine_response(f"{ENGINE} dropped mass", height_m, data["deflection"][:, 0], -data["deflection"][:, 2],
+                           beam.midspan_moment_Nm(data), np.zeros_like(rear), rear, {})
+
+
+def beam_free_decay(params, settings, load_N: float = 1e5):
+    """Mid-span deflection (down) after a static mid-span point load is removed at t = 0.
+
+    Returns (times [s], deflection [m]); the decay shows the first mode's damping.
+    """
+    mbs = exu.SystemContainer().AddSystem()
+    midspan = params.bridge.span_m / 2.0
+    beam = build_beam(mbs, params, settings, required_x_m=[midspan])
+    load = mbs.AddLoad(LoadForceVector(markerNumber=beam.position_marker(midspan), loadVector=[0.0, -load_N, 0.0]))
+    sensors = beam.add_midspan_sensors(midspan)
+    mbs.Assemble()
+    simulation = _simulation_settings(settings)
+    _solve_static(mbs, simulation)
+    mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, 0.0])
+    _solve_dynamic(mbs, simulation, settings)
+    data = mbs.GetSensorStoredData(sensors["deflection"])
+    return data[:, 0], -data[:, 2]

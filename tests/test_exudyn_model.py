@@ -1,0 +1,171 @@
+"""The Exudyn model against closed forms, its own refinement, and the phi definition."""
+
+import dataclasses
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from analytic.beam import static_state
+from multibody.common import EngineError
+from multibody.exudyn import ExudynSettings, simulate_drop
+from multibody.exudyn.checks import (
+    beam_free_decay, beam_natural_frequencies_hz, beam_point_load_deflection_m, simulate_dropped_mass,
+)
+from multibody.exudyn.model import _solve_dynamic
+
+CLOSED_FORM = 5e-3  # the issue's 0.5 % bound against closed forms
+
+
+def replaced(params, section, **values):
+    return dataclasses.replace(params, **{section: dataclasses.replace(getattr(params, section), **values)})
+
+
+@pytest.fixture(scope="module")
+def drop_025(section41):
+    return simulate_drop(section41, 0.25)
+
+
+def test_beam_frequencies_match_closed_form(section41):
+    frequencies = beam_natural_frequencies_hz(section41, ExudynSettings(), 3)
+    closed = [section41.bridge.natural_frequency_rad_s(n) / (2 * math.pi) for n in (1, 2, 3)]
+    assert frequencies == pytest.approx(closed, rel=CLOSED_FORM)
+
+
+def test_beam_static_point_load(section41):
+    ei = section41.bridge.bending_stiffness_Nm2
+    midspan = beam_point_load_deflection_m(section41, ExudynSettings(), 10.0, 1e5, 10.0)
+    assert midspan == pytest.approx(1e5 * 20.0**3 / (48 * ei), rel=CLOSED_FORM)
+    off_centre = beam_point_load_deflection_m(section41, ExudynSettings(), 14.27, 1e5, 10.0)
+    assert off_centre == pytest.approx(static_state(10.0, [(14.27, 1e5)], 20.0, ei)[0], rel=CLOSED_FORM)
+
+
+@pytest.mark.parametrize("phi", [1.0, 0.5])
+def test_vehicle_at_rest_matches_lever_rule_and_two_point_loads(section41, phi):
+    params = replaced(section41, "bridge", distribution_coefficient=phi)
+    response = simulate_drop(params, 0.0, ExudynSettings(duration_s=0.2))
+    front, rear = params.static_axle_loads_N()
+    assert response.front_tire_force_N[0] == pytest.approx(front, rel=CLOSED_FORM)
+    assert response.rear_tire_force_N[0] == pytest.approx(rear, rel=CLOSED_FORM)
+    ei = params.bridge.bending_stiffness_Nm2
+    deflection, moment = static_state(10.0, [(14.27, phi * front), (10.0, phi * rear)], 20.0, ei)
+    assert response.midspan_deflection_m[0] == pytest.approx(deflection, rel=CLOSED_FORM)
+    assert response.midspan_moment_Nm[0] == pytest.approx(moment, rel=CLOSED_FORM)
+    # h = 0: no motion beyond solver noise (1e-6 of the static deflection)
+    assert np.ptp(response.midspan_deflection_m) < 1e-6 * deflection
+    assert response.contact.first_landing_s == 0.0 and response.contact.liftoff_s == ()
+
+
+@pytest.mark.parametrize("beam_damping", ["mass_proportional", "stiffness_proportional"])
+def test_beam_damping_matches_first_mode_ratio(section41, beam_damping):
+    """Half-cycle decrement of the free decay after a mid-span load is removed: zeta_1 = 0.2.
+
+    Mode 3 starts at 1/81 of mode 1 and is damped differently by the two laws, so the
+    decrement carries a few per cent of contamination: bound 3 %.
+    """
+    settings = ExudynSettings(beam_damping=beam_damping, duration_s=0.3, step_s=2e-4, spectral_radius=1.0)
+    times, deflection = beam_free_decay(section41, settings)
+    trough = np.argmin(deflection)
+    decrement = -math.log(-deflection[trough] / deflection[0])
+    zeta = decrement / math.sqrt(math.pi**2 + decrement**2)
+    assert times[trough] == pytest.approx(0.5 / 4.084, rel=0.05)
+    assert zeta == pytest.approx(section41.bridge.damping_ratio, rel=3e-2)
+
+
+def test_phi_is_a_beam_of_m_over_phi_and_ei_over_phi(section41):
+    """phi = 0.5 equals phi = 1 on a beam of 2m and 2EI: same deflection, half the moment."""
+    b = section41.bridge
+    settings = ExudynSettings(duration_s=0.6)
+    shared = simulate_drop(replaced(section41, "bridge", distribution_coefficient=0.5), 0.2, settings)
+    doubled = replaced(section41, "bridge", density_kg_m3=2 * b.density_kg_m3, youngs_modulus_Pa=2 * b.youngs_modulus_Pa)
+    full = simulate_drop(doubled, 0.2, settings)
+    assert shared.midspan_deflection_m == pytest.approx(full.midspan_deflection_m, rel=1e-6, abs=1e-9)
+    assert shared.midspan_moment_Nm == pytest.approx(0.5 * full.midspan_moment_Nm, rel=1e-6, abs=1e-3)
+
+
+def test_drop_lands_and_exceeds_static(section41, drop_025):
+    r = drop_025
+    front, rear = section41.static_axle_loads_N()
+    assert r.rear_tire_force_N[1] == 0.0  # the obstacle is gone: the rear tire is unloaded
+    assert 0.1 < r.contact.first_landing_s < 0.5
+    assert r.contact.peak_rear_tire_force_N > rear
+    assert r.peak_midspan_deflection_m > r.midspan_deflection_m[0]
+    assert np.all(r.rear_tire_force_N >= 0.0)  # compression only
+
+
+def test_converged_in_elements_and_step(section41, drop_025):
+    """Default (40 elements, 1 ms) against 80 elements and 0.5 ms: peak within 0.2 %."""
+    refined = simulate_drop(section41, 0.25, ExudynSettings(element_count=80, step_s=5e-4))
+    assert drop_025.peak_midspan_deflection_m == pytest.approx(refined.peak_midspan_deflection_m, rel=2e-3)
+
+
+def test_dropped_mass_closed_form(section41):
+    """delta_max = delta_st (1 + sqrt(1 + 2 h / delta_st)), series stiffness of tire and beam.
+
+    The beam weighs 0.5 % of the mass (density 2.5 kg/m^3): its inertia shifts the peak
+    force by about the mass ratio and lets the beam overshoot its quasi-static
+    deflection by about 1 %: bounds 1 % on force and 3 % on deflection.
+    """
+    light = replaced(section41, "bridge", density_kg_m3=2.5, damping_ratio=0.0)
+    mass, tire, height = 10000.0, 4.6e6, 0.05
+    ei = light.bridge.bending_stiffness_Nm2
+    beam = 48 * ei / 20.0**3
+    series = 1 / (1 / tire + 1 / beam)
+    delta_static = mass * 9.81 / series
+    peak_force = series * delta_static * (1 + math.sqrt(1 + 2 * height / delta_static))
+    settings = ExudynSettings(duration_s=0.5, step_s=2e-4, spectral_radius=1.0)
+    response = simulate_dropped_mass(light, mass, tire, height, settings)
+    assert response.contact.peak_rear_tire_force_N == pytest.approx(peak_force, rel=1e-2)
+    assert response.peak_midspan_deflection_m == pytest.approx(peak_force / beam, rel=3e-2)
+    fall_time = math.sqrt(2 * height / 9.81)
+    assert response.contact.first_landing_s == pytest.approx(fall_time, abs=2 * settings.step_s)
+
+
+@pytest.mark.parametrize("settings, message", [
+    (dict(element_count=0), "element_count"),
+    (dict(element_count=2), "at least 4"),
+    (dict(step_s=3.0), "larger than duration_s"),
+    (dict(step_s=-1e-3), "step_s"),
+    (dict(beam_damping="rayleigh"), "beam_damping"),
+])
+def test_bad_settings_are_refused(settings, message):
+    with pytest.raises(ValueError, match=message):
+        ExudynSettings(**settings)
+
+
+def test_bad_height_and_axle_on_support(section41):
+    with pytest.raises(ValueError, match="height_m"):
+        simulate_drop(section41, -0.1)
+    on_support = replaced(section41, "test", rear_axle_position_m=0.0)
+    with pytest.raises(ValueError, match="strictly inside"):
+        simulate_drop(on_support, 0.1)
+
+
+class StalledSystem:
+    """Stands in for an Exudyn system whose solver gives up at t = 0.37 s."""
+
+    class systemData:
+        @staticmethod
+        def GetTime():
+            return 0.37
+
+    def SolveDynamic(self, simulation):
+        return False
+
+
+def test_solver_failure_names_engine_and_time():
+    with pytest.raises(EngineError, match=r"exudyn: .*t = 0\.37 s"):
+        _solve_dynamic(StalledSystem(), None, ExudynSettings())
+
+
+def test_cli_json_summary():
+    done = subprocess.run([sys.executable, "-m", "multibody.exudyn", "--height", "0.2", "--duration", "0.8", "--json"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert summary["model"] == "exudyn"
+    assert summary["peak_midspan_deflection_m"] > 0 and summary["peak_midspan_moment_Nm"] > 0
+    assert summary["first_landing_s"] > 0
