@@ -1,7 +1,8 @@
 """python -m compare.benchmark: speed figures, measured in one run (not a test).
 
-Targets (issue 2): exact solver <= 1 ms for a 2 s response with 10 modes; one limit
-height search <= 10 ms. Each figure is the best of several repeats (wall time).
+Targets: exact solver <= 1 ms for a 2 s response with 10 modes; one limit height
+search <= 10 ms; one converged 2 s Exudyn drop <= 0.3 s. Each figure is the best of
+several repeats (wall time).
 """
 
 import argparse
@@ -41,13 +42,23 @@ def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     ]
 
 
+def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
+    from multibody.exudyn import ExudynSettings, simulate_drop
+
+    settings = ExudynSettings()
+    seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
+    what = f"Exudyn drop, 2 s, {settings.element_count} elements, {settings.step_s * 1e3:g} ms step"
+    return [(what, seconds, "target <= 0.3 s (converged to 0.2 %: tests/test_exudyn_model.py)")]
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m compare.benchmark", description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=50)
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     print(f"{'what':<62} {'time':>10}  note")
-    for what, seconds, note in analytic_rows(params, args.repeats):
+    rows = analytic_rows(params, args.repeats) + exudyn_rows(params, max(1, args.repeats // 25))
+    for what, seconds, note in rows:
         print(f"{what:<62} {seconds * 1e3:>7.3f} ms  {note}")
 
 
