@@ -5,6 +5,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from analytic import AnalyticModel, MethodSettings, practical_limit_height_m, reading
@@ -88,3 +89,28 @@ def test_cli_bad_input_exits_with_message():
     done = run_cli("--height", "0.2", "--set", "bridge.distribution_coefficient=2")
     assert done.returncode == 2
     assert "bridge.distribution_coefficient = 2.0" in done.stderr and "(0, 1]" in done.stderr
+
+
+def test_moment_at_any_section(section41):
+    """Eq. 17 at x: mid-span equals run()'s history; at h = 0 the exact static moment."""
+    model = AnalyticModel(section41)
+    times, moment = model.moment_history(0.25, 10.0)
+    assert moment == pytest.approx(model.run(0.25).midspan_moment_Nm, rel=1e-12)
+    front, rear = section41.static_axle_loads_N()
+    _, at_rest = model.moment_history(0.0, 5.0)
+    assert at_rest == pytest.approx(np.full_like(times, (front * 5.73 + rear * 10.0) * 5.0 / 20.0), rel=1e-12)
+    with pytest.raises(ValueError, match="on the span"):
+        model.moment_history(0.25, 21.0)
+
+
+def test_tensile_tire_force_is_flagged_with_its_times(section41):
+    """The linear model keeps the tire attached; where its force would pull, it says when."""
+    model = AnalyticModel(section41)
+    assert not model.run(0.25).contact.tensile_force_detected
+    response = model.run(3.0)
+    assert response.contact.tensile_force_detected
+    for start, end, tire in response.contact.tensile_intervals_s:
+        inside = (response.time_s >= start) & (response.time_s <= end)
+        forces = response.rear_tire_force_N if tire == "rear" else response.front_tire_force_N
+        assert np.all(forces[inside] < 0)
+    assert np.any(response.rear_tire_force_N < 0)

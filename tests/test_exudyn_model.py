@@ -130,10 +130,16 @@ def test_dropped_mass_closed_form(section41):
     (dict(step_s=3.0), "larger than duration_s"),
     (dict(step_s=-1e-3), "step_s"),
     (dict(beam_damping="rayleigh"), "beam_damping"),
+    (dict(output_step_s=1e-4), "output_step_s"),
 ])
 def test_bad_settings_are_refused(settings, message):
     with pytest.raises(ValueError, match=message):
         ExudynSettings(**settings)
+
+
+def test_output_step_sets_the_sampling(section41):
+    response = simulate_drop(section41, 0.1, ExudynSettings(duration_s=0.1, output_step_s=1e-2))
+    assert np.diff(response.time_s) == pytest.approx(np.full(len(response.time_s) - 1, 1e-2), abs=1e-9)
 
 
 def test_bad_height_and_axle_on_support(section41):

@@ -16,12 +16,13 @@ def main(argv=None) -> None:
     parser.add_argument("--elements", type=int, default=defaults.element_count, help="ANCF elements")
     parser.add_argument("--step", type=float, default=defaults.step_s, help="time step [s]")
     parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
+    parser.add_argument("--output-step", type=float, default=None, help="output interval [s] (default: every step)")
     parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
     args = parser.parse_args(argv)
     params = parameters_from_args(args)
     try:
         settings = ExudynSettings(element_count=args.elements, step_s=args.step, duration_s=args.duration,
-                                  beam_damping=args.beam_damping)
+                                  output_step_s=args.output_step, beam_damping=args.beam_damping)
         response = simulate_drop(params, args.height, settings)
     except (ValueError, EngineError) as error:
         fail(str(error))

@@ -37,6 +37,7 @@ class ExudynSettings:
     element_count: int = 40
     step_s: float = 1e-3
     duration_s: float = 2.0
+    output_step_s: float | None = None  # None: every time step
     beam_damping: str = "mass_proportional"
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
@@ -49,6 +50,13 @@ class ExudynSettings:
         check_positive("duration_s", self.duration_s)
         if self.step_s > self.duration_s:
             raise ValueError(f"step_s = {self.step_s} s is larger than duration_s = {self.duration_s} s")
+        if self.output_step_s is not None:
+            check_positive("output_step_s", self.output_step_s)
+            if not self.step_s <= self.output_step_s <= self.duration_s:
+                raise ValueError(
+                    f"output_step_s = {self.output_step_s} s: expected between step_s = {self.step_s} s "
+                    f"and duration_s = {self.duration_s} s"
+                )
         if self.beam_damping not in BEAM_DAMPING:
             raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
         if not 0 <= self.spectral_radius <= 1:
@@ -176,7 +184,7 @@ def _simulation_settings(settings: ExudynSettings):
     integration.generalizedAlpha.spectralRadius = settings.spectral_radius
     integration.verboseMode = 0
     simulation.solution.file.write = False
-    simulation.solution.sensors.writePeriod = settings.step_s
+    simulation.solution.sensors.writePeriod = settings.output_step_s or settings.step_s
     return simulation
 
 
