@@ -33,7 +33,10 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     """Solve peak_moment_Nm(h) = design_moment_Nm for h, to within tolerance_m.
 
     The bracket starts at h = 0 and doubles from FIRST_TRIAL_HEIGHT_M until the
-    moment exceeds the design moment (error past MAX_HEIGHT_M); then Brent's method.
+    moment exceeds the design moment (error past MAX_HEIGHT_M); then Brent's method
+    in s = sqrt(h), in which the method's peak moment is linear (the drop momentum
+    goes as sqrt(h)), so few evaluations are needed; any model's function works.
+    The tolerance in s is set so that |h - h_root| <= tolerance_m / 2.
     """
     if not math.isfinite(design_moment_Nm) or design_moment_Nm <= 0:
         raise ValueError(f"design_moment_Nm = {design_moment_Nm!r}: expected a finite moment > 0 N m")
@@ -56,7 +59,8 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
                 f"design_moment_Nm = {design_moment_Nm:.6g}: not reached for h up to {MAX_HEIGHT_M} m"
             )
     bracket = (low, high)
-    height = brentq(excess, low, high, xtol=tolerance_m / 2.0)
+    root_tolerance = tolerance_m / (4.0 * math.sqrt(high))
+    height = brentq(lambda s: excess(s * s), math.sqrt(low), math.sqrt(high), xtol=root_tolerance) ** 2
     return LimitHeight(height, peak_moment_Nm(height), design_moment_Nm, bracket, len(calls))
 
 
