@@ -101,7 +101,9 @@ class AnalyticModel:
 
     def dynamic_outputs(self, height_m: float, rows: np.ndarray, times_s: np.ndarray) -> np.ndarray:
         """Dynamic parts r . x(t) by the configured solver."""
-        _, _, state = self.initial_conditions(height_m)
+        return self._dynamic(self.initial_conditions(height_m)[2], rows, times_s)
+
+    def _dynamic(self, state: np.ndarray, rows: np.ndarray, times_s: np.ndarray) -> np.ndarray:
         if self.settings.solver == "rk4":
             return rk4_outputs(self.state_matrix, state, rows, self.settings.rk4_step_s, times_s)
         return self.exact.solution(state).outputs(rows, times_s)
@@ -110,7 +112,7 @@ class AnalyticModel:
         """The shared Response at mid-span for bump height h [m]."""
         times = self.settings.times_s
         first, second, state = self.initial_conditions(height_m)
-        dynamic = self.dynamic_outputs(height_m, self.midspan_rows, times)
+        dynamic = self._dynamic(state, self.midspan_rows, times)
         static_deflection, static_moment = self.static_midspan()
         front_static, rear_static = self.params.static_axle_loads_N()
         totals = dynamic + np.array([[static_deflection], [static_moment], [front_static], [rear_static]])
@@ -135,7 +137,7 @@ class AnalyticModel:
         times = self.settings.times_s
         _, _, state = self.initial_conditions(height_m)
         static_moment = self.static_midspan()[1]
-        samples = static_moment + self.dynamic_outputs(height_m, self.midspan_rows[1], times)[0]
+        samples = static_moment + self._dynamic(state, self.midspan_rows[1], times)[0]
         return self._peak(state, 1, static_moment, times, samples)
 
     def limit_height(self, design_moment_Nm: float):
