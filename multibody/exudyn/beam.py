@@ -35,6 +35,7 @@ class ExudynBeam:
     nodes: list
     elements: list
     bending_stiffness_Nm2: float  # the girder's EI (moment = EI kappa)
+    ground: dict  # {0: marker of the ground's x coordinate, 1: of its y coordinate}
 
     def element_at(self, x_m: float) -> tuple[int, float]:
         """(element index, local coordinate [m]) of the element containing x."""
@@ -87,11 +88,10 @@ def build_beam(mbs, params, settings, required_x_m) -> ExudynBeam:
         ))
         for i in range(len(stations) - 1)
     ]
-    beam = ExudynBeam(mbs, stations, nodes, elements, b.bending_stiffness_Nm2)
-    ground = _ground_markers(mbs)
-    _add_supports(mbs, beam, ground)
+    beam = ExudynBeam(mbs, stations, nodes, elements, b.bending_stiffness_Nm2, _ground_markers(mbs))
+    _add_supports(mbs, beam)
     if settings.beam_damping == "mass_proportional" and b.damping_ratio > 0:
-        _add_grounded_dashpots(mbs, beam, ground, 2.0 * b.damping_ratio * b.natural_frequency_rad_s(1) * mass)
+        _add_grounded_dashpots(mbs, beam, 2.0 * b.damping_ratio * b.natural_frequency_rad_s(1) * mass)
     return beam
 
 
@@ -100,19 +100,19 @@ def _ground_markers(mbs) -> dict:
     return {axis: mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=axis)) for axis in (0, 1)}
 
 
-def _add_supports(mbs, beam: ExudynBeam, ground: dict) -> None:
+def _add_supports(mbs, beam: ExudynBeam) -> None:
     """Pin at x = 0 (x and y held), roller at x = l (y held)."""
     for node, axis in ((beam.nodes[0], 0), (beam.nodes[0], 1), (beam.nodes[-1], 1)):
         marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=axis))
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground[axis], marker]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[beam.ground[axis], marker]))
 
 
-def _add_grounded_dashpots(mbs, beam: ExudynBeam, ground: dict, damping_per_length: float) -> None:
+def _add_grounded_dashpots(mbs, beam: ExudynBeam, damping_per_length: float) -> None:
     """Eq. 1's C dy/dt lumped at the nodes: damping_per_length [N s/m^2] times tributary length."""
     lengths = np.diff(beam.stations_m)
     tributary = np.concatenate([[0.0], lengths]) / 2 + np.concatenate([lengths, [0.0]]) / 2
     for node, length in zip(beam.nodes, tributary):
         marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=1))
         mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-            markerNumbers=[ground[1], marker], stiffness=0.0, damping=damping_per_length * length,
+            markerNumbers=[beam.ground[1], marker], stiffness=0.0, damping=damping_per_length * length,
         ))

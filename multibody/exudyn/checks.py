@@ -8,13 +8,13 @@
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBodyMass, NodePointGround, MarkerNodeCoordinate
+from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBodyMass
 
 from ..common import engine_response
 from .beam import build_beam
 from .model import (
     ENGINE, WHEEL_HEIGHT_M, RearTire, _force_sensor, _simulation_settings, _solve_dynamic,
-    _solve_static, _vertical_spring, _wheel,
+    _solve_static, _vertical_spring, _wheel, stored_data,
 )
 
 COORDINATES_PER_NODE = 4  # x, y, slope x, slope y
@@ -57,9 +57,7 @@ def simulate_dropped_mass(params, mass_kg: float, tire_stiffness_N_m: float, hei
     x = params.rear_axle_x_m
     midspan = params.bridge.span_m / 2.0
     beam = build_beam(mbs, params, settings, required_x_m=[x, midspan])
-    ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-    ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
-    wheel = _wheel(mbs, ground_x, x, mass_kg, lift_m=height_m)
+    wheel = _wheel(mbs, beam.ground[0], x, mass_kg, lift_m=height_m)
     g = params.test.gravity_m_s2
     mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=wheel["body"])), loadVector=[0.0, -g, 0.0]))
     tire = RearTire(0.0)
@@ -68,7 +66,7 @@ def simulate_dropped_mass(params, mass_kg: float, tire_stiffness_N_m: float, hei
     sensors = beam.add_midspan_sensors(midspan) | {"rear": _force_sensor(mbs, connector)}
     mbs.Assemble()
     _solve_dynamic(mbs, _simulation_settings(settings), settings)
-    data = {name: mbs.GetSensorStoredData(sensor) for name, sensor in sensors.items()}
+    data = stored_data(mbs, sensors)
     rear = -data["rear"][:, 2]
     return engine_response(f"{ENGINE} dropped mass", height_m, data["deflection"][:, 0], -data["deflection"][:, 2],
                            beam.midspan_moment_Nm(data), np.zeros_like(rear), rear, {})

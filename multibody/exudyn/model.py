@@ -15,7 +15,7 @@ import numpy as np
 from exudyn.itemInterface import (
     CartesianSpringDamper, CoordinateConstraint, LoadMassProportional, MarkerBodyMass,
     MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition, MassPoint2D,
-    NodePoint2D, NodePointGround, NodeRigidBody2D, ObjectRigidBody2D, SensorObject,
+    NodePoint2D, NodeRigidBody2D, ObjectRigidBody2D, SensorObject,
 )
 
 from models.response import Response
@@ -125,8 +125,7 @@ def _add_vehicle(mbs, beam: ExudynBeam, params, height_m: float, tire: RearTire)
     v = params.vehicle
     g = params.test.gravity_m_s2
     rear_x, front_x = params.rear_axle_x_m, params.front_axle_x_m
-    ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-    ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    ground_x = beam.ground[0]
     front_wheel = _wheel(mbs, ground_x, front_x, v.front_wheel_mass_kg, lift_m=0.0)
     rear_wheel = _wheel(mbs, ground_x, rear_x, v.rear_wheel_mass_kg, lift_m=height_m)
     pitch = -math.asin(height_m / v.axle_spacing_m)
@@ -207,8 +206,13 @@ def _solve_dynamic(mbs, simulation, settings: ExudynSettings) -> None:
         raise EngineError(ENGINE, reached, f"dynamic solve stopped before t = {settings.duration_s} s")
 
 
+def stored_data(mbs, sensors: dict) -> dict:
+    """{name: the sensor's stored rows [t, values...]}."""
+    return {name: mbs.GetSensorStoredData(sensor) for name, sensor in sensors.items()}
+
+
 def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSettings, beam: ExudynBeam) -> Response:
-    data = {name: mbs.GetSensorStoredData(sensor) for name, sensor in sensors.items()}
+    data = stored_data(mbs, sensors)
     times = data["deflection"][:, 0]
     return engine_response(
         model=ENGINE,
