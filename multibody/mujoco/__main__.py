@@ -1,0 +1,43 @@
+"""python -m multibody.mujoco --params FILE --height H [--set KEY=VALUE] --json | --export FILE.xml"""
+
+import argparse
+from pathlib import Path
+
+from models.cli import add_parameter_arguments, fail, parameters_from_args, print_summary
+
+from ..common import EngineError
+from .model import MujocoSettings, export_mjcf, simulate_drop
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m multibody.mujoco", description="MuJoCo chain-of-links model of the bump test at one height.")
+    add_parameter_arguments(parser, height=False)
+    parser.add_argument("--height", type=float, default=None, metavar="H", help="bump height h [m] (required to simulate)")
+    parser.add_argument("--json", action="store_true", help="print the JSON summary")
+    parser.add_argument("--export", metavar="FILE.xml", help="write the MJCF model (at --height, default 0) and stop")
+    defaults = MujocoSettings()
+    parser.add_argument("--links", type=int, default=defaults.link_count, help="links in the beam chain")
+    parser.add_argument("--step", type=float, default=defaults.step_s, help="time step [s]")
+    parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
+    parser.add_argument("--output-step", type=float, default=defaults.output_step_s, help="output interval [s]")
+    args = parser.parse_args(argv)
+    params = parameters_from_args(args)
+    try:
+        settings = MujocoSettings(link_count=args.links, step_s=args.step, duration_s=args.duration,
+                                  output_step_s=args.output_step)
+        if args.export:
+            Path(args.export).write_text(export_mjcf(params, args.height or 0.0, settings))
+            print(f"wrote {args.export}")
+            return
+        if args.height is None:
+            fail("--height is required unless --export is given")
+        response = simulate_drop(params, args.height, settings)
+    except (ValueError, EngineError) as error:
+        fail(str(error))
+    summary = response.summary()
+    summary.update(response.contact.summary())
+    print_summary(summary, args.json)
+
+
+if __name__ == "__main__":
+    main()
