@@ -1,7 +1,7 @@
 """python -m compare.benchmark: speed figures, measured in one run (not a test).
 
 Targets: exact solver <= 1 ms for a 2 s response with 10 modes; one limit height
-search <= 10 ms; one converged 2 s Exudyn drop <= 0.3 s. Each figure is the best of
+search <= 10 ms; one converged 2 s drop <= 0.3 s per engine. Each figure is the best of
 several repeats (wall time).
 """
 
@@ -42,13 +42,21 @@ def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     ]
 
 
-def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
-    from multibody.exudyn import ExudynSettings, simulate_drop
+def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
+    from multibody.exudyn import ExudynSettings
+    from multibody.exudyn import simulate_drop as exudyn_drop
+    from multibody.mujoco import MujocoSettings
+    from multibody.mujoco import simulate_drop as mujoco_drop
 
-    settings = ExudynSettings()
-    seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
-    what = f"Exudyn drop, 2 s, {settings.element_count} elements, {settings.step_s * 1e3:g} ms step"
-    return [(what, seconds, "target <= 0.3 s (converged to 0.2 %: tests/test_exudyn_model.py)")]
+    exudyn, mujoco = ExudynSettings(), MujocoSettings()
+    exudyn_s = best_time_s(lambda: exudyn_drop(params, 0.25, exudyn), repeats)
+    mujoco_s = best_time_s(lambda: mujoco_drop(params, 0.25, mujoco), repeats)
+    target = "target <= 0.3 s (converged to 0.2 %: tests/test_*_model.py)"
+    return [
+        (f"Exudyn drop, 2 s, {exudyn.element_count} elements, {exudyn.step_s * 1e3:g} ms step", exudyn_s, target),
+        (f"MuJoCo drop, 2 s, {mujoco.link_count} links, {mujoco.step_s * 1e3:g} ms step", mujoco_s,
+         f"{target}; MuJoCo / Exudyn = {mujoco_s / exudyn_s:.1f}x"),
+    ]
 
 
 def main(argv=None) -> None:
@@ -57,7 +65,7 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     print(f"{'what':<62} {'time':>10}  note")
-    rows = analytic_rows(params, args.repeats) + exudyn_rows(params, max(1, args.repeats // 25))
+    rows = analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25))
     for what, seconds, note in rows:
         print(f"{what:<62} {seconds * 1e3:>7.3f} ms  {note}")
 
