@@ -40,16 +40,20 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     """
     if not math.isfinite(design_moment_Nm) or design_moment_Nm <= 0:
         raise ValueError(f"design_moment_Nm = {design_moment_Nm!r}: expected a finite moment > 0 N m")
-    calls = []
+    moments = {}  # h -> peak moment: Brent re-evaluates the bracket ends
+
+    def moment(h):
+        if h not in moments:
+            moments[h] = peak_moment_Nm(h)
+        return moments[h]
 
     def excess(h):
-        calls.append(h)
-        return peak_moment_Nm(h) - design_moment_Nm
+        return moment(h) - design_moment_Nm
 
     low, high = 0.0, FIRST_TRIAL_HEIGHT_M
     if excess(low) >= 0:
         raise ValueError(
-            f"design_moment_Nm = {design_moment_Nm:.6g}: the static moment {peak_moment_Nm(0.0):.6g} N m "
+            f"design_moment_Nm = {design_moment_Nm:.6g}: the static moment {moment(0.0):.6g} N m "
             "already reaches it at h = 0; no bump height is admissible"
         )
     while excess(high) < 0:
@@ -61,7 +65,7 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     bracket = (low, high)
     root_tolerance = tolerance_m / (4.0 * math.sqrt(high))
     height = brentq(lambda s: excess(s * s), math.sqrt(low), math.sqrt(high), xtol=root_tolerance) ** 2
-    return LimitHeight(height, peak_moment_Nm(height), design_moment_Nm, bracket, len(calls))
+    return LimitHeight(height, moment(height), design_moment_Nm, bracket, len(moments))
 
 
 def practical_limit_height_m(distribution_coefficient: float, coefficient_m: float = EQ19_COEFFICIENT_M) -> float:

@@ -40,3 +40,11 @@ def compare_peaks(method_response, engine_response) -> list[PeakComparison]:
         PeakComparison("peak_midspan_moment_Nm", h, method_response.peak_midspan_moment_Nm,
                        engine_response.peak_midspan_moment_Nm),
     ]
+
+
+CLAIM_TOLERANCE = 0.02  # the paper's error is "reproduced" if ours is within 2 percentage points
+
+
+def claim_verdict(measured_excess: float, paper_excess: float, tolerance: float = CLAIM_TOLERANCE) -> str:
+    """'reproduced' if the engine's excess over the method is within tolerance of the paper's."""
+    return "reproduced" if abs(measured_excess - paper_excess) <= tolerance else "not reproduced"

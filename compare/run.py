@@ -1,71 +1,106 @@
-"""python -m compare.run: the main job.
+"""python -m compare.run: the audit of the paper's method against the multibody models.
 
-Runs the paper's validation case with the analytic method (each reading) and the
-engine models implemented so far (Exudyn; MuJoCo is not implemented yet), and prints
-the peak mid-span deflection and moment with the method's error against the engine.
-The PDF report is not implemented yet.
+Runs the case (default: the paper's Section 4.1 validation case at h = 0.20 and
+0.25 m) with the analytic method (every reading) and both engines, and writes to
+--out a PDF report, a JSON file with every number the PDF shows, and CSV time
+histories. Exit code 0 when every model ran, 1 when an engine failed (the report is
+still written and shows the failure), 2 on bad input.
 """
 
 import argparse
 import sys
-import time
+from pathlib import Path
 
-from analytic import PRESETS, AnalyticModel
+from analytic import PRESETS
 from models.cli import add_parameter_arguments, fail, parameters_from_args
-from multibody.common import EngineError
 
-from .errors import PAPER_ERRORS, compare_peaks
+from .engines import ENGINE_NAMES
+from .output import write_csv, write_json
+from .provenance import git_commit, software_versions, utc_now
+from .report import write_report
+from .study import Progress, run_study
 
-
-def engine_runs(params, heights) -> dict:
-    """{height: Response or the EngineError text} for the Exudyn model."""
-    from multibody.exudyn import simulate_drop
-
-    results = {}
-    for height in heights:
-        start = time.perf_counter()
-        try:
-            results[height] = simulate_drop(params, height)
-        except EngineError as error:
-            results[height] = str(error)
-        print(f"  exudyn h = {height} m: {time.perf_counter() - start:.1f} s", file=sys.stderr)
-    return results
+UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_N_m", "N/m"),
+                 ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"))
+REPORT_NAME = "bump_audit"
 
 
-def print_table(params, readings, engines) -> None:
-    print(f"{'reading':<12} {'h [m]':>6} {'method [mm]':>12} {'exudyn [mm]':>12} {'method err':>11} "
-          f"{'exudyn excess':>14} {'paper':>7} {'method [kN m]':>14} {'exudyn [kN m]':>14}")
-    for name in readings:
-        try:
-            model = AnalyticModel(params, name)
-        except ValueError as error:
-            fail(str(error))
-        for height in params.test.bump_heights_m:
-            method = model.run(height)
-            engine = engines[height]
-            if isinstance(engine, str):
-                print(f"{name:<12} {height:>6.3f} {1e3 * method.peak_midspan_deflection_m:>12.3f}  exudyn FAILED: {engine}")
-                continue
-            deflection, moment = compare_peaks(method, engine)
-            paper = PAPER_ERRORS.get(round(height, 3))
-            print(f"{name:<12} {height:>6.3f} {1e3 * deflection.method:>12.3f} {1e3 * deflection.engine:>12.3f} "
-                  f"{deflection.method_error:>11.1%} {deflection.engine_excess:>14.1%} "
-                  f"{(f'{paper:.2%}' if paper else '-'):>7} {1e-3 * moment.method:>14.1f} {1e-3 * moment.engine:>14.1f}")
+def parse_args(argv):
+    parser = argparse.ArgumentParser(prog="python -m compare.run", description=__doc__.splitlines()[0],
+                                     epilog="Readings: see python -m analytic --help.")
+    add_parameter_arguments(parser, height=False)
+    parser.add_argument("--heights", type=_heights, default=None, metavar="H1,H2",
+                        help="bump heights [m] (default: the parameter file's test.bump_heights_m)")
+    parser.add_argument("--engines", type=_names(ENGINE_NAMES), default=ENGINE_NAMES, metavar="E1,E2",
+                        help=f"engines to run, of {', '.join(ENGINE_NAMES)} (default: all)")
+    parser.add_argument("--readings", type=lambda text: tuple(text.split(",")), default=tuple(PRESETS),
+                        metavar="R1,R2", help=f"readings of the method (default: {', '.join(PRESETS)}); "
+                        "a reading may add choices after ';', e.g. consistent;eq16_impact=vehicle_at_rest")
+    parser.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default: reports/)")
+    parser.add_argument("--quick", action="store_true", help="coarse engine settings for a fast look (marked on every page)")
+    return parser.parse_args(argv)
+
+
+def _heights(text):
+    try:
+        values = tuple(float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--heights {text!r}: expected comma-separated numbers in m") from None
+    if any(not 0 <= h < float("inf") for h in values):
+        raise argparse.ArgumentTypeError(f"--heights {text!r}: expected heights >= 0 m")
+    return values
+
+
+def _names(allowed):
+    def parse(text):
+        names = tuple(part.strip() for part in text.split(",") if part.strip())
+        unknown = [n for n in names if n not in allowed]
+        if unknown:
+            raise argparse.ArgumentTypeError(f"unknown engine {unknown[0]!r}; expected some of {', '.join(allowed)}")
+        return names
+    return parse
+
+
+def unit_of(key: str) -> str:
+    return next((unit for suffix, unit in UNIT_SUFFIXES if key.endswith(suffix)), "-")
+
+
+def parameter_rows(params) -> list[dict]:
+    return [{"key": key, "value": value, "unit": unit_of(key), "source": params.sources.get(key, "")}
+            for key, value in params.values().items() if value is not None]
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m compare.run", description=__doc__.splitlines()[0])
-    add_parameter_arguments(parser, height=False)
-    parser.add_argument("--readings", default=",".join(PRESETS), help="comma-separated readings (see python -m analytic --help)")
-    args = parser.parse_args(argv)
+    args = parse_args(argv)
     params = parameters_from_args(args)
-    print(f"case: {params.name}")
-    print("engines: exudyn (MuJoCo model not implemented yet); no PDF report yet\n")
-    engines = engine_runs(params, params.test.bump_heights_m)
-    print_table(params, args.readings.split(","), engines)
-    print("\nmethod err = (method - engine) / engine; exudyn excess = (engine - method) / method "
-          "(the paper's 'FEM larger by'); paper = the paper's ANSYS figure")
-    return 1 if any(isinstance(r, str) for r in engines.values()) else 0
+    heights = args.heights or params.test.bump_heights_m
+    readings = tuple(r.replace(";", ",") for r in args.readings)
+    progress = Progress()
+    try:
+        results, histories = run_study(params, heights, args.engines, readings, args.quick, progress)
+    except ValueError as error:
+        fail(str(error))
+    results["meta"] = {
+        "case": params.name, "citation": params.citation, "quick": args.quick, "heights_m": list(heights),
+        "engines": list(args.engines), "readings": list(readings), "versions": software_versions(),
+        "git_commit": git_commit(), "date": utc_now(), "run_time_s": progress.elapsed_s,
+    }
+    results["parameters"] = parameter_rows(params)
+    results["histories_csv"] = write_histories(args.out, histories)
+    progress("writing the report")
+    write_json(args.out / f"{REPORT_NAME}.json", results)
+    write_report(args.out / f"{REPORT_NAME}.pdf", results, histories)
+    progress(f"wrote {args.out / REPORT_NAME}.pdf, .json and {len(histories)} CSV files")
+    return 1 if results["failures"] else 0
+
+
+def write_histories(folder: Path, histories: dict) -> list[str]:
+    names = []
+    for (height, model), columns in histories.items():
+        name = f"{REPORT_NAME}_h{height}_{model.replace('[', '_').replace(']', '')}.csv"
+        write_csv(folder / name, columns)
+        names.append(name)
+    return names
 
 
 if __name__ == "__main__":

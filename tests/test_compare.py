@@ -1,13 +1,22 @@
-"""The single comparison path and the main job's command line."""
+"""compare/: the one comparison path, the CI guard on the method-vs-engine error, the report end to end."""
 
+import json
+import re
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from compare.errors import compare_peaks
+from compare import run as run_module
+from compare import study as study_module
+from compare.baseline import BASELINE_PATH, live_errors
+from compare.errors import CLAIM_TOLERANCE, claim_verdict, compare_peaks
+from compare.output import atomic_path
 from models.response import ContactEvents, Response
+from multibody.common import EngineError
+
+BASELINE_TOLERANCE = 1e-3  # 0.1 percentage point: any real model change moves the error by more
 
 
 def response(height, deflection, moment):
@@ -25,11 +34,110 @@ def test_errors_have_stated_bases():
         compare_peaks(response(0.2, 1, 1), response(0.25, 1, 1))
 
 
-def test_main_job_runs_method_and_exudyn():
-    done = subprocess.run([sys.executable, "-m", "compare.run", "--set", "test.bump_heights_m=0.2",
-                           "--readings", "paper"], capture_output=True, text=True, timeout=300)
+def test_claim_verdict_follows_the_numbers():
+    assert claim_verdict(0.0902 + 0.9 * CLAIM_TOLERANCE, 0.0902) == "reproduced"
+    assert claim_verdict(0.0902 + 1.1 * CLAIM_TOLERANCE, 0.0902) == "not reproduced"
+    assert claim_verdict(0.39, 0.0902) == "not reproduced"
+
+
+@pytest.fixture(scope="module")
+def live():
+    return live_errors()
+
+
+def test_method_error_matches_the_recorded_baseline(live):
+    """Live errors (the report's own function) against tests/baselines/section41_errors.json.
+
+    A change that moves them fails here until `python -m compare.baseline --write` records it.
+    """
+    recorded = json.loads(BASELINE_PATH.read_text())["method_error"]
+    assert set(live) == set(recorded)
+    for engine, by_height in recorded.items():
+        for height, error in by_height.items():
+            assert live[engine][height] == pytest.approx(error, abs=BASELINE_TOLERANCE), (engine, height)
+
+
+def test_engines_agree_in_the_report_case(live):
+    """The two engines' errors differ by under 0.5 % of the engine peak (the MuJoCo issue's bound)."""
+    for height in live["exudyn"]:
+        method_over_exudyn = 1 + live["exudyn"][height]
+        method_over_mujoco = 1 + live["mujoco"][height]
+        assert method_over_exudyn / method_over_mujoco == pytest.approx(1.0, abs=5e-3)
+
+
+def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
+    target = tmp_path / "report.pdf"
+    target.write_text("good report")
+    with pytest.raises(RuntimeError):
+        with atomic_path(target) as temporary:
+            temporary.write_text("half a rep")
+            raise RuntimeError("interrupted")
+    assert target.read_text() == "good report"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.pdf"]
+
+
+def pdf_page_count(path) -> int:
+    return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    done = subprocess.run([sys.executable, "-m", "compare.run", "--quick", "--out", str(out)],
+                          capture_output=True, text=True, timeout=600)
+    return out, done
+
+
+def test_quick_report_end_to_end(quick_report):
+    out, done = quick_report
     assert done.returncode == 0, done.stderr
-    row = [line for line in done.stdout.splitlines() if line.startswith("paper")][0].split()
-    method_mm, exudyn_mm = float(row[2]), float(row[3])
-    assert method_mm > 0 and exudyn_mm > 0
-    assert "exudyn h = 0.2 m" in done.stderr
+    assert "mujoco: drop at h = 0.250 m" in done.stderr  # progress on stderr
+    pdf = out / "bump_audit.pdf"
+    assert pdf.read_bytes().startswith(b"%PDF")
+    assert pdf_page_count(pdf) == len(run_module.write_report.__globals__["PAGE_TITLES"]) == 8
+    assert not list(out.glob("*.part"))
+    data = json.loads((out / "bump_audit.json").read_text())
+    assert data["meta"]["quick"] is True and data["failures"] == []
+    for key in ("errors", "paper_claim", "reduction_factor", "modal_convergence", "damping", "contact", "audit", "parameters"):
+        assert data[key], key
+
+
+def test_json_tables_agree_with_the_csv_histories(quick_report):
+    """The error table's engine peaks are the maxima of the engine histories written beside it."""
+    out, _ = quick_report
+    data = json.loads((out / "bump_audit.json").read_text())
+    for row in data["errors"]:
+        if row["quantity"] != "peak_midspan_deflection_m" or row["reading"] != "paper":
+            continue
+        csv = out / f"bump_audit_h{row['height_m']:.3f}_{row['engine']}.csv"
+        columns = np.genfromtxt(csv, delimiter=",", names=True)
+        assert row["engine_value"] == pytest.approx(columns["midspan_deflection_m"].max(), rel=1e-12)
+        verdicts = [c for c in data["paper_claim"] if c["engine"] == row["engine"] and c["height_m"] == row["height_m"]]
+        expected = claim_verdict(row["engine_excess"], row["paper_engine_excess"])
+        assert [c["verdict"] for c in verdicts] == [expected]
+
+
+def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch):
+    real = study_module.engine_runner
+
+    def failing(name, quick=False):
+        if name == "mujoco":
+            def broken(params, height):
+                raise EngineError("mujoco", 0.123, "forced failure for the test")
+            return broken
+        return real(name, quick)
+
+    monkeypatch.setattr(study_module, "engine_runner", failing)
+    code = run_module.main(["--quick", "--heights", "0.2", "--out", str(tmp_path)])
+    assert code == 1
+    data = json.loads((tmp_path / "bump_audit.json").read_text())
+    assert any(f["engine"] == "mujoco" and "t = 0.123 s" in f["error"] for f in data["failures"])
+    assert any(row["engine"] == "exudyn" for row in data["errors"])
+    assert pdf_page_count(tmp_path / "bump_audit.pdf") == 8
+
+
+def test_bad_options_exit_with_a_message():
+    done = subprocess.run([sys.executable, "-m", "compare.run", "--engines", "ansys"], capture_output=True, text=True)
+    assert done.returncode == 2 and "unknown engine 'ansys'" in done.stderr
+    done = subprocess.run([sys.executable, "-m", "compare.run", "--set", "bridge.span_m=-1"], capture_output=True, text=True)
+    assert done.returncode == 2 and "bridge.span_m" in done.stderr

@@ -1,0 +1,220 @@
+"""The audit report as a multi-page PDF, drawn only from the study's data (JSON) and histories (CSV)."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+
+from .output import atomic_path  # noqa: E402
+
+PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
+PAGE_TITLES = (
+    "Cover", "Mid-span deflection histories", "Peak errors: method against engines", "Reduction factor",
+    "Modal convergence of the method", "Damping: the paper's 0.2 against a typical 0.02",
+    "Rear tire contact", "Audit: readings and assumptions",
+)
+DEFAULT_MODEL = "analytic[paper]"
+
+
+def write_report(path, data: dict, histories: dict) -> None:
+    pages = (cover, deflection_histories, error_tables, reduction_page, convergence_page,
+             damping_page, contact_page, audit_page)
+    with atomic_path(path) as temporary, PdfPages(temporary) as pdf:
+        for number, (draw, title) in enumerate(zip(pages, PAGE_TITLES), start=1):
+            figure = plt.figure(figsize=PAGE_SIZE_IN)
+            figure.suptitle(title, fontsize=15, x=0.02, ha="left")
+            draw(figure, data, histories)
+            _footer(figure, data, number)
+            pdf.savefig(figure)
+            plt.close(figure)
+
+
+def _footer(figure, data, number):
+    meta = data["meta"]
+    text = f"{meta['case']}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{len(PAGE_TITLES)}"
+    figure.text(0.02, 0.01, text, fontsize=7, color="0.4")
+    if meta["quick"]:
+        figure.text(0.98, 0.975, "QUICK RUN: coarse engine settings, not for decisions", fontsize=11,
+                    color="red", ha="right", va="top", weight="bold")
+    if data["failures"]:
+        figure.text(0.98, 0.01, f"{len(data['failures'])} engine failure(s): see the cover", fontsize=8,
+                    color="red", ha="right")
+
+
+def _text_block(figure, lines, x, y, size=8, **kwargs):
+    figure.text(x, y, "\n".join(lines), fontsize=size, va="top", family="monospace", **kwargs)
+
+
+def cover(figure, data, _histories):
+    meta = data["meta"]
+    lines = [meta["case"], meta["citation"][:150], "",
+             f"heights: {', '.join(f'{h:.3f} m' for h in meta['heights_m'])}   engines: {', '.join(meta['engines'])}",
+             f"readings: {', '.join(meta['readings'])}", f"run time: {meta['run_time_s']:.1f} s",
+             "software: " + ", ".join(f"{k} {v}" for k, v in meta["versions"].items()),
+             f"git commit: {meta['git_commit']}   date: {meta['date']}", ""]
+    for failure in data["failures"]:
+        lines.append(f"FAILED: {failure['engine']} ({failure.get('purpose', '')}): {failure['error'][:120]}")
+    _text_block(figure, lines, 0.02, 0.93, size=9)
+    rows = [f"{p['key']:<42} {p['value']!s:<22} {p['unit']:<8} {p['source'][:70]}" for p in data["parameters"]]
+    _text_block(figure, [f"{'parameter':<42} {'value':<22} {'unit':<8} source", *rows], 0.02, 0.62, size=6.5)
+
+
+def _models_at(histories, height):
+    return [(model, columns) for (h, model), columns in histories.items() if h == height]
+
+
+def _time_from_landing(data, model, height, columns):
+    """Time measured from the model's first rear-tire landing (the method starts at contact)."""
+    landing = data["contact"].get(model, {}).get(height, {}).get("first_landing_s") or 0.0
+    return np.asarray(columns["time_s"]) - landing
+
+
+def deflection_histories(figure, data, histories):
+    heights = sorted({h for h, _ in histories})
+    for index, height in enumerate(heights):
+        axes = figure.add_subplot(1, len(heights), index + 1)
+        for model, columns in _models_at(histories, height):
+            axes.plot(_time_from_landing(data, model, height, columns), 1e3 * np.asarray(columns["midspan_deflection_m"]), label=model, lw=1)
+        axes.set(title=f"h = {height} m (paper Figs. 4-5)", xlabel="time from the rear tire's first landing [s]",
+                 ylabel="mid-span deflection, down [mm]")
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=8)
+    figure.text(0.02, 0.895, "Total deflection: the vehicle's static part + dynamic; the girder's self-weight excluded.\n"
+                "The engines start when the obstacle is removed (negative times: the rear falling); the method starts at contact.", fontsize=9)
+
+
+def error_tables(figure, data, _histories):
+    header = f"{'reading':<44} {'h [m]':>6} {'engine':<8} {'method':>10} {'engine':>10} {'method err':>11} {'engine excess':>14} {'paper':>7}"
+    blocks = []
+    for quantity, unit, scale in (("peak_midspan_deflection_m", "mm", 1e3), ("peak_midspan_moment_Nm", "kN m", 1e-3)):
+        blocks += [f"{quantity} [{unit}]", header]
+        for row in (r for r in data["errors"] if r["quantity"] == quantity):
+            paper = f"{row['paper_engine_excess']:.2%}" if row["paper_engine_excess"] is not None and scale == 1e3 else "-"
+            blocks.append(f"{row['reading'][:44]:<44} {row['height_m']:>6.3f} {row['engine']:<8} {scale * row['method']:>10.3f} "
+                          f"{scale * row['engine_value']:>10.3f} {row['method_error']:>11.1%} {row['engine_excess']:>14.1%} {paper:>7}")
+        blocks.append("")
+    blocks.append("method err = (method - engine) / engine; engine excess = (engine - method) / method (the paper's 'FEM larger by').")
+    blocks.append("The paper's claim (default reading, peak deflection), judged within 2 percentage points:")
+    for claim in data["paper_claim"]:
+        blocks.append(f"  h = {claim['height_m']:.3f} m, {claim['engine']}: paper {claim['paper_engine_excess']:.2%}, "
+                      f"measured {claim['measured_engine_excess']:.1%}: {claim['verdict'].upper()}")
+    _text_block(figure, blocks, 0.02, 0.92, size=7)
+
+
+def reduction_page(figure, data, _histories):
+    reduction = data["reduction_factor"]
+    lines = ["(a) as the paper derives it: method / engine peak deflection"]
+    for engine, by_height in reduction["deflection_ratio"].items():
+        lines.append("    " + engine + ": " + ", ".join(f"h = {h} m: {100 * r:.1f} %" for h, r in by_height.items()))
+    lines += ["", f"(b) limit heights for the design moment {reduction['design_moment_Nm'] / 1e3:.1f} kN m "
+                  f"({reduction['design_moment_source']})"]
+    for model, height in reduction["limit_heights_m"].items():
+        ratio = reduction["height_ratio"].get(model)
+        suffix = f"   h_lim(engine) / h_lim(method) = {100 * ratio:.1f} %" if ratio is not None else ""
+        lines.append(f"    {model:<18} {('failed' if height is None else f'{100 * height:.1f} cm'):>10}{suffix}")
+    lines += ["", "Paper: reduction 90 %.", reduction["statement"], "",
+              "The engines' limit heights differ mainly through their beam damping law (Exudyn: mass-proportional, "
+              "as Eq. 1; MuJoCo: stiffness-proportional hinges): the high modes that the peak moment carries are "
+              "damped very differently, and near the limit the moment grows slowly with h, so a 1 % moment "
+              "difference moves the limit height by several per cent."]
+    _text_block(figure, _wrap(lines, 130), 0.02, 0.92, size=9)
+    axes = figure.add_axes([0.55, 0.1, 0.4, 0.45])
+    names = [m for m, h in reduction["limit_heights_m"].items() if h is not None]
+    axes.bar(names, [100 * reduction["limit_heights_m"][m] for m in names], color="0.6")
+    method = reduction["limit_heights_m"][DEFAULT_MODEL]
+    axes.axhline(90 * method, color="red", ls="--", label="90 % of the method's limit height")
+    axes.set(ylabel="limit bump height [cm]", title="Limit heights for the same design moment")
+    axes.legend(fontsize=8)
+
+
+def _wrap(lines, width):
+    wrapped = []
+    for line in lines:
+        while len(line) > width:
+            cut = line.rfind(" ", 0, width)
+            cut = cut if cut > 0 else width
+            wrapped.append(line[:cut])
+            line = "    " + line[cut:].lstrip()
+        wrapped.append(line)
+    return wrapped
+
+
+def convergence_page(figure, data, _histories):
+    convergence = data["modal_convergence"]
+    modes = convergence["modes"]
+    heights = [k for k in convergence if k != "modes"]
+    for column, (quantity, label, scale) in enumerate((("peak_deflection_m", "peak deflection [mm]", 1e3),
+                                                        ("peak_moment_Nm", "peak moment [kN m]", 1e-3))):
+        axes = figure.add_subplot(1, 2, column + 1)
+        for height in heights:
+            axes.plot(modes, scale * np.asarray(convergence[height][quantity]), "o-", label=f"h = {height} m")
+        axes.set(xlabel="mode count n", ylabel=label, title=f"{label.split(' [')[0]} vs n (paper Figs. 6-7)")
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=8)
+    figure.text(0.02, 0.91, "Uniform initial velocity (Eq. 13) incl. the supports: deflection settles, the moment keeps changing.", fontsize=9)
+
+
+def damping_page(figure, data, _histories):
+    rows = data["damping"]
+    models = list(dict.fromkeys(r["model"] for r in rows))
+    ratios = list(dict.fromkeys(r["damping_ratio"] for r in rows))
+    heights = list(dict.fromkeys(r["height_m"] for r in rows))
+    axes = figure.add_subplot(1, 1, 1)
+    width = 0.8 / (len(models) * len(ratios))
+    for i, (model, ratio) in enumerate((m, z) for m in models for z in ratios):
+        values = [next((r["peak_deflection_m"] for r in rows if r["model"] == model and r["damping_ratio"] == ratio
+                        and r["height_m"] == h), np.nan) for h in heights]
+        bars = axes.bar(np.arange(len(heights)) + i * width, 1e3 * np.asarray(values), width, label=f"{model}, zeta = {ratio}")
+        axes.bar_label(bars, fmt="%.2f", fontsize=7)
+    axes.set_xticks(np.arange(len(heights)) + 0.4 - width / 2, [f"h = {h} m" for h in heights])
+    axes.set(ylabel="peak mid-span deflection [mm]", title="Peak deflection with the paper's damping ratio and a typical one")
+    axes.legend(fontsize=8)
+
+
+def contact_page(figure, data, histories):
+    heights = sorted({h for h, _ in histories})
+    for index, height in enumerate(heights):
+        axes = figure.add_subplot(1, len(heights), index + 1)
+        for model, columns in _models_at(histories, height):
+            axes.plot(_time_from_landing(data, model, height, columns), 1e-3 * np.asarray(columns["rear_tire_force_N"]), label=model, lw=1)
+        axes.axhline(0, color="k", lw=0.5)
+        axes.set(title=f"h = {height} m", xlabel="time from the rear tire's first landing [s]",
+                 ylabel="rear tire force, compression [kN]")
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=8)
+    lines = []
+    for model, by_height in data["contact"].items():
+        for height, events in by_height.items():
+            lines.append(f"{model:<18} h = {height}: landing {_times([events['first_landing_s']])} s, "
+                         f"lift-off {_times(events['liftoff_s'])} s, re-landing {_times(events['relanding_s'])} s, "
+                         f"peak {events['peak_rear_tire_force_N'] / 1e3:.1f} kN, "
+                         f"tensile force where the linear model cannot separate: {_tensile(events)}")
+    _text_block(figure, lines, 0.02, 0.93, size=6.5)
+    figure.subplots_adjust(top=0.78)
+
+
+def _times(values):
+    shown = [f"{v:.3f}" for v in values if v is not None]
+    return ", ".join(shown) if shown else "none"
+
+
+def _tensile(events):
+    intervals = events["tensile_intervals_s"]
+    if not intervals:
+        return "none"
+    return "; ".join(f"{tire} {start:.3f}-{end:.3f} s" for start, end, tire in intervals)
+
+
+def audit_page(figure, data, _histories):
+    heights = list(data["audit"][0]["change_vs_paper"]) if data["audit"] else []
+    lines = [f"{'choice':<21} {'eq.':<24} {'option':<20} " + " ".join(f"{'h=' + h:>10}" for h in heights) + "  (peak deflection change vs the paper's reading)"]
+    for row in data["audit"]:
+        mark = "*" if row["is_paper"] else " "
+        lines.append(f"{row['choice']:<21} {row['equation'][:24]:<24} {mark}{row['option']:<19} "
+                     + " ".join(f"{row['change_vs_paper'][h]:>10.2%}" for h in heights))
+    lines += ["* = the paper's reading (default).", "", "Fixed assumptions:"]
+    lines += [f"  {a['what']} ({a['equation']}): {a['reading']}" for a in data["assumptions"]]
+    _text_block(figure, _wrap(lines, 150), 0.02, 0.92, size=7)
