@@ -1,7 +1,8 @@
 """python -m compare.benchmark: speed figures, measured in one run (not a test).
 
 Targets: exact solver <= 1 ms for a 2 s response with 10 modes; one limit height
-search <= 10 ms; one converged 2 s drop <= 0.3 s per engine. Each figure is the best of
+search <= 10 ms; one converged 2 s drop <= 0.3 s per engine; the whole default run
+of compare.run <= 30 s. Each figure is the best of
 several repeats (wall time).
 """
 
@@ -59,15 +60,38 @@ def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     ]
 
 
+def default_run_rows() -> list[tuple[str, float, str]]:
+    """The whole `python -m compare.run`, with its breakdown per model (from the run's JSON)."""
+    import json
+    import tempfile
+    from pathlib import Path
+
+    from compare.run import REPORT_NAME
+    from compare.run import main as run_main
+
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        run_main(["--out", folder])
+        total = time.perf_counter() - start
+        timings = json.loads((Path(folder) / f"{REPORT_NAME}.json").read_text())["timings_s"]
+    rows = [("whole default run (python -m compare.run)", total, "target <= 30 s")]
+    rows += [(f"  of which {name}", seconds, "") for name, seconds in timings.items()]
+    return rows
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m compare.benchmark", description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=50)
+    parser.add_argument("--skip-default-run", action="store_true", help="leave out the whole-run row (about 20 s)")
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     print(f"{'what':<62} {'time':>10}  note")
     rows = analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25))
+    if not args.skip_default_run:
+        rows += default_run_rows()
     for what, seconds, note in rows:
-        print(f"{what:<62} {seconds * 1e3:>7.3f} ms  {note}")
+        shown = f"{seconds:>7.2f} s " if seconds >= 1.0 else f"{seconds * 1e3:>7.3f} ms"
+        print(f"{what:<62} {shown}  {note}")
 
 
 if __name__ == "__main__":

@@ -88,8 +88,11 @@ def main(argv=None) -> int:
     results["parameters"] = parameter_rows(params)
     results["histories_csv"] = write_histories(args.out, histories)
     progress("writing the report")
-    write_json(args.out / f"{REPORT_NAME}.json", results)
+    writing = progress.elapsed_s
     write_report(args.out / f"{REPORT_NAME}.pdf", results, histories)
+    results["timings_s"]["report (PDF, CSV)"] = progress.elapsed_s - writing
+    results["meta"]["run_time_s"] = progress.elapsed_s
+    write_json(args.out / f"{REPORT_NAME}.json", results)
     progress(f"wrote {args.out / REPORT_NAME}.pdf, .json and {len(histories)} CSV files")
     return 1 if results["failures"] else 0
 

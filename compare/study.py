@@ -55,6 +55,7 @@ class Study:
         self.readings = tuple(readings) if DEFAULT_READING in readings else (DEFAULT_READING, *readings)
         self.progress = progress
         self.runners = {name: engine_runner(name, quick) for name in self.engines}
+        self.engine_time_s = {name: 0.0 for name in self.engines}
         self.failures = []
         self.method = {name: AnalyticModel(params, name) for name in self.readings}
         self.analytic = {name: {h: model.run(h) for h in self.heights} for name, model in self.method.items()}
@@ -63,12 +64,15 @@ class Study:
     def run_engine(self, name, params, height_m, purpose="drop"):
         """The engine's Response, or None with the failure recorded."""
         self.progress(f"{name}: {purpose} at h = {height_m:.3f} m")
+        start = time.perf_counter()
         try:
             return self.runners[name](params, height_m)
         except EngineError as error:
             self.failures.append({"engine": name, "height_m": height_m, "purpose": purpose, "error": str(error)})
             self.progress(f"{name}: FAILED at h = {height_m:.3f} m: {error}")
             return None
+        finally:
+            self.engine_time_s[name] += time.perf_counter() - start
 
     def default_method(self, height_m):
         return self.analytic[DEFAULT_READING][height_m]
@@ -239,6 +243,7 @@ FIXED_ASSUMPTIONS = (
 def run_study(params, heights, engines, readings, quick: bool, progress: Progress) -> dict:
     """All sections of the validation study; engine failures are recorded, not raised."""
     progress(f"analytic method: readings {', '.join(readings)}")
+    start = time.perf_counter()
     study = Study(params, heights, engines, readings, quick, progress)
     errors = error_rows(study)
     progress("reduction factor: limit heights")
@@ -256,6 +261,8 @@ def run_study(params, heights, engines, readings, quick: bool, progress: Progres
         "readings": {name: model.reading.choices() for name, model in study.method.items()},
         "failures": study.failures,
     }
+    total = time.perf_counter() - start
+    results["timings_s"] = {**study.engine_time_s, "analytic and bookkeeping": total - sum(study.engine_time_s.values())}
     return results, histories(study)
 
 
