@@ -112,6 +112,8 @@ def test_mujoco_and_exudyn_agree(drops, zeta, height):
     rms = np.sqrt(np.mean((chain.midspan_deflection_m[first] - ancf_on_chain_times) ** 2))
     assert rms < CROSS_ENGINE_RMS * ancf.peak_midspan_deflection_m
     assert chain.contact.first_landing_s == pytest.approx(ancf.contact.first_landing_s, abs=2e-3)
+    # peak moments (high modes, damped alike by both): within 1 % (measured at most 0.53 %)
+    assert chain.peak_midspan_moment_Nm == pytest.approx(ancf.peak_midspan_moment_Nm, rel=1e-2)
 
 
 @pytest.mark.parametrize("settings, message", [
