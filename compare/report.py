@@ -11,35 +11,30 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from .output import atomic_path  # noqa: E402
 
 PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
-PAGE_TITLES = (
-    "Cover", "Mid-span deflection histories", "Peak errors: method against engines", "Reduction factor",
-    "Modal convergence of the method", "Damping: the paper's 0.2 against a typical 0.02",
-    "Rear tire contact", "Audit: readings and assumptions",
-)
 DEFAULT_MODEL = "analytic[paper]"
 
 
-def write_report(path, data: dict, histories: dict) -> None:
-    pages = (cover, deflection_histories, error_tables, reduction_page, convergence_page,
-             damping_page, contact_page, audit_page)
+def write_report(path, data: dict, histories: dict, pages=None) -> None:
+    """One page per (title, draw) in pages (default: the validation study's eight)."""
+    pages = pages or VALIDATION_PAGES
     with atomic_path(path) as temporary, PdfPages(temporary) as pdf:
-        for number, (draw, title) in enumerate(zip(pages, PAGE_TITLES), start=1):
+        for number, (title, draw) in enumerate(pages, start=1):
             figure = plt.figure(figsize=PAGE_SIZE_IN)
             figure.suptitle(title, fontsize=15, x=0.02, ha="left")
             draw(figure, data, histories)
-            _footer(figure, data, number)
+            _footer(figure, data, number, len(pages))
             pdf.savefig(figure)
             plt.close(figure)
 
 
-def _footer(figure, data, number):
+def _footer(figure, data, number, count):
     meta = data["meta"]
-    text = f"{meta['case']}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{len(PAGE_TITLES)}"
+    text = f"{meta['case']}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{count}"
     figure.text(0.02, 0.01, text, fontsize=7, color="0.4")
     if meta["quick"]:
         figure.text(0.98, 0.975, "QUICK RUN: coarse engine settings, not for decisions", fontsize=11,
                     color="red", ha="right", va="top", weight="bold")
-    if data["failures"]:
+    if data.get("failures"):
         figure.text(0.98, 0.01, f"{len(data['failures'])} engine failure(s): see the cover", fontsize=8,
                     color="red", ha="right")
 
@@ -55,8 +50,10 @@ def cover(figure, data, _histories):
              f"readings: {', '.join(meta['readings'])}", f"run time: {meta['run_time_s']:.1f} s",
              "software: " + ", ".join(f"{k} {v}" for k, v in meta["versions"].items()),
              f"git commit: {meta['git_commit']}   date: {meta['date']}", ""]
-    for failure in data["failures"]:
+    for failure in data.get("failures", []):
         lines.append(f"FAILED: {failure['engine']} ({failure.get('purpose', '')}): {failure['error'][:120]}")
+    for failure in data.get("slab_bridge", {}).get("failures", []):
+        lines.append(f"FAILED: {failure[:140]}")
     _text_block(figure, lines, 0.02, 0.93, size=9)
     rows = [f"{p['key']:<42} {p['value']!s:<22} {p['unit']:<8} {p['source'][:70]}" for p in data["parameters"]]
     _text_block(figure, [f"{'parameter':<42} {'value':<22} {'unit':<8} source", *rows], 0.02, 0.62, size=6.5)
@@ -218,3 +215,12 @@ def audit_page(figure, data, _histories):
     lines += ["* = the paper's reading (default).", "", "Fixed assumptions:"]
     lines += [f"  {a['what']} ({a['equation']}): {a['reading']}" for a in data["assumptions"]]
     _text_block(figure, _wrap(lines, 150), 0.02, 0.92, size=7)
+
+
+VALIDATION_PAGES = (
+    ("Cover", cover), ("Mid-span deflection histories", deflection_histories),
+    ("Peak errors: method against engines", error_tables), ("Reduction factor", reduction_page),
+    ("Modal convergence of the method", convergence_page),
+    ("Damping: the paper's 0.2 against a typical 0.02", damping_page),
+    ("Rear tire contact", contact_page), ("Audit: readings and assumptions", audit_page),
+)

@@ -12,10 +12,12 @@ from .loading import ParameterError, builtin_parameter_file, load_parameters
 DEFAULT_PARAMETER_SET = "tan2017_section41"
 
 
-def add_parameter_arguments(parser: argparse.ArgumentParser, height: bool = True) -> None:
+def add_parameter_arguments(parser: argparse.ArgumentParser, height: bool = True,
+                            default: str | None = DEFAULT_PARAMETER_SET) -> None:
+    shown = default or "the study's own"
     parser.add_argument(
-        "--params", default=DEFAULT_PARAMETER_SET, metavar="FILE",
-        help=f"parameter file (TOML, see models/README.md) or a shipped set's name (default {DEFAULT_PARAMETER_SET})",
+        "--params", default=default, metavar="FILE",
+        help=f"parameter file (TOML, see models/README.md) or a shipped set's name (default {shown})",
     )
     parser.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", dest="overrides",

@@ -103,6 +103,10 @@ class ParameterSet:
     def __post_init__(self):
         object.__setattr__(self, "sources", MappingProxyType(dict(self.sources)))
 
+    def __reduce__(self):
+        """Picklable (for worker processes) although `sources` is a read-only mapping."""
+        return (ParameterSet, (self.name, self.bridge, self.vehicle, self.test, dict(self.sources), self.citation, self.notes))
+
     @property
     def rear_axle_x_m(self) -> float:
         return self.test.rear_axle_position_m

@@ -20,10 +20,10 @@ def test_section41_values_are_the_papers(section41):
     assert section41.sources["bridge.span_m"] == "Sec. 4.1"
 
 
-def test_section5_changes_only_body_mass_phi_design_moment_and_heights(section41, section5):
+def test_section5_changes_only_body_mass_slab_section_phi_design_moment_and_heights(section41, section5):
     changed = {k for k, v in section5.values().items() if section41.values()[k] != v}
-    assert changed == {"vehicle.body_mass_kg", "bridge.distribution_coefficient",
-                       "bridge.design_moment_Nm", "test.bump_heights_m"}
+    assert changed == {"vehicle.body_mass_kg", "bridge.distribution_coefficient", "bridge.second_moment_of_area_m4",
+                       "bridge.cross_section_area_m2", "bridge.design_moment_Nm", "test.bump_heights_m"}
     assert section5.vehicle.body_mass_kg == 38000.0
     assert section5.bridge.design_moment_Nm == 1580.8e3
 

@@ -1,0 +1,235 @@
+"""A multi-slab bridge reduced to one girder: load transverse distribution by the hinged-slab method.
+
+Hinge-jointed slabs (the standard method for hollow-slab bridges with shear keys):
+n identical slabs of width b, simply supported over l, joined along their edges by
+hinges that carry vertical shear only. A half-sine line load on slab i makes every
+response a half sine, and compatibility of the edge deflections at hinge j gives
+
+    (1 - gamma) g_{j-1} - 2 (1 + gamma) g_j + (1 - gamma) g_{j+1} = -(delta_ij - delta_i,j+1),
+    g_0 = g_n = 0,   gamma = (pi^2 E I / (4 G I_T)) (b / l)^2,
+
+(derived in this file's docstring terms: a slab under a unit half-sine load deflects
+w = l^4 / (pi^4 E I); an edge load twists it so that the same edge moves
+tau = (b/2)^2 l^2 / (pi^2 G I_T); gamma = tau / w). Slab k carries the share
+eta_ik = delta_ik + g_{k-1} - g_k of the unit load on slab i. A vehicle's coefficient
+for slab k is phi_k = (1/2) sum over its two wheel lines of eta_k(y), the influence
+line of slab k interpolated linearly between slab centres and held constant from the
+outer centres to the deck edges.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+class SlabBridgeError(ValueError):
+    """A slab-bridge description or vehicle position the method cannot accept."""
+
+
+@dataclass(frozen=True)
+class HollowSlab:
+    """A rectangular slab with one centred rectangular void [m]."""
+
+    width_m: float
+    depth_m: float
+    void_width_m: float
+    void_depth_m: float
+
+    def __post_init__(self):
+        for name in ("width_m", "depth_m", "void_width_m", "void_depth_m"):
+            value = getattr(self, name)
+            if not math.isfinite(value) or value < 0 or (value == 0 and name in ("width_m", "depth_m")):
+                raise SlabBridgeError(f"slab.{name} = {value!r}: expected a finite length > 0 (>= 0 for the void)")
+        if self.void_width_m >= self.width_m or self.void_depth_m >= self.depth_m:
+            raise SlabBridgeError(f"slab void {self.void_width_m} x {self.void_depth_m} m: expected it inside the "
+                                  f"{self.width_m} x {self.depth_m} m section")
+
+    @property
+    def area_m2(self) -> float:
+        return self.width_m * self.depth_m - self.void_width_m * self.void_depth_m
+
+    @property
+    def second_moment_of_area_m4(self) -> float:
+        """I = (b h^3 - b_v h_v^3) / 12 about the horizontal centroidal axis."""
+        return (self.width_m * self.depth_m**3 - self.void_width_m * self.void_depth_m**3) / 12.0
+
+    @property
+    def torsion_constant_m4(self) -> float:
+        """Bredt's closed thin-walled section: I_T = 4 A_m^2 / sum(s / t), walls' midlines.
+
+        Webs t_w = (b - b_v) / 2, flanges t_f = (h - h_v) / 2; for a solid slab (no
+        void) the rectangle's I_T = c b h^3 with the usual series for c (b >= h).
+        """
+        if self.void_width_m == 0 or self.void_depth_m == 0:
+            return _solid_torsion_constant(self.width_m, self.depth_m)
+        web = (self.width_m - self.void_width_m) / 2.0
+        flange = (self.depth_m - self.void_depth_m) / 2.0
+        enclosed = (self.width_m - web) * (self.depth_m - flange)
+        path = 2.0 * (self.width_m - web) / flange + 2.0 * (self.depth_m - flange) / web
+        return 4.0 * enclosed**2 / path
+
+
+def _solid_torsion_constant(a: float, b: float) -> float:
+    long, short = max(a, b), min(a, b)
+    ratio = short / long
+    return long * short**3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio**4 / 12.0))
+
+
+def stiffness_parameter(slab: HollowSlab, span_m: float, youngs_modulus_Pa: float, shear_modulus_Pa: float) -> float:
+    """gamma = (pi^2 E I / (4 G I_T)) (b / l)^2."""
+    ratio = slab.width_m / span_m
+    return math.pi**2 * youngs_modulus_Pa * slab.second_moment_of_area_m4 / (4.0 * shear_modulus_Pa * slab.torsion_constant_m4) * ratio**2
+
+
+def influence_matrix(slab_count: int, gamma: float) -> np.ndarray:
+    """eta[i, k]: share of a unit half-sine load on slab i carried by slab k (rows sum to 1)."""
+    if not isinstance(slab_count, int) or slab_count < 2:
+        raise SlabBridgeError(f"slab_count = {slab_count!r}: expected a whole number >= 2")
+    if not math.isfinite(gamma) or gamma < 0:
+        raise SlabBridgeError(f"gamma = {gamma!r}: expected a finite number >= 0")
+    hinges = slab_count - 1
+    system = (np.diag(np.full(hinges, -2.0 * (1.0 + gamma)))
+              + np.diag(np.full(hinges - 1, 1.0 - gamma), 1) + np.diag(np.full(hinges - 1, 1.0 - gamma), -1))
+    eta = np.empty((slab_count, slab_count))
+    for loaded in range(slab_count):
+        load = np.zeros(hinges)
+        if loaded < hinges:
+            load[loaded] -= 1.0
+        if loaded >= 1:
+            load[loaded - 1] += 1.0
+        hinge_forces = np.concatenate([[0.0], np.linalg.solve(system, load), [0.0]])
+        eta[loaded] = np.eye(slab_count)[loaded] + hinge_forces[:-1] - hinge_forces[1:]
+    return eta
+
+
+@dataclass(frozen=True)
+class VehiclePlacement:
+    """A vehicle of track width w_v whose centreline stands y_c from the deck edge at slab 1."""
+
+    centre_y_m: float
+    width_m: float
+
+    @property
+    def wheel_lines_y_m(self) -> tuple[float, float]:
+        return self.centre_y_m - self.width_m / 2.0, self.centre_y_m + self.width_m / 2.0
+
+
+def distribution_coefficient(eta: np.ndarray, slab_width_m: float, slab: int, placement: VehiclePlacement) -> float:
+    """phi of slab `slab` (1-based) for the vehicle: half the sum of its two wheel lines' ordinates."""
+    count = eta.shape[0]
+    if not isinstance(slab, int) or not 1 <= slab <= count:
+        raise SlabBridgeError(f"slab = {slab!r}: expected a slab index from 1 to {count}")
+    deck = count * slab_width_m
+    if placement.width_m > deck:
+        raise SlabBridgeError(f"vehicle width {placement.width_m} m: wider than the deck ({deck} m)")
+    for y in placement.wheel_lines_y_m:
+        if not 0 <= y <= deck:
+            raise SlabBridgeError(f"wheel line at y = {y} m: expected on the deck [0, {deck}] m "
+                                  f"(vehicle centre y = {placement.centre_y_m} m, width {placement.width_m} m)")
+    centres = (np.arange(count) + 0.5) * slab_width_m
+    influence = eta[:, slab - 1]  # eta[i, k]: load on slab i, share of slab k
+    return 0.5 * sum(float(np.interp(y, centres, influence)) for y in placement.wheel_lines_y_m)
+
+
+def check_given_coefficients(coefficients) -> np.ndarray:
+    """Per-slab coefficients given directly: each in [0, 1] and summing to 1 (within 1e-6)."""
+    values = np.asarray(coefficients, float)
+    if values.ndim != 1 or len(values) < 2 or not np.all(np.isfinite(values)):
+        raise SlabBridgeError(f"distribution coefficients {coefficients!r}: expected one finite number per slab")
+    if np.any(values < 0) or np.any(values > 1):
+        raise SlabBridgeError(f"distribution coefficients {coefficients!r}: expected each in [0, 1]")
+    if abs(values.sum() - 1.0) > 1e-6:
+        raise SlabBridgeError(f"distribution coefficients {coefficients!r} sum to {values.sum():.6g}: expected 1 "
+                              "(the slabs share the whole load)")
+    return values
+
+
+@dataclass(frozen=True)
+class LoadCase:
+    name: str
+    slab: int
+    placement: VehiclePlacement
+    paper_limit_height_m: float | None = None
+    paper_distribution_coefficient: float | None = None
+
+
+@dataclass(frozen=True)
+class SlabBridge:
+    """The slabs, their material, and the vehicle positions of the cases."""
+
+    name: str
+    parameter_file: str
+    slab: HollowSlab
+    slab_count: int
+    poisson_ratio: float
+    cases: tuple[LoadCase, ...]
+    sources: dict
+
+    def gamma(self, params) -> float:
+        b = params.bridge
+        shear = b.youngs_modulus_Pa / (2.0 * (1.0 + self.poisson_ratio))
+        return stiffness_parameter(self.slab, b.span_m, b.youngs_modulus_Pa, shear)
+
+    def coefficients(self, params) -> dict[str, float]:
+        """{case name: phi of its slab} by the hinged-slab method."""
+        eta = influence_matrix(self.slab_count, self.gamma(params))
+        return {case.name: distribution_coefficient(eta, self.slab.width_m, case.slab, case.placement) for case in self.cases}
+
+
+SLAB_KEYS = ("count", "width_m", "depth_m", "void_width_m", "void_depth_m", "poisson_ratio")
+CASE_KEYS = ("name", "slab", "vehicle_centre_y_m", "paper_limit_height_m", "paper_distribution_coefficient")
+
+
+def load_slab_bridge(path) -> SlabBridge:
+    """Read a slab-bridge file (format: models/tan2017_section5_slabs.toml); errors name file and key."""
+    import tomllib
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        document = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as error:
+        raise SlabBridgeError(f"{path}: cannot read ({error})") from None
+    sources = {}
+
+    def value(table, key, where):
+        if key not in table:
+            raise SlabBridgeError(f"{path}: missing key {where}.{key}")
+        entry = table[key]
+        if isinstance(entry, dict):
+            sources[f"{where}.{key}"] = entry.get("source", "")
+            entry = entry.get("value")
+        if isinstance(entry, bool) or not isinstance(entry, (int, float, str)):
+            raise SlabBridgeError(f"{path}: {where}.{key} = {entry!r}: expected a number")
+        return entry
+
+    def known(table, keys, where):
+        unknown = set(table) - set(keys)
+        if unknown:
+            raise SlabBridgeError(f"{path}: unknown key {where}.{sorted(unknown)[0]}; expected some of {', '.join(keys)}")
+
+    slabs = document.get("slabs", {})
+    known(slabs, SLAB_KEYS, "slabs")
+    count = value(slabs, "count", "slabs")
+    if not isinstance(count, int) or count < 2:
+        raise SlabBridgeError(f"{path}: slabs.count = {count!r}: expected a whole number >= 2")
+    poisson = float(value(slabs, "poisson_ratio", "slabs"))
+    if not 0 <= poisson < 0.5:
+        raise SlabBridgeError(f"{path}: slabs.poisson_ratio = {poisson!r}: expected a number in [0, 0.5)")
+    slab = HollowSlab(*(float(value(slabs, key, "slabs")) for key in ("width_m", "depth_m", "void_width_m", "void_depth_m")))
+    width = float(value(document.get("vehicle", {}), "width_m", "vehicle"))
+    cases = []
+    for index, table in enumerate(document.get("cases", [])):
+        where = f"cases[{index}]"
+        known(table, CASE_KEYS, where)
+        optional = {key: float(value(table, key, where)) for key in ("paper_limit_height_m", "paper_distribution_coefficient") if key in table}
+        placement = VehiclePlacement(float(value(table, "vehicle_centre_y_m", where)), width)
+        case = LoadCase(str(value(table, "name", where)), int(value(table, "slab", where)), placement, **optional)
+        distribution_coefficient(np.eye(count), slab.width_m, case.slab, case.placement)  # checks slab index and wheels
+        cases.append(case)
+    if not cases:
+        raise SlabBridgeError(f"{path}: no [[cases]] given")
+    case_table = document.get("case", {})
+    parameter_file = str(path.parent / case_table.get("parameters", ""))
+    return SlabBridge(str(case_table.get("name", path.stem)), parameter_file, slab, count, poisson, tuple(cases), sources)
