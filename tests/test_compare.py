@@ -13,6 +13,7 @@ from compare import study as study_module
 from compare.baseline import BASELINE_PATH, live_errors
 from compare.errors import CLAIM_TOLERANCE, claim_verdict, compare_peaks
 from compare.output import atomic_path
+from compare.report import VALIDATION_PAGES
 from models.response import ContactEvents, Response
 from multibody.common import EngineError
 
@@ -94,7 +95,7 @@ def test_quick_report_end_to_end(quick_report):
     assert "mujoco: drop at h = 0.250 m" in done.stderr  # progress on stderr
     pdf = out / "bump_audit.pdf"
     assert pdf.read_bytes().startswith(b"%PDF")
-    assert pdf_page_count(pdf) == len(run_module.write_report.__globals__["PAGE_TITLES"]) == 8
+    assert pdf_page_count(pdf) == len(VALIDATION_PAGES) == 8
     assert not list(out.glob("*.part"))
     data = json.loads((out / "bump_audit.json").read_text())
     assert data["meta"]["quick"] is True and data["failures"] == []
