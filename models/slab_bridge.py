@@ -152,6 +152,7 @@ class LoadCase:
     placement: VehiclePlacement
     paper_limit_height_m: float | None = None
     paper_distribution_coefficient: float | None = None
+    given_coefficients: tuple[float, ...] | None = None  # per slab, instead of the hinged-slab method
 
 
 @dataclass(frozen=True)
@@ -172,13 +173,16 @@ class SlabBridge:
         return stiffness_parameter(self.slab, b.span_m, b.youngs_modulus_Pa, shear)
 
     def coefficients(self, params) -> dict[str, float]:
-        """{case name: phi of its slab} by the hinged-slab method."""
+        """{case name: phi of its slab}: given per slab, or by the hinged-slab method."""
         eta = influence_matrix(self.slab_count, self.gamma(params))
-        return {case.name: distribution_coefficient(eta, self.slab.width_m, case.slab, case.placement) for case in self.cases}
+        return {case.name: (case.given_coefficients[case.slab - 1] if case.given_coefficients
+                            else distribution_coefficient(eta, self.slab.width_m, case.slab, case.placement))
+                for case in self.cases}
 
 
 SLAB_KEYS = ("count", "width_m", "depth_m", "void_width_m", "void_depth_m", "poisson_ratio")
-CASE_KEYS = ("name", "slab", "vehicle_centre_y_m", "paper_limit_height_m", "paper_distribution_coefficient")
+CASE_KEYS = ("name", "slab", "vehicle_centre_y_m", "paper_limit_height_m", "paper_distribution_coefficient",
+             "distribution_coefficients")
 
 
 def load_slab_bridge(path) -> SlabBridge:
@@ -225,6 +229,16 @@ def load_slab_bridge(path) -> SlabBridge:
         known(table, CASE_KEYS, where)
         optional = {key: float(value(table, key, where)) for key in ("paper_limit_height_m", "paper_distribution_coefficient") if key in table}
         placement = VehiclePlacement(float(value(table, "vehicle_centre_y_m", where)), width)
+        if "distribution_coefficients" in table:
+            given = table["distribution_coefficients"]
+            given = given.get("value") if isinstance(given, dict) else given
+            try:
+                values = check_given_coefficients(given)
+            except SlabBridgeError as error:
+                raise SlabBridgeError(f"{path}: {where}.distribution_coefficients: {error}") from None
+            if len(values) != count:
+                raise SlabBridgeError(f"{path}: {where}.distribution_coefficients has {len(values)} values: expected {count}, one per slab")
+            optional["given_coefficients"] = tuple(values)
         case = LoadCase(str(value(table, "name", where)), int(value(table, "slab", where)), placement, **optional)
         distribution_coefficient(np.eye(count), slab.width_m, case.slab, case.placement)  # checks slab index and wheels
         cases.append(case)

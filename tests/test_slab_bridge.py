@@ -132,3 +132,14 @@ def test_slab_study_report_quick(tmp_path):
     assert set(slab["eq19_safe"].values()) <= {True, False}
     pdf = (tmp_path / "bump_audit_slab_bridge.pdf").read_bytes()
     assert pdf.startswith(b"%PDF") and len(__import__("re").findall(rb"/Type\s*/Page[^s]", pdf)) == 5
+
+
+def test_coefficients_given_per_slab_are_used_and_checked(tmp_path, slab_params):
+    given = 'distribution_coefficients = [0.1, 0.2, 0.4, 0.2, 0.1]\nvehicle_centre_y_m = { value = 3.125'
+    path = tmp_path / "slabs.toml"
+    path.write_text(SLABS.read_text().replace("vehicle_centre_y_m = { value = 3.125", given))
+    assert load_slab_bridge(path).coefficients(slab_params)["case 3"] == 0.4
+    path.write_text(SLABS.read_text().replace("vehicle_centre_y_m = { value = 3.125",
+                                              given.replace("0.4", "0.5")))
+    with pytest.raises(SlabBridgeError, match=r"cases\[2\].distribution_coefficients.*sum to 1.1"):
+        load_slab_bridge(path)
