@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
+from models.cli import json_default
+
 
 @contextmanager
 def atomic_path(path: Path):
@@ -27,7 +29,7 @@ def atomic_path(path: Path):
 
 def write_json(path: Path, data) -> None:
     with atomic_path(path) as temporary:
-        temporary.write_text(json.dumps(data, indent=2, default=_plain))
+        temporary.write_text(json.dumps(data, indent=2, default=json_default))
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
@@ -37,10 +39,3 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
         writer.writerow(names)
         writer.writerows(zip(*(np.asarray(columns[n]).tolist() for n in names)))
 
-
-def _plain(value):
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    raise TypeError(f"cannot write {type(value).__name__} as JSON")

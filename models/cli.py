@@ -48,13 +48,21 @@ def fail(message: str):
 
 def print_summary(summary: dict, as_json: bool) -> None:
     if as_json:
-        print(json.dumps(summary, indent=2, default=_plain))
+        print(json.dumps(summary, indent=2, default=json_default))
         return
     for key, value in summary.items():
         print(f"{key}: {value}")
 
 
-def _plain(value):
+def print_engine_summary(response, as_json: bool) -> None:
+    """An engine's JSON summary: the shared keys and the contact events at top level."""
+    summary = response.summary()
+    summary.update(response.contact.summary())
+    print_summary(summary, as_json)
+
+
+def json_default(value):
+    """numpy scalars and arrays as plain JSON numbers and lists."""
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, np.ndarray):

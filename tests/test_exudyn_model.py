@@ -1,6 +1,5 @@
 """The Exudyn model against closed forms, its own refinement, and the phi definition."""
 
-import dataclasses
 import json
 import math
 import subprocess
@@ -8,6 +7,7 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
 
 from analytic.beam import static_state
 from multibody.common import EngineError
@@ -18,10 +18,6 @@ from multibody.exudyn.checks import (
 from multibody.exudyn.model import _solve_dynamic
 
 CLOSED_FORM = 5e-3  # the issue's 0.5 % bound against closed forms
-
-
-def replaced(params, section, **values):
-    return dataclasses.replace(params, **{section: dataclasses.replace(getattr(params, section), **values)})
 
 
 @pytest.fixture(scope="module")
@@ -77,13 +73,7 @@ def test_beam_damping_matches_first_mode_ratio(section41, beam_damping):
 
 def test_phi_is_a_beam_of_m_over_phi_and_ei_over_phi(section41):
     """phi = 0.5 equals phi = 1 on a beam of 2m and 2EI: same deflection, half the moment."""
-    b = section41.bridge
-    settings = ExudynSettings(duration_s=0.6)
-    shared = simulate_drop(replaced(section41, "bridge", distribution_coefficient=0.5), 0.2, settings)
-    doubled = replaced(section41, "bridge", density_kg_m3=2 * b.density_kg_m3, youngs_modulus_Pa=2 * b.youngs_modulus_Pa)
-    full = simulate_drop(doubled, 0.2, settings)
-    assert shared.midspan_deflection_m == pytest.approx(full.midspan_deflection_m, rel=1e-6, abs=1e-9)
-    assert shared.midspan_moment_Nm == pytest.approx(0.5 * full.midspan_moment_Nm, rel=1e-6, abs=1e-3)
+    assert_phi_is_a_beam_of_m_over_phi(simulate_drop, section41, ExudynSettings(duration_s=0.6))
 
 
 def test_drop_lands_and_exceeds_static(section41, drop_025):

@@ -1,6 +1,5 @@
 """The MuJoCo chain model against closed forms, its own refinement, and the Exudyn model."""
 
-import dataclasses
 import json
 import math
 import subprocess
@@ -9,6 +8,7 @@ import sys
 import mujoco
 import numpy as np
 import pytest
+from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
 
 from analytic.beam import static_state
 from multibody.exudyn import ExudynSettings
@@ -22,10 +22,6 @@ CLOSED_FORM = 5e-3      # 0.5 %: frequencies, static state with the vehicle
 POINT_LOAD = 1e-2       # 1 %: the chain's mid-span deflection under a point load
 CROSS_ENGINE_PEAK = 5e-3
 CROSS_ENGINE_RMS = 2e-2
-
-
-def replaced(params, section, **values):
-    return dataclasses.replace(params, **{section: dataclasses.replace(getattr(params, section), **values)})
 
 
 def test_beam_frequencies_match_closed_form(section41):
@@ -71,13 +67,7 @@ def test_zero_height_gives_no_motion(section41):
 
 def test_phi_scales_the_moment_not_the_definition(section41):
     """phi = 0.5 equals phi = 1 on a chain of 2m and 2EI: same deflection, half the moment."""
-    b = section41.bridge
-    settings = MujocoSettings(duration_s=0.5)
-    shared = simulate_drop(replaced(section41, "bridge", distribution_coefficient=0.5), 0.2, settings)
-    doubled = replaced(section41, "bridge", density_kg_m3=2 * b.density_kg_m3, youngs_modulus_Pa=2 * b.youngs_modulus_Pa)
-    full = simulate_drop(doubled, 0.2, settings)
-    assert shared.midspan_deflection_m == pytest.approx(full.midspan_deflection_m, rel=1e-6, abs=1e-9)
-    assert shared.midspan_moment_Nm == pytest.approx(0.5 * full.midspan_moment_Nm, rel=1e-6, abs=1e-3)
+    assert_phi_is_a_beam_of_m_over_phi(simulate_drop, section41, MujocoSettings(duration_s=0.5))
 
 
 @pytest.fixture(scope="module")

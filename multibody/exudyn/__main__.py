@@ -2,7 +2,7 @@
 
 import argparse
 
-from models.cli import add_parameter_arguments, fail, parameters_from_args, print_summary
+from models.cli import add_parameter_arguments, fail, parameters_from_args, print_engine_summary
 
 from ..common import EngineError
 from .beam import BEAM_DAMPING
@@ -26,9 +26,7 @@ def main(argv=None) -> None:
         response = simulate_drop(params, args.height, settings)
     except (ValueError, EngineError) as error:
         fail(str(error))
-    summary = response.summary()
-    summary.update(response.contact.summary())
-    print_summary(summary, args.json)
+    print_engine_summary(response, args.json)
 
 
 if __name__ == "__main__":

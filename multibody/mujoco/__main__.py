@@ -3,7 +3,7 @@
 import argparse
 from pathlib import Path
 
-from models.cli import add_parameter_arguments, fail, parameters_from_args, print_summary
+from models.cli import add_parameter_arguments, fail, parameters_from_args, print_engine_summary
 
 from ..common import EngineError
 from .model import MujocoSettings, export_mjcf, simulate_drop
@@ -34,9 +34,7 @@ def main(argv=None) -> None:
         response = simulate_drop(params, args.height, settings)
     except (ValueError, EngineError) as error:
         fail(str(error))
-    summary = response.summary()
-    summary.update(response.contact.summary())
-    print_summary(summary, args.json)
+    print_engine_summary(response, args.json)
 
 
 if __name__ == "__main__":
