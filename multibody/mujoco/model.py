@@ -62,7 +62,7 @@ class MujocoSettings:
 class BumpModel:
     """A compiled MJCF model of one parameter set at one height, with its named parts."""
 
-    def __init__(self, params, height_m: float, settings: MujocoSettings, hinge_damping_ratio: float | None = None):
+    def __init__(self, params, height_m: float, settings: MujocoSettings):
         if not math.isfinite(height_m) or height_m < 0:
             raise ValueError(f"height_m = {height_m!r}: expected a finite bump height >= 0 m")
         check_axles_inside_span(params, ENGINE)
@@ -70,8 +70,8 @@ class BumpModel:
         self.height_m = height_m
         self.settings = settings
         self.layout: ChainLayout = chain_layout(params, settings.link_count)
-        zeta = params.bridge.damping_ratio if hinge_damping_ratio is None else hinge_damping_ratio
-        self.xml = model_mjcf(params, self.layout, height_m, settings.step_s, zeta, contact_impedance=CONTACT_IMPEDANCE)
+        self.xml = model_mjcf(params, self.layout, height_m, settings.step_s, params.bridge.damping_ratio,
+                              contact_impedance=CONTACT_IMPEDANCE)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         midspan_station = self.layout.station(params.bridge.span_m / 2.0)
@@ -187,10 +187,9 @@ def check_step_is_stable(m, d, link_count: int) -> float:
     return radius
 
 
-def simulate_drop(params, height_m: float, settings: MujocoSettings = MujocoSettings(),
-                  hinge_damping_ratio: float | None = None) -> Response:
+def simulate_drop(params, height_m: float, settings: MujocoSettings = MujocoSettings()) -> Response:
     """Static state on the obstacle of height h, then the drop; the shared Response."""
-    bump = BumpModel(params, height_m, settings, hinge_damping_ratio)
+    bump = BumpModel(params, height_m, settings)
     calibrate_rear_tire(bump)
     bump.set_contact(False)
     bump.initial_pose()
@@ -209,8 +208,7 @@ def export_mjcf(params, height_m: float, settings: MujocoSettings = MujocoSettin
     """
     bump = BumpModel(params, height_m, settings)
     solref = calibrate_rear_tire(bump)
-    zeta = params.bridge.damping_ratio
-    return model_mjcf(params, bump.layout, height_m, settings.step_s, zeta,
+    return model_mjcf(params, bump.layout, height_m, settings.step_s, params.bridge.damping_ratio,
                       contact_solref=solref, contact_impedance=CONTACT_IMPEDANCE)
 
 
