@@ -13,18 +13,20 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from models.parameters import ParameterSet
-from models.response import ContactEvents, Response
+from models.contact import contact_events
+from models.response import Response
 
 from .beam import static_state
 from .limit import limit_height
-from .peaks import negative_intervals, refined_maximum
+from .peaks import refined_maximum
 from .readings import DEFAULT_READING, Reading, reading as build_reading
 from .solvers import ExactSolver, rk4_outputs
 from .stages import StageOne, StageTwo, stage_one, stage_two
 from .system import coupled_system, output_rows
 
 SOLVERS = ("exact", "rk4")
-OUTPUT_NAMES = ("deflection", "moment", "front_tire_force", "rear_tire_force")
+OUTPUT_NAMES = ("deflection", "moment", "front_tire_force", "rear_tire_force",
+                "front_tire_compression", "rear_tire_compression")
 
 
 @dataclass(frozen=True)
@@ -92,8 +94,7 @@ class AnalyticModel:
 
     def initial_conditions(self, height_m: float) -> tuple[StageOne, StageTwo, np.ndarray]:
         """Stages I and II; x0 = [u = 0, u' = stage II velocities]."""
-        if not np.isfinite(height_m) or height_m < 0:
-            raise ValueError(f"height_m = {height_m!r}: expected a finite bump height >= 0 m")
+        height_m = self.params.check_bump_height(height_m)
         first = stage_one(self.params, height_m, self.reading)
         second = stage_two(self.params, first, self.settings.mode_count, self.reading)
         state = np.concatenate([np.zeros(self.system.size), second.initial_velocity])
@@ -114,8 +115,9 @@ class AnalyticModel:
         first, second, state = self.initial_conditions(height_m)
         dynamic = self._dynamic(state, self.midspan_rows, times)
         static_deflection, static_moment = self.static_midspan()
-        front_static, rear_static = self.params.static_axle_loads_N()
-        totals = dynamic + np.array([[static_deflection], [static_moment], [front_static], [rear_static]])
+        statics = [static_deflection, static_moment, *self.params.static_axle_loads_N(),
+                   *self.params.static_tire_compressions_m()]
+        totals = dynamic + np.array(statics)[:, None]
         peak_deflection = self._peak(state, 0, static_deflection, times, totals[0])
         peak_moment = self._peak(state, 1, static_moment, times, totals[1])
         return Response(
@@ -126,7 +128,10 @@ class AnalyticModel:
             midspan_moment_Nm=totals[1],
             front_tire_force_N=totals[2],
             rear_tire_force_N=totals[3],
-            contact=self._contact(times, totals[2], totals[3]),
+            front_tire_compression_m=totals[4],
+            rear_tire_compression_m=totals[5],
+            contact=contact_events(self.params, times, {"front": totals[2], "rear": totals[3]},
+                                   {"front": totals[4], "rear": totals[5]}, attached=("front", "rear")),
             peak_midspan_deflection_m=peak_deflection,
             peak_midspan_moment_Nm=peak_moment,
             settings=self._settings_summary(first, second),
@@ -151,15 +156,6 @@ class AnalyticModel:
         solution = self.exact.solution(state)
         rows = self.midspan_rows[row]
         return refined_maximum(lambda t: static + solution.outputs(rows, t)[0], times, samples)[1]
-
-    def _contact(self, times, front_force, rear_force):
-        tensile = [(start, end, "rear") for start, end in negative_intervals(times, rear_force)]
-        tensile += [(start, end, "front") for start, end in negative_intervals(times, front_force)]
-        return ContactEvents(
-            first_landing_s=0.0,
-            peak_rear_tire_force_N=float(np.max(rear_force)),
-            tensile_intervals_s=tuple(sorted(tensile)),
-        )
 
     def _settings_summary(self, first: StageOne, second: StageTwo) -> dict:
         return {

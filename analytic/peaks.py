@@ -44,11 +44,3 @@ def _parabola_vertex(times, values, index) -> tuple[float, float]:
     shift = 0.5 * (left - right) / curvature
     spacing = times[index + 1] - times[index]
     return float(times[index] + shift * spacing), float(centre - 0.25 * (left - right) * shift)
-
-
-def negative_intervals(times_s: np.ndarray, values: np.ndarray) -> list[tuple[float, float]]:
-    """[(start, end), ...] of the sample runs where values < 0."""
-    negative = np.concatenate([[False], values < 0, [False]])
-    edges = np.flatnonzero(np.diff(negative.astype(int)))
-    starts, ends = edges[::2], edges[1::2] - 1
-    return [(float(times_s[s]), float(times_s[e])) for s, e in zip(starts, ends)]

@@ -124,7 +124,8 @@ def _vehicle_springs(params, mode_count: int) -> list[Spring]:
 def output_rows(params, system: CoupledSystem, x_m: float) -> dict[str, np.ndarray]:
     """Rows r with output = r . [u, u'] for the dynamic parts at section x.
 
-    deflection [m] (down), moment [N m] (sagging, girder's EI), tire forces [N].
+    deflection [m] (down), moment [N m] (sagging, girder's EI), tire forces [N],
+    tire compressions [m].
     """
     b = params.bridge
     n = system.mode_count
@@ -142,4 +143,6 @@ def output_rows(params, system: CoupledSystem, x_m: float) -> dict[str, np.ndarr
         "moment": np.concatenate([curvature, zeros]),
         "front_tire_force": spring_row(system.front_tire),
         "rear_tire_force": spring_row(system.rear_tire),
+        "front_tire_compression": np.concatenate([system.front_tire.compression, zeros]),
+        "rear_tire_compression": np.concatenate([system.rear_tire.compression, zeros]),
     }

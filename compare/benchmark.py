@@ -44,20 +44,23 @@ def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
 
 
 def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
+    """Each engine's 2 s drop at h = 0.25 m, compression-only front tire against the two-sided one."""
     from multibody.exudyn import ExudynSettings
     from multibody.exudyn import simulate_drop as exudyn_drop
     from multibody.mujoco import MujocoSettings
     from multibody.mujoco import simulate_drop as mujoco_drop
 
-    exudyn, mujoco = ExudynSettings(), MujocoSettings()
-    exudyn_s = best_time_s(lambda: exudyn_drop(params, 0.25, exudyn), repeats)
-    mujoco_s = best_time_s(lambda: mujoco_drop(params, 0.25, mujoco), repeats)
-    target = "target <= 0.3 s (converged to 0.2 %: tests/test_*_model.py)"
-    return [
-        (f"Exudyn drop, 2 s, {exudyn.element_count} elements, {exudyn.step_s * 1e3:g} ms step", exudyn_s, target),
-        (f"MuJoCo drop, 2 s, {mujoco.link_count} links, {mujoco.step_s * 1e3:g} ms step", mujoco_s,
-         f"{target}; MuJoCo / Exudyn = {mujoco_s / exudyn_s:.1f}x"),
-    ]
+    rows = []
+    target = "target <= 0.3 s (converged to 0.2 %: tests/test_tire_contact.py)"
+    for name, simulate, settings_type in (("Exudyn", exudyn_drop, ExudynSettings), ("MuJoCo", mujoco_drop, MujocoSettings)):
+        times = {law: best_time_s(lambda: simulate(params, 0.25, settings_type(front_tire=law)), repeats)
+                 for law in ("compression_only", "two_sided")}
+        step = simulate(params, 0.25, settings_type()).settings["step_used_s"]
+        rows.append((f"{name} drop, 2 s, {step * 1e3:g} ms step, both tires compression-only",
+                     times["compression_only"], target))
+        rows.append((f"{name} drop, same, front tire two-sided (first release)", times["two_sided"],
+                     f"unilateral / two-sided = {times['compression_only'] / times['two_sided']:.2f} (target <= 1.20)"))
+    return rows
 
 
 def default_run_rows() -> list[tuple[str, float, str]]:

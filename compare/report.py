@@ -54,6 +54,8 @@ def cover(figure, data, _histories):
         lines.append(f"FAILED: {failure['engine']} ({failure.get('purpose', '')}): {failure['error'][:120]}")
     for failure in data.get("slab_bridge", {}).get("failures", []):
         lines.append(f"FAILED: {failure[:140]}")
+    for flag in data.get("flags", []):
+        lines.append(f"FLAG ({flag['kind']}): {flag['model']}, h = {flag['height_m']:.3f} m: {flag['text']}"[:170])
     _text_block(figure, lines, 0.02, 0.93, size=9)
     rows = [f"{p['key']:<42} {p['value']!s:<22} {p['unit']:<8} {p['source'][:70]}" for p in data["parameters"]]
     _text_block(figure, [f"{'parameter':<42} {'value':<22} {'unit':<8} source", *rows], 0.02, 0.62, size=6.5)
@@ -73,8 +75,9 @@ def deflection_histories(figure, data, histories):
     heights = sorted({h for h, _ in histories})
     for index, height in enumerate(heights):
         axes = figure.add_subplot(1, len(heights), index + 1)
-        for model, columns in _models_at(histories, height):
-            axes.plot(_time_from_landing(data, model, height, columns), 1e3 * np.asarray(columns["midspan_deflection_m"]), label=model, lw=1)
+        for number, (model, columns) in enumerate(_models_at(histories, height)):
+            axes.plot(_time_from_landing(data, model, height, columns), 1e3 * np.asarray(columns["midspan_deflection_m"]),
+                      label=model, lw=1, **model_style(number))
         axes.set(title=f"h = {height} m (paper Figs. 4-5)", xlabel="time from the rear tire's first landing [s]",
                  ylabel="mid-span deflection, down [mm]")
         axes.grid(alpha=0.3)
@@ -112,11 +115,7 @@ def reduction_page(figure, data, _histories):
         ratio = reduction["height_ratio"].get(model)
         suffix = f"   h_lim(engine) / h_lim(method) = {100 * ratio:.1f} %" if ratio is not None else ""
         lines.append(f"    {model:<18} {('failed' if height is None else f'{100 * height:.1f} cm'):>10}{suffix}")
-    lines += ["", "Paper: reduction 90 %.", reduction["statement"], "",
-              "The engines' limit heights differ mainly through their beam damping law (Exudyn: mass-proportional, "
-              "as Eq. 1; MuJoCo: stiffness-proportional hinges): the high modes that the peak moment carries are "
-              "damped very differently, and near the limit the moment grows slowly with h, so a 1 % moment "
-              "difference moves the limit height by several per cent."]
+    lines += ["", "Paper: reduction 90 %.", reduction["statement"]]
     _text_block(figure, _wrap(lines, 130), 0.02, 0.92, size=9)
     axes = figure.add_axes([0.55, 0.1, 0.4, 0.45])
     names = [m for m, h in reduction["limit_heights_m"].items() if h is not None]
@@ -159,7 +158,7 @@ def damping_page(figure, data, _histories):
     models = list(dict.fromkeys(r["model"] for r in rows))
     ratios = list(dict.fromkeys(r["damping_ratio"] for r in rows))
     heights = list(dict.fromkeys(r["height_m"] for r in rows))
-    axes = figure.add_subplot(1, 1, 1)
+    axes = figure.add_axes([0.06, 0.12, 0.55, 0.72])
     width = 0.8 / (len(models) * len(ratios))
     for i, (model, ratio) in enumerate((m, z) for m in models for z in ratios):
         values = [next((r["peak_deflection_m"] for r in rows if r["model"] == model and r["damping_ratio"] == ratio
@@ -167,42 +166,71 @@ def damping_page(figure, data, _histories):
         bars = axes.bar(np.arange(len(heights)) + i * width, 1e3 * np.asarray(values), width, label=f"{model}, zeta = {ratio}")
         axes.bar_label(bars, fmt="%.2f", fontsize=7)
     axes.set_xticks(np.arange(len(heights)) + 0.4 - width / 2, [f"h = {h} m" for h in heights])
-    axes.set(ylabel="peak mid-span deflection [mm]", title="Peak deflection with the paper's damping ratio and a typical one")
+    axes.set(ylabel="peak mid-span deflection [mm]",
+             title=f"Damping ratio: the parameter file's {ratios[0]} against a typical {ratios[-1]}")
     axes.legend(fontsize=8)
+    lines = ["Beam damping law (both engines, the",
+             "parameter file's damping ratio on mode 1):", ""]
+    for row in data.get("damping_law", []):
+        lines.append(f"{row['engine']:<7} h = {row['height_m']:.3f} m: {row['other_law']}")
+        lines.append(f"   instead of {row['default_law']}:")
+        lines.append(f"   peak deflection {row['deflection_change']:+.2%}, moment {row['moment_change']:+.2%}")
+    lines += ["", "Mass-proportional (Eq. 1's C dy/dt) damps mode n", "with zeta omega_1 / omega_n; "
+              "stiffness-proportional", "with zeta omega_n / omega_1. The engines' default is", "mass-proportional, "
+              "as the method's; this page is", "the sensitivity to that choice, not an engine", "disagreement."]
+    _text_block(figure, lines, 0.66, 0.85, size=8)
+
+
+MODEL_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+MODEL_LINES = ("-", "--", ":", "-.")
+
+
+def model_style(index: int) -> dict:
+    """A distinct colour and line style per model, so that no curve hides another."""
+    return {"color": MODEL_COLOURS[index % len(MODEL_COLOURS)], "ls": MODEL_LINES[index % len(MODEL_LINES)]}
 
 
 def contact_page(figure, data, histories):
     heights = sorted({h for h, _ in histories})
     for index, height in enumerate(heights):
-        axes = figure.add_subplot(1, len(heights), index + 1)
-        for model, columns in _models_at(histories, height):
-            axes.plot(_time_from_landing(data, model, height, columns), 1e-3 * np.asarray(columns["rear_tire_force_N"]), label=model, lw=1)
-        axes.axhline(0, color="k", lw=0.5)
-        axes.set(title=f"h = {height} m", xlabel="time from the rear tire's first landing [s]",
-                 ylabel="rear tire force, compression [kN]")
-        axes.grid(alpha=0.3)
-        axes.legend(fontsize=8)
-    lines = []
-    for model, by_height in data["contact"].items():
-        for height, events in by_height.items():
-            lines.append(f"{model:<18} h = {height}: landing {_times([events['first_landing_s']])} s, "
-                         f"lift-off {_times(events['liftoff_s'])} s, re-landing {_times(events['relanding_s'])} s, "
-                         f"peak {events['peak_rear_tire_force_N'] / 1e3:.1f} kN, "
-                         f"tensile force where the linear model cannot separate: {_tensile(events)}")
-    _text_block(figure, lines, 0.02, 0.93, size=6.5)
-    figure.subplots_adjust(top=0.78)
+        for row, tire in enumerate(("rear", "front")):
+            axes = figure.add_subplot(2, len(heights), row * len(heights) + index + 1)
+            for number, (model, columns) in enumerate(_models_at(histories, height)):
+                axes.plot(_time_from_landing(data, model, height, columns), 1e-3 * np.asarray(columns[f"{tire}_tire_force_N"]),
+                          label=model, lw=1, **model_style(number))
+            axes.axhline(0, color="k", lw=0.5)
+            axes.set(title=f"{tire} tire, h = {height} m", ylabel=f"{tire} tire force, compression [kN]")
+            if row == 1:
+                axes.set_xlabel("time from the rear tire's first landing [s]")
+            axes.grid(alpha=0.3)
+            axes.legend(fontsize=7)
+    figure.subplots_adjust(top=0.62, hspace=0.45)
+    lines = [f"{model} h = {height}: {contact_sentence(events)}"
+             for model, by_height in data["contact"].items() for height, events in by_height.items()]
+    _text_block(figure, _wrap(lines, 175), 0.02, 0.93, size=6.5)
+
+
+def contact_sentence(events: dict) -> str:
+    """What happened at both tires, in words, from a ContactEvents summary."""
+    parts = []
+    for tire in ("rear", "front"):
+        t = events[tire]
+        text = f"{tire}: peak {t['peak_force_N'] / 1e3:.1f} kN ({t['peak_force_ratio']:.2f} x static)"
+        if t["first_landing_s"]:
+            text += f", lands at {t['first_landing_s']:.3f} s"
+        if t["liftoff_s"]:
+            text += (f", leaves the deck at {_times(t['liftoff_s'])} s, re-lands at {_times(t['relanding_s'])} s "
+                     f"(airborne {t['airborne_s']:.3f} s)")
+        if t["tensile_intervals_s"]:
+            text += ", tensile (cannot separate) over " + "; ".join(f"{a:.3f}-{b:.3f} s" for a, b in t["tensile_intervals_s"])
+        parts.append(text)
+    flags = events["outside_linear_tire_range"]
+    return "; ".join(parts) + (".  OUTSIDE THE LINEAR TIRE'S RANGE: " + "; ".join(flags) if flags else ".")
 
 
 def _times(values):
     shown = [f"{v:.3f}" for v in values if v is not None]
     return ", ".join(shown) if shown else "none"
-
-
-def _tensile(events):
-    intervals = events["tensile_intervals_s"]
-    if not intervals:
-        return "none"
-    return "; ".join(f"{tire} {start:.3f}-{end:.3f} s" for start, end, tire in intervals)
 
 
 def audit_page(figure, data, _histories):
@@ -221,6 +249,6 @@ VALIDATION_PAGES = (
     ("Cover", cover), ("Mid-span deflection histories", deflection_histories),
     ("Peak errors: method against engines", error_tables), ("Reduction factor", reduction_page),
     ("Modal convergence of the method", convergence_page),
-    ("Damping: the paper's 0.2 against a typical 0.02", damping_page),
-    ("Rear tire contact", contact_page), ("Audit: readings and assumptions", audit_page),
+    ("Damping: ratio and beam damping law", damping_page),
+    ("Tire contact: both tires, every model", contact_page), ("Audit: readings and assumptions", audit_page),
 )

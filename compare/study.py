@@ -15,13 +15,15 @@ from analytic.limit import limit_height
 from analytic.readings import CHOICES, DEFAULT_READING, reading as build_reading
 from multibody.common import EngineError
 
-from .engines import engine_runner
+from .engines import check_engine_inputs, engine_runner
 from .errors import PAPER_ERRORS, claim_verdict, compare_peaks
 
 REFERENCE_HEIGHT_M = 0.25   # Sec. 4.1 gives no design moment: the method's moment at 0.25 m is used
 PAPER_REDUCTION = 0.90      # Sec. 4.1, "the reduction coefficient is 90 %"
 TYPICAL_DAMPING_RATIO = 0.02
 CONVERGENCE_MODES = tuple(range(1, 16))
+DEFAULT_BEAM_DAMPING = "mass_proportional"      # both engines, as the method's Eq. 1 / eq5_damping default
+OTHER_BEAM_DAMPING = "stiffness_proportional"   # the damping-law sensitivity
 
 
 class Progress:
@@ -51,7 +53,10 @@ class Study:
     """Runs the models once each and keeps their responses for every section."""
 
     def __init__(self, params, heights, engines, readings, quick: bool, progress: Progress):
-        self.params, self.heights, self.engines, self.quick = params, tuple(heights), tuple(engines), quick
+        self.heights = tuple(params.check_bump_height(h) for h in heights)
+        for name in engines:
+            check_engine_inputs(name, params, quick)
+        self.params, self.engines, self.quick = params, tuple(engines), quick
         self.readings = tuple(readings) if DEFAULT_READING in readings else (DEFAULT_READING, *readings)
         self.progress = progress
         self.runners = {name: engine_runner(name, quick) for name in self.engines}
@@ -61,12 +66,12 @@ class Study:
         self.analytic = {name: {h: model.run(h) for h in self.heights} for name, model in self.method.items()}
         self.engine = {name: {h: self.run_engine(name, params, h) for h in self.heights} for name in self.engines}
 
-    def run_engine(self, name, params, height_m, purpose="drop"):
-        """The engine's Response, or None with the failure recorded."""
+    def run_engine(self, name, params, height_m, purpose="drop", runner=None):
+        """The engine's Response (by `runner`, default the study's settings), or None with the failure recorded."""
         self.progress(f"{name}: {purpose} at h = {height_m:.3f} m")
         start = time.perf_counter()
         try:
-            return self.runners[name](params, height_m)
+            return (runner or self.runners[name])(params, height_m)
         except EngineError as error:
             self.failures.append({"engine": name, "height_m": height_m, "purpose": purpose, "error": str(error)})
             self.progress(f"{name}: FAILED at h = {height_m:.3f} m: {error}")
@@ -198,11 +203,61 @@ def damping_sensitivity(study: Study) -> list[dict]:
     return rows
 
 
-def contact_summary(study: Study) -> dict:
-    summary = {f"analytic[{DEFAULT_READING}]": {height_key(h): study.default_method(h).contact.summary() for h in study.heights}}
+def damping_law_sensitivity(study: Study) -> list[dict]:
+    """Each engine with the other beam damping law: its own item, not an engine disagreement."""
+    rows = []
     for engine in study.engines:
-        summary[engine] = {height_key(h): r.contact.summary() for h, r in study.engine[engine].items() if r is not None}
-    return summary
+        other = engine_runner(engine, study.quick, beam_damping=OTHER_BEAM_DAMPING)
+        for h in study.heights:
+            default = study.engine[engine][h]
+            response = study.run_engine(engine, study.params, h, f"beam damping {OTHER_BEAM_DAMPING}", other)
+            if default is None or response is None:
+                continue
+            rows.append({
+                "engine": engine, "height_m": h, "default_law": DEFAULT_BEAM_DAMPING, "other_law": OTHER_BEAM_DAMPING,
+                "peak_deflection_m": {DEFAULT_BEAM_DAMPING: default.peak_midspan_deflection_m,
+                                      OTHER_BEAM_DAMPING: response.peak_midspan_deflection_m},
+                "peak_moment_Nm": {DEFAULT_BEAM_DAMPING: default.peak_midspan_moment_Nm,
+                                   OTHER_BEAM_DAMPING: response.peak_midspan_moment_Nm},
+                "deflection_change": response.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1,
+                "moment_change": response.peak_midspan_moment_Nm / default.peak_midspan_moment_Nm - 1,
+            })
+    return rows
+
+
+def study_responses(study: Study) -> dict:
+    """{model: {height: Response}} of the default reading and every engine that ran."""
+    responses = {f"analytic[{DEFAULT_READING}]": {h: study.default_method(h) for h in study.heights}}
+    for engine in study.engines:
+        responses[engine] = {h: r for h, r in study.engine[engine].items() if r is not None}
+    return responses
+
+
+def contact_summary(study: Study) -> dict:
+    return {model: {height_key(h): r.contact.summary() for h, r in by_height.items()}
+            for model, by_height in study_responses(study).items()}
+
+
+def contact_flags(study: Study) -> list[dict]:
+    """Every wheel lift-off, tensile tire force and linear-tire range exceedance, per model and height."""
+    flags = []
+    for model, by_height in study_responses(study).items():
+        for h, response in by_height.items():
+            contact = response.contact
+            for tire in contact.tires:
+                if tire.leaves_deck:
+                    flags.append({"model": model, "height_m": h, "kind": "wheel lift-off",
+                                  "text": f"the {tire.tire} wheel leaves the deck at "
+                                          f"{', '.join(f'{t:.3f}' for t in tire.liftoffs_s)} s "
+                                          f"(airborne {tire.airborne_s:.3f} s in all)"})
+                if tire.tensile_intervals_s:
+                    flags.append({"model": model, "height_m": h, "kind": "tensile tire force",
+                                  "text": f"the {tire.tire} tire force would be tensile over "
+                                          + ", ".join(f"{a:.3f}-{b:.3f} s" for a, b in tire.tensile_intervals_s)
+                                          + ": this linear model cannot separate, a real wheel would leave the deck"})
+            flags += [{"model": model, "height_m": h, "kind": "outside the linear tire's range", "text": text}
+                      for text in contact.outside_linear_range()]
+    return flags
 
 
 def audit_rows(study: Study) -> list[dict]:
@@ -236,7 +291,10 @@ FIXED_ASSUMPTIONS = (
     ("Error base", "Sec. 4.1", "'FEM larger by 9.02 %' has no base: both (method - engine)/engine and (engine - method)/method are given"),
     ("Mode count", "Figs. 6-7", "n = 10; the moment does not converge in n (modal convergence page)"),
     ("Design moment", "Eq. 18", "none for the Sec. 4.1 beam: the method's peak moment at h = 0.25 m"),
-    ("Engine beam damping", "Eq. 1", "Exudyn: mass-proportional (Eq. 1's C dy/dt); MuJoCo: stiffness-proportional hinges; both zeta on mode 1"),
+    ("Engine beam damping", "Eq. 1", "both engines mass-proportional (Eq. 1's C dy/dt, as the method's eq5_damping "
+     "default); stiffness-proportional shown as a sensitivity on the damping page"),
+    ("Engine tires", "Eq. 2", "both tires compression-only in both engines (a force only while compressed and "
+     "compressive: a wheel can leave the deck); the method's stage III keeps both attached (tension flagged)"),
 )
 
 
@@ -255,7 +313,9 @@ def run_study(params, heights, engines, readings, quick: bool, progress: Progres
         "reduction_factor": reduction,
         "modal_convergence": modal_convergence(study),
         "damping": damping_sensitivity(study),
+        "damping_law": damping_law_sensitivity(study),
         "contact": contact_summary(study),
+        "flags": contact_flags(study),
         "audit": audit_rows(study),
         "assumptions": [{"what": w, "equation": e, "reading": r} for w, e, r in FIXED_ASSUMPTIONS],
         "readings": {name: model.reading.choices() for name, model in study.method.items()},
@@ -268,20 +328,5 @@ def run_study(params, heights, engines, readings, quick: bool, progress: Progres
 
 def histories(study: Study) -> dict:
     """{(height, model): columns} of the time histories (written as CSV)."""
-    result = {}
-    for h in study.heights:
-        result[height_key(h), f"analytic[{DEFAULT_READING}]"] = _columns(study.default_method(h))
-        for engine in study.engines:
-            if study.engine[engine][h] is not None:
-                result[height_key(h), engine] = _columns(study.engine[engine][h])
-    return result
-
-
-def _columns(response) -> dict[str, np.ndarray]:
-    return {
-        "time_s": response.time_s,
-        "midspan_deflection_m": response.midspan_deflection_m,
-        "midspan_moment_Nm": response.midspan_moment_Nm,
-        "front_tire_force_N": response.front_tire_force_N,
-        "rear_tire_force_N": response.rear_tire_force_N,
-    }
+    return {(height_key(h), model): response.histories()
+            for model, by_height in study_responses(study).items() for h, response in by_height.items()}

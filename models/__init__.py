@@ -2,9 +2,10 @@
 
 from .loading import ParameterError, builtin_parameter_file, load_parameters, parse_override
 from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
-from .response import ContactEvents, Response
+from .contact import ContactEvents, TireEvents
+from .response import Response
 
 __all__ = [
     "Bridge", "BumpTest", "ContactEvents", "ParameterError", "ParameterSet", "Response",
-    "Vehicle", "builtin_parameter_file", "load_parameters", "parse_override",
+    "TireEvents", "Vehicle", "builtin_parameter_file", "load_parameters", "parse_override",
 ]

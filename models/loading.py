@@ -9,17 +9,13 @@ import math
 import tomllib
 from pathlib import Path
 
-from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
-from .schema import EXPECTED, KEYS, KEYS_BY_PATH, NON_NEGATIVE, POSITIVE, RATIO, SECTIONS, SHARE
+from .parameters import Bridge, BumpTest, ParameterError, ParameterSet, Vehicle
+from .schema import ABOVE_ONE, EXPECTED, KEYS, KEYS_BY_PATH, NON_NEGATIVE, POSITIVE, RATIO, SECTIONS, SHARE
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 CASE_KEYS = {"name", "citation", "notes", "based_on"}
 ENTRY_KEYS = {"value", "source"}
 AXLE_SPACING_TOLERANCE_M = 1e-6
-
-
-class ParameterError(ValueError):
-    """A parameter file or override holds a value the models cannot accept."""
 
 
 def builtin_parameter_file(name: str) -> Path:
@@ -43,6 +39,8 @@ def load_parameters(path, overrides=()) -> ParameterSet:
         entries[key_path] = (value, "--set", "--set")
     values = {}
     for key in KEYS:
+        if key.path not in entries and key.default is not None:
+            entries[key.path] = (key.default, "default (models/schema.py)", "default")
         if key.path not in entries:
             if key.optional:
                 continue
@@ -157,6 +155,7 @@ def _checked_number(key, value, origin: str) -> float:
         NON_NEGATIVE: lambda v: v >= 0,
         RATIO: lambda v: 0 <= v < 1,
         SHARE: lambda v: 0 < v <= 1,
+        ABOVE_ONE: lambda v: v > 1,
     }[key.kind]
     if not math.isfinite(number) or not admissible(number):
         raise ParameterError(f"{origin}: {key.path} = {value!r}: expected {EXPECTED[key.kind]} ({key.meaning})")
@@ -193,6 +192,12 @@ def _check_geometry(origins: dict, bridge: Bridge, vehicle: Vehicle, test: BumpT
             f"{origins['vehicle.axle_spacing_m']}: vehicle.axle_spacing_m = {vehicle.axle_spacing_m}: "
             f"expected r_1 + r_2 = {r_sum} (within {AXLE_SPACING_TOLERANCE_M} m)"
         )
+    for height in test.bump_heights_m:
+        if height >= vehicle.axle_spacing_m:
+            raise ParameterError(
+                f"{origins['test.bump_heights_m']}: test.bump_heights_m holds h = {height} m: expected each "
+                f"below the axle spacing vehicle.axle_spacing_m = {vehicle.axle_spacing_m} m"
+            )
     rear = test.rear_axle_position_m
     front = rear + vehicle.axle_spacing_m
     if rear > bridge.span_m or front > bridge.span_m:

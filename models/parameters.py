@@ -10,6 +10,10 @@ from types import MappingProxyType
 from typing import Mapping
 
 
+class ParameterError(ValueError):
+    """A parameter file, override or run input holds a value the models cannot accept."""
+
+
 @dataclass(frozen=True)
 class Bridge:
     """One simply supported Euler-Bernoulli girder."""
@@ -58,6 +62,8 @@ class Vehicle:
     front_axle_to_body_centre_m: float
     rear_axle_to_body_centre_m: float
     axle_spacing_m: float
+    tire_linear_force_ratio_max: float
+    tire_linear_compression_ratio_max: float
 
     @property
     def total_mass_kg(self) -> float:
@@ -118,6 +124,25 @@ class ParameterSet:
     def static_axle_loads_N(self) -> tuple[float, float]:
         """(front, rear) static tire loads of the whole vehicle [N]."""
         return self.vehicle.static_axle_loads_N(self.test.gravity_m_s2)
+
+    def static_tire_compressions_m(self) -> tuple[float, float]:
+        """(front, rear) static tire compressions W_i / k_ai [m]."""
+        front, rear = self.static_axle_loads_N()
+        v = self.vehicle
+        return front / v.front_tire_stiffness_N_m, rear / v.rear_tire_stiffness_N_m
+
+    def check_bump_height(self, height_m) -> float:
+        """h as a float, or a ParameterError: finite, >= 0 and below the axle spacing a.
+
+        The rear axle on the obstacle is h above the front axle's level; at h >= a the
+        vehicle would stand on its tail (the pitch sin(theta) = h / a has no solution).
+        """
+        a = self.vehicle.axle_spacing_m
+        if isinstance(height_m, bool) or not isinstance(height_m, (int, float)) or not math.isfinite(height_m) \
+                or not 0 <= height_m < a:
+            raise ParameterError(f"bump height h = {height_m!r} m: expected a finite number in [0, {a}) m "
+                                 f"(0 up to the axle spacing vehicle.axle_spacing_m = {a} m)")
+        return float(height_m)
 
     def values(self) -> dict[str, float | tuple | None]:
         """Flat "section.key" -> value mapping, in schema order."""

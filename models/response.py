@@ -5,43 +5,19 @@ Sign conventions (all models):
   the girder's self-weight excluded (as the paper reports it);
 - bending moment: sagging positive, total = static + dynamic (Eq. 17);
 - tire force: the whole vehicle's tire force, compression positive (a negative
-  value is a tensile force, which a real tire cannot carry).
+  value is a tensile force, which a real tire cannot carry);
+- tire compression: positive when compressed, from the unloaded tire; a negative
+  value is the gap between a lifted wheel and the deck.
 """
 
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .contact import ContactEvents
 
-@dataclass(frozen=True)
-class ContactEvents:
-    """What happened at the rear tire.
-
-    first_landing_s: when the rear tire first touches the deck (0 for the analytic
-    method, which starts at contact). liftoff_s / relanding_s: later separations and
-    landings. tensile_intervals_s: (start, end, tire) where a tire force would be
-    tensile; only a model that cannot separate (the analytic one) reports these.
-    """
-
-    first_landing_s: float | None
-    peak_rear_tire_force_N: float
-    liftoff_s: tuple[float, ...] = ()
-    relanding_s: tuple[float, ...] = ()
-    tensile_intervals_s: tuple[tuple[float, float, str], ...] = ()
-
-    @property
-    def tensile_force_detected(self) -> bool:
-        return bool(self.tensile_intervals_s)
-
-    def summary(self) -> dict:
-        return {
-            "first_landing_s": self.first_landing_s,
-            "liftoff_s": list(self.liftoff_s),
-            "relanding_s": list(self.relanding_s),
-            "peak_rear_tire_force_N": self.peak_rear_tire_force_N,
-            "tensile_tire_force": self.tensile_force_detected,
-            "tensile_intervals_s": [list(item) for item in self.tensile_intervals_s],
-        }
+HISTORIES = ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_N", "rear_tire_force_N",
+             "front_tire_compression_m", "rear_tire_compression_m")
 
 
 @dataclass(frozen=True)
@@ -59,16 +35,26 @@ class Response:
     midspan_moment_Nm: np.ndarray
     front_tire_force_N: np.ndarray
     rear_tire_force_N: np.ndarray
+    front_tire_compression_m: np.ndarray
+    rear_tire_compression_m: np.ndarray
     contact: ContactEvents
     peak_midspan_deflection_m: float
     peak_midspan_moment_Nm: float
     settings: dict = field(default_factory=dict)
 
     def __post_init__(self):
+        """Every history as long as time_s; every number finite (a NaN is a failure, never a result)."""
         length = len(self.time_s)
-        for name in ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_N", "rear_tire_force_N"):
+        for name in HISTORIES:
             if len(getattr(self, name)) != length:
                 raise ValueError(f"Response.{name} has {len(getattr(self, name))} samples, time_s has {length}")
+        for name in ("time_s", *HISTORIES, "peak_midspan_deflection_m", "peak_midspan_moment_Nm"):
+            if not np.all(np.isfinite(getattr(self, name))):
+                raise ValueError(f"{self.model}: Response.{name} is not finite at h = {self.height_m} m")
+
+    def histories(self) -> dict[str, np.ndarray]:
+        """{column name with unit: samples}, time first (the CSV columns)."""
+        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}}
 
     def summary(self) -> dict:
         """The JSON summary every model's command line prints."""

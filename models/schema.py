@@ -11,12 +11,14 @@ POSITIVE = "positive"          # > 0 (masses, stiffnesses, lengths)
 NON_NEGATIVE = "non-negative"  # >= 0 (damping coefficients, heights)
 RATIO = "ratio"                # 0 <= value < 1 (damping ratio)
 SHARE = "share"                # 0 < value <= 1 (distribution coefficient phi)
+ABOVE_ONE = "above one"        # > 1 (a multiple of a static value)
 
 EXPECTED = {
     POSITIVE: "a finite number > 0",
     NON_NEGATIVE: "a finite number >= 0",
     RATIO: "a finite number in [0, 1)",
     SHARE: "a finite number in (0, 1]",
+    ABOVE_ONE: "a finite number > 1",
 }
 
 
@@ -30,6 +32,8 @@ class Key:
     meaning: str
     optional: bool = False
     is_list: bool = False
+    default: float | None = None  # used when an optional key is absent
+
 
     @property
     def path(self) -> str:
@@ -62,6 +66,12 @@ KEYS = (
     Key("vehicle", "front_axle_to_body_centre_m", POSITIVE, "r_1"),
     Key("vehicle", "rear_axle_to_body_centre_m", POSITIVE, "r_2"),
     Key("vehicle", "axle_spacing_m", POSITIVE, "a; must equal r_1 + r_2"),
+    Key("vehicle", "tire_linear_force_ratio_max", ABOVE_ONE,
+        "peak tire force / static tire load beyond which the linear tire is flagged as outside its range",
+        optional=True, default=3.0),
+    Key("vehicle", "tire_linear_compression_ratio_max", ABOVE_ONE,
+        "peak tire compression / static compression beyond which the linear tire is flagged as outside its range",
+        optional=True, default=3.0),
     Key("test", "rear_axle_position_m", NON_NEGATIVE, "c: rear axle (obstacle) from the pin"),
     Key("test", "bump_heights_m", NON_NEGATIVE, "obstacle heights h to run", is_list=True),
     Key("test", "gravity_m_s2", POSITIVE, "gravitational acceleration g"),

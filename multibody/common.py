@@ -5,13 +5,28 @@ obstacle of height h at x = c, then the obstacle is removed, the rear falls, lan
 compression-only tire and the system rings down. The distribution coefficient phi is
 carried by a beam of mass m/phi and stiffness EI/phi under the full wheel loads; the
 girder's deflection is that beam's, its moment phi times that beam's (= EI kappa).
+
+Shared settings, with one meaning in both engines:
+- beam damping (BEAM_DAMPING), both matched to the damping ratio zeta on mode 1:
+  "mass_proportional" (default): the paper's Eq. 1 term C dy/dt with C = 2 zeta omega_1 m,
+  mode n damped with zeta omega_1 / omega_n (as the method's eq5_damping default);
+  "stiffness_proportional": a bending damper 2 zeta EI / omega_1, mode n damped with
+  zeta omega_n / omega_1.
+- front tire law (TIRE_LAWS): "compression_only" (default; the rear tire's law: a
+  force only while compressed and compressive, the damper never pulls) or
+  "two_sided" (the first release's linear spring-damper that can pull, kept to show
+  what the unilateral law changes).
 """
 
 import math
 
 import numpy as np
 
-from models.response import ContactEvents, Response
+from models.contact import contact_events
+from models.response import HISTORIES, Response
+
+BEAM_DAMPING = ("mass_proportional", "stiffness_proportional")
+TIRE_LAWS = ("compression_only", "two_sided")
 
 
 class EngineError(RuntimeError):
@@ -55,37 +70,39 @@ def stations_with_nodes_at(span_m: float, element_count: int, required_x_m) -> n
     return np.concatenate(pieces + [[span_m]])
 
 
-def contact_events(times_s: np.ndarray, rear_force_N: np.ndarray) -> ContactEvents:
-    """Landing, lift-off and re-landing times from the rear tire force (> 0 in contact)."""
-    touching = rear_force_N > 0.0
-    changes = np.flatnonzero(np.diff(touching.astype(int)))
-    landings = [float(times_s[i + 1]) for i in changes if touching[i + 1]]
-    liftoffs = [float(times_s[i + 1]) for i in changes if not touching[i + 1]]
-    first = 0.0 if touching[0] else (landings[0] if landings else None)
-    relandings = landings[1:] if not touching[0] else landings
-    return ContactEvents(
-        first_landing_s=first,
-        peak_rear_tire_force_N=float(np.max(rear_force_N)),
-        liftoff_s=tuple(liftoffs),
-        relanding_s=tuple(relandings),
+def engine_response(engine: str, params, height_m: float, histories: dict, settings: dict,
+                    model: str | None = None, attached=()) -> Response:
+    """A Response from sampled histories {"time_s": .., and each of HISTORIES}; peaks are the samples' maxima.
+
+    attached: tires that cannot separate (a two-sided front tire). A non-finite sample
+    is an EngineError, never a number.
+    """
+    columns = {name: np.asarray(histories[name], float) for name in ("time_s", *HISTORIES)}
+    for name, values in columns.items():
+        if not np.all(np.isfinite(values)):
+            first = int(np.flatnonzero(~np.isfinite(values))[0])
+            raise EngineError(engine, float(columns["time_s"][first]) if name != "time_s" else 0.0,
+                              f"non-finite {name} (a failed or unstable solve)")
+    contact = contact_events(
+        params, columns["time_s"],
+        {"front": columns["front_tire_force_N"], "rear": columns["rear_tire_force_N"]},
+        {"front": columns["front_tire_compression_m"], "rear": columns["rear_tire_compression_m"]},
+        attached=attached,
     )
-
-
-def engine_response(model: str, height_m: float, times_s, deflection_m, moment_Nm, front_N, rear_N, settings) -> Response:
-    """Assemble a Response from sampled histories; peaks are the samples' maxima."""
     return Response(
-        model=model,
+        model=model or engine,
         height_m=float(height_m),
-        time_s=np.asarray(times_s, float),
-        midspan_deflection_m=np.asarray(deflection_m, float),
-        midspan_moment_Nm=np.asarray(moment_Nm, float),
-        front_tire_force_N=np.asarray(front_N, float),
-        rear_tire_force_N=np.asarray(rear_N, float),
-        contact=contact_events(np.asarray(times_s, float), np.asarray(rear_N, float)),
-        peak_midspan_deflection_m=float(np.max(deflection_m)),
-        peak_midspan_moment_Nm=float(np.max(moment_Nm)),
+        **columns,
+        contact=contact,
+        peak_midspan_deflection_m=float(np.max(columns["midspan_deflection_m"])),
+        peak_midspan_moment_Nm=float(np.max(columns["midspan_moment_Nm"])),
         settings=settings,
     )
+
+
+def attached_tires(front_tire: str) -> tuple[str, ...]:
+    """The tires a front tire law keeps attached to the deck."""
+    return ("front",) if front_tire == "two_sided" else ()
 
 
 def check_positive(name: str, value, integer: bool = False) -> None:

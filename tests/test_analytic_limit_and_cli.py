@@ -61,7 +61,7 @@ def test_bad_settings_are_refused(settings, message):
 
 
 def test_bad_height_and_reading_are_refused(section41):
-    with pytest.raises(ValueError, match="height_m"):
+    with pytest.raises(ValueError, match=r"bump height h = -0\.1 m"):
         AnalyticModel(section41).run(-0.1)
     with pytest.raises(ValueError, match="unknown choice"):
         reading("paper,eq99=x")
@@ -81,7 +81,8 @@ def test_cli_json_summary():
     assert summary["reading"] == "consistent"
     assert summary["peak_midspan_deflection_m"] > summary["static_midspan_deflection_m"] > 0
     assert summary["peak_midspan_moment_Nm"] > summary["static_midspan_moment_Nm"] > 0
-    assert summary["tensile_tire_force"] in (True, False)
+    assert summary["contact"]["tensile_tire_force"] is False  # a low drop: both tires stay in compression
+    assert summary["contact"]["rear"]["peak_force_N"] > summary["contact"]["rear"]["static_load_N"]
     assert math.isclose(summary["height_m"], 0.25)
 
 
@@ -104,13 +105,22 @@ def test_moment_at_any_section(section41):
 
 
 def test_tensile_tire_force_is_flagged_with_its_times(section41):
-    """The linear model keeps the tire attached; where its force would pull, it says when."""
+    """The linear model keeps both tires attached; where a force would pull, it says when, per tire."""
     model = AnalyticModel(section41)
     assert not model.run(0.25).contact.tensile_force_detected
     response = model.run(3.0)
     assert response.contact.tensile_force_detected
-    for start, end, tire in response.contact.tensile_intervals_s:
-        inside = (response.time_s >= start) & (response.time_s <= end)
-        forces = response.rear_tire_force_N if tire == "rear" else response.front_tire_force_N
-        assert np.all(forces[inside] < 0)
-    assert np.any(response.rear_tire_force_N < 0)
+    for tire, forces in (("front", response.front_tire_force_N), ("rear", response.rear_tire_force_N)):
+        for start, end in getattr(response.contact, tire).tensile_intervals_s:
+            inside = (response.time_s >= start) & (response.time_s <= end)
+            assert np.all(forces[inside] < 0)
+    assert np.any(response.rear_tire_force_N < 0) and response.contact.rear.tensile_intervals_s
+    assert response.contact.wheels_leaving_deck == []  # attached tires never lift off
+
+
+def test_height_at_or_above_axle_spacing_is_a_named_input_error(section41):
+    """h >= a would stand the vehicle on its tail (sin(theta) = h / a): refused before any computation."""
+    with pytest.raises(ValueError, match=r"bump height h = 4\.27 m.*vehicle\.axle_spacing_m = 4\.27 m"):
+        AnalyticModel(section41).run(4.27)
+    done = run_cli("--height", "5", "--json")
+    assert done.returncode == 2 and "vehicle.axle_spacing_m" in done.stderr and done.stdout == ""

@@ -14,16 +14,25 @@ from compare.baseline import BASELINE_PATH, live_errors
 from compare.errors import CLAIM_TOLERANCE, claim_verdict, compare_peaks
 from compare.output import atomic_path
 from compare.report import VALIDATION_PAGES
-from models.response import ContactEvents, Response
+from models import builtin_parameter_file, load_parameters
+from models.contact import contact_events
+from models.response import Response
 from multibody.common import EngineError
 
 BASELINE_TOLERANCE = 1e-3  # 0.1 percentage point: any real model change moves the error by more
 
 
+PARAMS = load_parameters(builtin_parameter_file("tan2017_section41"))
+
+
 def response(height, deflection, moment):
+    """A two-sample Response with the given peaks (tires at rest)."""
     t = np.array([0.0, 1.0])
-    return Response("m", height, t, np.array([0.0, deflection]), np.array([0.0, moment]), t, t,
-                    ContactEvents(0.0, 1.0), deflection, moment)
+    forces = dict(zip(("front", "rear"), (np.full(2, w) for w in PARAMS.static_axle_loads_N())))
+    compressions = dict(zip(("front", "rear"), (np.full(2, c) for c in PARAMS.static_tire_compressions_m())))
+    return Response("m", height, t, np.array([0.0, deflection]), np.array([0.0, moment]), forces["front"],
+                    forces["rear"], compressions["front"], compressions["rear"],
+                    contact_events(PARAMS, t, forces, compressions), deflection, moment)
 
 
 def test_errors_have_stated_bases():
@@ -99,7 +108,8 @@ def test_quick_report_end_to_end(quick_report):
     assert not list(out.glob("*.part"))
     data = json.loads((out / "bump_audit.json").read_text())
     assert data["meta"]["quick"] is True and data["failures"] == []
-    for key in ("errors", "paper_claim", "reduction_factor", "modal_convergence", "damping", "contact", "audit", "parameters"):
+    for key in ("errors", "paper_claim", "reduction_factor", "modal_convergence", "damping", "damping_law", "contact",
+                "flags", "audit", "parameters"):
         assert data[key], key
 
 
@@ -121,12 +131,12 @@ def test_json_tables_agree_with_the_csv_histories(quick_report):
 def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch):
     real = study_module.engine_runner
 
-    def failing(name, quick=False):
+    def failing(name, quick=False, **overrides):
         if name == "mujoco":
             def broken(params, height):
                 raise EngineError("mujoco", 0.123, "forced failure for the test")
             return broken
-        return real(name, quick)
+        return real(name, quick, **overrides)
 
     monkeypatch.setattr(study_module, "engine_runner", failing)
     code = run_module.main(["--quick", "--heights", "0.2", "--out", str(tmp_path)])

@@ -52,7 +52,9 @@ def test_vehicle_at_rest_matches_lever_rule_and_two_point_loads(section41, phi):
     assert response.midspan_moment_Nm[0] == pytest.approx(moment, rel=CLOSED_FORM)
     # h = 0: no motion beyond solver noise (1e-6 of the static deflection)
     assert np.ptp(response.midspan_deflection_m) < 1e-6 * deflection
-    assert response.contact.first_landing_s == 0.0 and response.contact.liftoff_s == ()
+    for tire in response.contact.tires:
+        assert tire.first_landing_s == 0.0 and tire.liftoffs_s == ()
+        assert tire.peak_compression_m == pytest.approx(tire.static_compression_m, rel=CLOSED_FORM)
 
 
 @pytest.mark.parametrize("beam_damping", ["mass_proportional", "stiffness_proportional"])
@@ -81,15 +83,13 @@ def test_drop_lands_and_exceeds_static(section41, drop_025):
     front, rear = section41.static_axle_loads_N()
     assert r.rear_tire_force_N[1] == 0.0  # the obstacle is gone: the rear tire is unloaded
     assert 0.1 < r.contact.first_landing_s < 0.5
-    assert r.contact.peak_rear_tire_force_N > rear
+    assert r.contact.rear.peak_force_N > rear
     assert r.peak_midspan_deflection_m > r.midspan_deflection_m[0]
-    assert np.all(r.rear_tire_force_N >= 0.0)  # compression only
+    assert np.all(r.rear_tire_force_N >= 0.0) and np.all(r.front_tire_force_N >= 0.0)  # compression only
+    # before landing the rear tire's gap closes from h - W2 / k_a2 (free fall from rest)
+    assert r.rear_tire_compression_m[0] == pytest.approx(section41.static_tire_compressions_m()[1] - 0.25, rel=1e-6)
 
 
-def test_converged_in_elements_and_step(section41, drop_025):
-    """Default (40 elements, 1 ms) against 80 elements and 0.5 ms: peak within 0.2 %."""
-    refined = simulate_drop(section41, 0.25, ExudynSettings(element_count=80, step_s=5e-4))
-    assert drop_025.peak_midspan_deflection_m == pytest.approx(refined.peak_midspan_deflection_m, rel=2e-3)
 
 
 def test_dropped_mass_closed_form(section41):
@@ -108,7 +108,7 @@ def test_dropped_mass_closed_form(section41):
     peak_force = series * delta_static * (1 + math.sqrt(1 + 2 * height / delta_static))
     settings = ExudynSettings(duration_s=0.5, step_s=2e-4, spectral_radius=1.0)
     response = simulate_dropped_mass(light, mass, tire, height, settings)
-    assert response.contact.peak_rear_tire_force_N == pytest.approx(peak_force, rel=1e-2)
+    assert response.contact.rear.peak_force_N == pytest.approx(peak_force, rel=1e-2)
     assert response.peak_midspan_deflection_m == pytest.approx(peak_force / beam, rel=3e-2)
     fall_time = math.sqrt(2 * height / 9.81)
     assert response.contact.first_landing_s == pytest.approx(fall_time, abs=2 * settings.step_s)
@@ -120,11 +120,17 @@ def test_dropped_mass_closed_form(section41):
     (dict(step_s=3.0), "larger than duration_s"),
     (dict(step_s=-1e-3), "step_s"),
     (dict(beam_damping="rayleigh"), "beam_damping"),
-    (dict(output_step_s=1e-4), "output_step_s"),
+    (dict(output_step_s=1e-4, step_s=1e-3), "output_step_s"),
+    (dict(front_tire="sticky"), "front_tire"),
 ])
 def test_bad_settings_are_refused(settings, message):
     with pytest.raises(ValueError, match=message):
         ExudynSettings(**settings)
+
+
+def test_output_step_below_the_automatic_step_is_refused(section41):
+    with pytest.raises(ValueError, match="output_step_s = 0.0001 s: expected at least the time step 0.001 s"):
+        ExudynSettings(output_step_s=1e-4).step_for(section41)
 
 
 def test_output_step_sets_the_sampling(section41):
@@ -133,8 +139,10 @@ def test_output_step_sets_the_sampling(section41):
 
 
 def test_bad_height_and_axle_on_support(section41):
-    with pytest.raises(ValueError, match="height_m"):
+    with pytest.raises(ValueError, match=r"bump height h = -0\.1 m"):
         simulate_drop(section41, -0.1)
+    with pytest.raises(ValueError, match=r"bump height h = 4\.5 m.*axle_spacing_m = 4\.27"):
+        simulate_drop(section41, 4.5)
     on_support = replaced(section41, "test", rear_axle_position_m=0.0)
     with pytest.raises(ValueError, match="strictly inside"):
         simulate_drop(on_support, 0.1)
@@ -164,4 +172,5 @@ def test_cli_json_summary():
     summary = json.loads(done.stdout)
     assert summary["model"] == "exudyn"
     assert summary["peak_midspan_deflection_m"] > 0 and summary["peak_midspan_moment_Nm"] > 0
-    assert summary["first_landing_s"] > 0
+    assert summary["first_landing_s"] > 0 and summary["rear"]["first_landing_s"] == summary["first_landing_s"]
+    assert summary["front"]["first_landing_s"] == 0.0

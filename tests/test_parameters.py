@@ -66,6 +66,7 @@ BAD_FILES = [
     ("distribution_coefficient = { value = 1.0", "distribution_coefficient = { value = 0.0", "bridge.distribution_coefficient", "(0, 1]"),
     ("distribution_coefficient = { value = 1.0", "distribution_coefficient = { value = 1.2", "bridge.distribution_coefficient", "(0, 1]"),
     ("value = [0.20, 0.25]", "value = [0.20, -0.05]", "test.bump_heights_m", ">= 0"),
+    ("value = [0.20, 0.25]", "value = [0.20, 4.27]", "test.bump_heights_m", "below the axle spacing"),
     ("span_m = { value = 20.0", "span_m = { value = \"twenty\"", "bridge.span_m", "not a number"),
     ("span_m = { value = 20.0", "span_m = { value = inf", "bridge.span_m", "> 0"),
     ("span_m = { value = 20.0", "span_m = { value = nan", "bridge.span_m", "> 0"),
@@ -94,6 +95,7 @@ BAD_OVERRIDES = [
     ("bridge.damping_ratio", "KEY=VALUE"),
     ("vehicle.body_mass_kg=0", "> 0"),
     ("test.bump_heights_m=0.1,-0.2", ">= 0"),
+    ("vehicle.tire_linear_force_ratio_max=1.0", "> 1"),
 ]
 
 
@@ -120,3 +122,20 @@ def test_unknown_section_and_invalid_toml(tmp_path):
         load_parameters(path)
     with pytest.raises(ParameterError, match="not found"):
         load_parameters(tmp_path / "absent.toml")
+
+
+def test_tire_range_limits_default_and_override():
+    """Absent from the paper's file: the documented default 3, with its source; --set changes it."""
+    params = load_parameters(BASE)
+    assert params.vehicle.tire_linear_force_ratio_max == 3.0
+    assert params.vehicle.tire_linear_compression_ratio_max == 3.0
+    assert params.sources["vehicle.tire_linear_force_ratio_max"].startswith("default")
+    changed = load_parameters(BASE, ["vehicle.tire_linear_compression_ratio_max=4.5"])
+    assert changed.vehicle.tire_linear_compression_ratio_max == 4.5
+
+
+def test_bump_height_check_names_the_limit(section41):
+    assert section41.check_bump_height(0.25) == 0.25
+    for bad in (-0.01, 4.27, float("nan"), "0.2"):
+        with pytest.raises(ParameterError, match=r"expected a finite number in \[0, 4\.27\) m"):
+            section41.check_bump_height(bad)

@@ -23,8 +23,6 @@ from exudyn.itemInterface import (
 
 from ..common import equivalent_beam, stations_with_nodes_at
 
-BEAM_DAMPING = ("mass_proportional", "stiffness_proportional")
-
 
 @dataclass
 class ExudynBeam:

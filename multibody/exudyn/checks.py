@@ -13,7 +13,7 @@ from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBo
 from ..common import engine_response
 from .beam import build_beam
 from .model import (
-    ENGINE, WHEEL_HEIGHT_M, RearTire, _force_sensor, _simulation_settings, _solve_dynamic,
+    ENGINE, WHEEL_HEIGHT_M, UnilateralTire, _connector_sensor, _simulation_settings, _solve_dynamic,
     _solve_static, _vertical_spring, _wheel, stored_data,
 )
 
@@ -43,7 +43,7 @@ def beam_point_load_deflection_m(params, settings, load_x_m: float, load_N: floa
     beam = build_beam(mbs, params, settings, required_x_m=[load_x_m, at_x_m])
     mbs.AddLoad(LoadForceVector(markerNumber=beam.position_marker(load_x_m), loadVector=[0.0, -load_N, 0.0]))
     mbs.Assemble()
-    _solve_static(mbs, _simulation_settings(settings))
+    _solve_static(mbs, _simulation_settings(settings, settings.step_for(params)))
     node = mbs.GetNodeOutput(beam.nodes[beam.node_at(at_x_m)], exu.OutputVariableType.Displacement)
     return -float(node[1])
 
@@ -60,16 +60,23 @@ def simulate_dropped_mass(params, mass_kg: float, tire_stiffness_N_m: float, hei
     wheel = _wheel(mbs, beam.ground[0], x, mass_kg, lift_m=height_m)
     g = params.test.gravity_m_s2
     mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=wheel["body"])), loadVector=[0.0, -g, 0.0]))
-    tire = RearTire(0.0)
-    tire.remove_obstacle()
+    tire = UnilateralTire()
+    tire.release()
     connector = _vertical_spring(mbs, beam.position_marker(x), wheel["marker"], tire_stiffness_N_m, 0.0, [0.0, WHEEL_HEIGHT_M, 0.0], tire)
-    sensors = beam.add_midspan_sensors(midspan) | {"rear": _force_sensor(mbs, connector)}
+    sensors = beam.add_midspan_sensors(midspan) | {
+        "rear": _connector_sensor(mbs, connector, exu.OutputVariableType.Force),
+        "rise": _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement),
+    }
     mbs.Assemble()
-    _solve_dynamic(mbs, _simulation_settings(settings), settings)
+    _solve_dynamic(mbs, _simulation_settings(settings, settings.step_for(params)), settings)
     data = stored_data(mbs, sensors)
     rear = -data["rear"][:, 2]
-    return engine_response(f"{ENGINE} dropped mass", height_m, data["deflection"][:, 0], -data["deflection"][:, 2],
-                           beam.midspan_moment_Nm(data), np.zeros_like(rear), rear, {})
+    return engine_response(ENGINE, params, height_m, {
+        "time_s": data["deflection"][:, 0], "midspan_deflection_m": -data["deflection"][:, 2],
+        "midspan_moment_Nm": beam.midspan_moment_Nm(data), "front_tire_force_N": np.zeros_like(rear),
+        "rear_tire_force_N": rear, "front_tire_compression_m": np.zeros_like(rear),
+        "rear_tire_compression_m": -data["rise"][:, 2],
+    }, settings={}, model=f"{ENGINE} dropped mass")
 
 
 def beam_free_decay(params, settings, load_N: float = 1e5):
@@ -83,7 +90,7 @@ def beam_free_decay(params, settings, load_N: float = 1e5):
     load = mbs.AddLoad(LoadForceVector(markerNumber=beam.position_marker(midspan), loadVector=[0.0, -load_N, 0.0]))
     sensors = beam.add_midspan_sensors(midspan)
     mbs.Assemble()
-    simulation = _simulation_settings(settings)
+    simulation = _simulation_settings(settings, settings.step_for(params))
     _solve_static(mbs, simulation)
     mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, 0.0])
     _solve_dynamic(mbs, simulation, settings)

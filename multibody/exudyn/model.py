@@ -1,4 +1,4 @@
-"""Exudyn model of the bump test: an ANCF cable beam, the half-car, a unilateral rear tire.
+"""Exudyn model of the bump test: an ANCF cable beam, the half-car, compression-only tires.
 
 Plane: x along the span from the pin, y up (Exudyn's frame); results are converted to
 the shared convention (deflection down, sagging moment positive). Self-weight of the
@@ -20,25 +20,45 @@ from exudyn.itemInterface import (
 
 from models.response import Response
 
-from ..common import EngineError, check_axles_inside_span, check_positive, engine_response
-from .beam import BEAM_DAMPING, ExudynBeam, build_beam
+from ..common import (
+    BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
+)
+from .beam import ExudynBeam, build_beam
 
 ENGINE = "exudyn"
 WHEEL_HEIGHT_M = 0.5   # wheel centre above the deck line in the reference state (geometry only)
 BODY_HEIGHT_M = 1.5    # body mass centre above the deck line in the reference state
 STATIC_RELATIVE_TOLERANCE = 1e-7
 STATIC_ABSOLUTE_TOLERANCE = 1e-4  # N; wheel loads are ~1e5 N
+MAX_STEP_S = 1e-3                 # the automatic step never exceeds this
+STEPS_PER_CONTACT_PERIOD = 60     # automatic step: the shortest wheel-hop period / 60
+MIN_STEPS_PER_CONTACT_PERIOD = 20 # an explicit step coarser than period / 20 is refused
+
+
+def contact_period_s(params) -> float:
+    """Shortest wheel-hop period 2 pi sqrt(m_ti / (k_ai + k_ti)) of the two wheels [s].
+
+    The tire contact is the stiffest, fastest part of the drop: the step must resolve it.
+    """
+    v = params.vehicle
+    hops = ((v.front_wheel_mass_kg, v.front_tire_stiffness_N_m + v.front_suspension_stiffness_N_m),
+            (v.rear_wheel_mass_kg, v.rear_tire_stiffness_N_m + v.rear_suspension_stiffness_N_m))
+    return min(2.0 * math.pi * math.sqrt(mass / stiffness) for mass, stiffness in hops)
 
 
 @dataclass(frozen=True)
 class ExudynSettings:
-    """Numerical settings of the Exudyn model (see the convergence test for the defaults)."""
+    """Numerical settings of the Exudyn model (see the convergence test for the defaults).
+
+    step_s None: chosen per parameter set by step_for (the contact period / 60, at most 1 ms).
+    """
 
     element_count: int = 40
-    step_s: float = 1e-3
+    step_s: float | None = None
     duration_s: float = 2.0
     output_step_s: float | None = None  # None: every time step
     beam_damping: str = "mass_proportional"
+    front_tire: str = "compression_only"
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
 
@@ -46,42 +66,65 @@ class ExudynSettings:
         check_positive("element_count", self.element_count, integer=True)
         if self.element_count < 4:
             raise ValueError(f"element_count = {self.element_count}: expected at least 4 elements")
-        check_positive("step_s", self.step_s)
         check_positive("duration_s", self.duration_s)
-        if self.step_s > self.duration_s:
-            raise ValueError(f"step_s = {self.step_s} s is larger than duration_s = {self.duration_s} s")
+        if self.step_s is not None:
+            check_positive("step_s", self.step_s)
+            if self.step_s > self.duration_s:
+                raise ValueError(f"step_s = {self.step_s} s is larger than duration_s = {self.duration_s} s")
         if self.output_step_s is not None:
             check_positive("output_step_s", self.output_step_s)
-            if not self.step_s <= self.output_step_s <= self.duration_s:
+            if not (self.step_s or 0.0) <= self.output_step_s <= self.duration_s:
                 raise ValueError(
                     f"output_step_s = {self.output_step_s} s: expected between step_s = {self.step_s} s "
                     f"and duration_s = {self.duration_s} s"
                 )
         if self.beam_damping not in BEAM_DAMPING:
             raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
+        if self.front_tire not in TIRE_LAWS:
+            raise ValueError(f"front_tire = {self.front_tire!r}: expected one of {TIRE_LAWS}")
         if not 0 <= self.spectral_radius <= 1:
             raise ValueError(f"spectral_radius = {self.spectral_radius!r}: expected a number in [0, 1]")
         check_positive("newton_relative_tolerance", self.newton_relative_tolerance)
 
-    @property
-    def step_count(self) -> int:
-        return int(round(self.duration_s / self.step_s))
+    def check_inputs(self, params) -> None:
+        """A ValueError for what this model refuses in a parameter set (before any computation)."""
+        check_axles_inside_span(params, ENGINE)
+        self.step_for(params)
+
+    def step_for(self, params) -> float:
+        """The time step for this parameter set [s]: the given one if it resolves the contact, else an error.
+
+        Automatic: duration / ceil(duration / min(MAX_STEP_S, period / STEPS_PER_CONTACT_PERIOD)).
+        """
+        period = contact_period_s(params)
+        if self.step_s is not None and self.step_s > period / MIN_STEPS_PER_CONTACT_PERIOD:
+            raise ValueError(
+                f"step_s = {self.step_s} s does not resolve the tire contact: the shortest wheel-hop period is "
+                f"{period:.4g} s, expected step_s <= period / {MIN_STEPS_PER_CONTACT_PERIOD} = "
+                f"{period / MIN_STEPS_PER_CONTACT_PERIOD:.3g} s (or leave the step to the model)"
+            )
+        largest = min(MAX_STEP_S, period / STEPS_PER_CONTACT_PERIOD)
+        step = self.step_s or self.duration_s / math.ceil(self.duration_s / largest - 1e-9)
+        if self.output_step_s is not None and self.output_step_s < step * (1 - 1e-9):
+            raise ValueError(f"output_step_s = {self.output_step_s} s: expected at least the time step {step:.4g} s")
+        return step
 
 
-class RearTire:
-    """Compression-only spring-damper between the deck at x = c and the rear wheel.
+class UnilateralTire:
+    """Spring-damper between the deck and a wheel that can only push once released.
 
     compression = obstacle - (y_wheel - y_deck - offset) [m]; force = k compression +
-    c d(compression)/dt, compression positive. With the obstacle in place (static
-    step) the law is two-sided; after its removal a force is carried only while the
-    tire is compressed and the force is compressive.
+    c d(compression)/dt, compression positive. Before release (the static step) the
+    law is two-sided, with the obstacle of height h under the rear wheel; after
+    release a force is carried only while the tire is compressed and the force is
+    compressive: the damper never pulls.
     """
 
-    def __init__(self, obstacle_m: float):
+    def __init__(self, obstacle_m: float = 0.0):
         self.obstacle_m = obstacle_m
         self.two_sided = True
 
-    def remove_obstacle(self) -> None:
+    def release(self) -> None:
         self.obstacle_m = 0.0
         self.two_sided = False
 
@@ -95,32 +138,36 @@ class RearTire:
 
 def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSettings()) -> Response:
     """Static state on the obstacle of height h, then the drop; the shared Response."""
-    if not math.isfinite(height_m) or height_m < 0:
-        raise ValueError(f"height_m = {height_m!r}: expected a finite bump height >= 0 m")
-    check_axles_inside_span(params, ENGINE)
-    system_container = exu.SystemContainer()
-    mbs = system_container.AddSystem()
+    height_m = params.check_bump_height(height_m)
+    settings.check_inputs(params)
+    step = settings.step_for(params)
+    mbs = exu.SystemContainer().AddSystem()
     midspan = params.bridge.span_m / 2.0
     beam = build_beam(mbs, params, settings, required_x_m=[params.rear_axle_x_m, midspan])
-    tire = RearTire(height_m)
-    vehicle = _add_vehicle(mbs, beam, params, height_m, tire)
-    sensors = beam.add_midspan_sensors(midspan) | {
-        "front": _force_sensor(mbs, vehicle["front_tire"]),
-        "rear": _force_sensor(mbs, vehicle["rear_tire"]),
-    }
+    tires = {"rear": UnilateralTire(height_m)}
+    if settings.front_tire == "compression_only":
+        tires["front"] = UnilateralTire()
+    connectors = _add_vehicle(mbs, beam, params, height_m, tires)
+    sensors = beam.add_midspan_sensors(midspan)
+    for tire, connector in connectors.items():
+        sensors[f"{tire}_force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
+        sensors[f"{tire}_displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
     mbs.Assemble()
-    simulation = _simulation_settings(settings)
+    simulation = _simulation_settings(settings, step)
     _solve_static(mbs, simulation)
-    tire.remove_obstacle()
+    for tire in tires.values():
+        tire.release()
     _solve_dynamic(mbs, simulation, settings)
-    return _response(mbs, sensors, params, height_m, settings, beam)
+    return _response(mbs, sensors, params, height_m, settings, step, beam)
 
 
-def _add_vehicle(mbs, beam: ExudynBeam, params, height_m: float, tire: RearTire) -> dict:
+def _add_vehicle(mbs, beam: ExudynBeam, params, height_m: float, tires: dict) -> dict:
     """Wheels as mass points and the body as a 2D rigid body, on vertical springs.
 
     The initial state puts the rear wheel on the obstacle: rear wheel up by h, the
-    body pitched rigidly about the front wheel (mass centre up by h r_1 / a).
+    body pitched rigidly about the front wheel (mass centre up by h r_1 / a). `tires`
+    holds the user-function law of each unilateral tire (a tire not in it is two-sided).
+    Returns the tire connectors {"front": .., "rear": ..}.
     """
     v = params.vehicle
     g = params.test.gravity_m_s2
@@ -143,11 +190,12 @@ def _add_vehicle(mbs, beam: ExudynBeam, params, height_m: float, tire: RearTire)
     _vertical_spring(mbs, front_wheel["marker"], body_front, v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m, suspension_offset)
     _vertical_spring(mbs, rear_wheel["marker"], body_rear, v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m, suspension_offset)
     tire_offset = [0.0, WHEEL_HEIGHT_M, 0.0]
-    front_tire = _vertical_spring(mbs, beam.position_marker(front_x), front_wheel["marker"],
-                                  v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, tire_offset)
-    rear_tire = _vertical_spring(mbs, beam.position_marker(rear_x), rear_wheel["marker"],
-                                 v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, tire_offset, tire)
-    return {"front_tire": front_tire, "rear_tire": rear_tire}
+    return {
+        "front": _vertical_spring(mbs, beam.position_marker(front_x), front_wheel["marker"], v.front_tire_stiffness_N_m,
+                                  v.front_tire_damping_N_s_m, tire_offset, tires.get("front", 0)),
+        "rear": _vertical_spring(mbs, beam.position_marker(rear_x), rear_wheel["marker"], v.rear_tire_stiffness_N_m,
+                                 v.rear_tire_damping_N_s_m, tire_offset, tires.get("rear", 0)),
+    }
 
 
 def _wheel(mbs, ground_x, x_m: float, mass_kg: float, lift_m: float) -> dict:
@@ -165,25 +213,25 @@ def _vertical_spring(mbs, lower, upper, stiffness, damping, offset, user_functio
     ))
 
 
-def _force_sensor(mbs, connector):
-    return mbs.AddSensor(SensorObject(objectNumber=connector, outputVariableType=exu.OutputVariableType.Force,
+def _connector_sensor(mbs, connector, variable):
+    return mbs.AddSensor(SensorObject(objectNumber=connector, outputVariableType=variable,
                                       storeInternal=True, writeToFile=False))
 
 
-def _simulation_settings(settings: ExudynSettings):
+def _simulation_settings(settings: ExudynSettings, step_s: float):
     simulation = exu.SimulationSettings()
     simulation.staticSolver.newton.relativeTolerance = STATIC_RELATIVE_TOLERANCE
     simulation.staticSolver.newton.absoluteTolerance = STATIC_ABSOLUTE_TOLERANCE
     simulation.staticSolver.verboseMode = 0
     integration = simulation.timeIntegration
     integration.endTime = settings.duration_s
-    integration.numberOfSteps = settings.step_count
+    integration.numberOfSteps = int(round(settings.duration_s / step_s))
     integration.newton.useModifiedNewton = True
     integration.newton.relativeTolerance = settings.newton_relative_tolerance
     integration.generalizedAlpha.spectralRadius = settings.spectral_radius
     integration.verboseMode = 0
     simulation.solution.file.write = False
-    simulation.solution.sensors.writePeriod = settings.output_step_s or settings.step_s
+    simulation.solution.sensors.writePeriod = settings.output_step_s or step_s
     return simulation
 
 
@@ -211,17 +259,23 @@ def stored_data(mbs, sensors: dict) -> dict:
     return {name: mbs.GetSensorStoredData(sensor) for name, sensor in sensors.items()}
 
 
-def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSettings, beam: ExudynBeam) -> Response:
+def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSettings, step_s: float,
+              beam: ExudynBeam) -> Response:
+    """Histories in the shared convention: y up in Exudyn, deflection and compression down.
+
+    A tire's force sensor gives the force on its wheel (y up = compression); its
+    displacement sensor the wheel's rise over the deck, offset subtracted (after
+    release the obstacle is gone, so compression = -rise).
+    """
     data = stored_data(mbs, sensors)
-    times = data["deflection"][:, 0]
-    return engine_response(
-        model=ENGINE,
-        height_m=height_m,
-        times_s=times,
-        deflection_m=-data["deflection"][:, 2],
-        moment_Nm=beam.midspan_moment_Nm(data),
-        front_N=-data["front"][:, 2],
-        rear_N=-data["rear"][:, 2],
-        settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
-                  "node_count": len(beam.stations_m)},
-    )
+    return engine_response(ENGINE, params, height_m, {
+        "time_s": data["deflection"][:, 0],
+        "midspan_deflection_m": -data["deflection"][:, 2],
+        "midspan_moment_Nm": beam.midspan_moment_Nm(data),
+        "front_tire_force_N": -data["front_force"][:, 2],
+        "rear_tire_force_N": -data["rear_force"][:, 2],
+        "front_tire_compression_m": -data["front_displacement"][:, 2],
+        "rear_tire_compression_m": -data["rear_displacement"][:, 2],
+    }, settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
+                 "step_used_s": step_s, "node_count": len(beam.stations_m)},
+       attached=attached_tires(settings.front_tire))

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from models.cli import add_parameter_arguments, fail, parameters_from_args, print_engine_summary
 
-from ..common import EngineError
+from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
 from .model import MujocoSettings, export_mjcf, simulate_drop
 
 
@@ -17,14 +17,19 @@ def main(argv=None) -> None:
     parser.add_argument("--export", metavar="FILE.xml", help="write the MJCF model (at --height, default 0) and stop")
     defaults = MujocoSettings()
     parser.add_argument("--links", type=int, default=defaults.link_count, help="links in the beam chain")
-    parser.add_argument("--step", type=float, default=defaults.step_s, help="time step [s]")
+    parser.add_argument("--step", type=float, default=None,
+                        help="time step [s] (default: the largest stable step up to 0.1 ms)")
     parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
     parser.add_argument("--output-step", type=float, default=defaults.output_step_s, help="output interval [s]")
+    parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
+    parser.add_argument("--front-tire", choices=TIRE_LAWS, default=defaults.front_tire,
+                        help="front tire law (two_sided: the first release's, which can pull)")
     args = parser.parse_args(argv)
     params = parameters_from_args(args)
     try:
         settings = MujocoSettings(link_count=args.links, step_s=args.step, duration_s=args.duration,
-                                  output_step_s=args.output_step)
+                                  output_step_s=args.output_step, beam_damping=args.beam_damping,
+                                  front_tire=args.front_tire)
         if args.export:
             Path(args.export).write_text(export_mjcf(params, args.height or 0.0, settings))
             print(f"wrote {args.export}")

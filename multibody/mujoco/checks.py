@@ -3,36 +3,46 @@
 import mujoco
 import numpy as np
 
-from .mjcf import CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n, beam_mjcf, body_name, chain_layout
+from .mjcf import (
+    CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n, beam_mjcf, body_name, chain_layout, damper_anchors_mjcf,
+    damper_tendons_mjcf,
+)
 from .model import solve_static
 
 START_PENETRATION_M = 0.01
 
 
-def beam_model(params, settings, hinge_damping_ratio: float = 0.0):
-    """(model, data, layout) of the supported chain with no vehicle and no gravity load."""
+def beam_model(params, settings):
+    """(model, data, layout) of the supported chain with no vehicle and no gravity load.
+
+    The beam is damped by the parameter set's damping ratio with settings.beam_damping.
+    """
     layout = chain_layout(params, settings.link_count)
+    step = settings.first_step_s
+    zeta = params.bridge.damping_ratio
+    dampers = settings.beam_damping == "mass_proportional" and zeta > 0
     xml = f"""<mujoco>
-  <option timestep="{_n(settings.step_s)}" integrator="implicitfast"/>
-  <worldbody>{beam_mjcf(params, layout, hinge_damping_ratio)}</worldbody>
+  <option timestep="{_n(step)}" integrator="Euler"/>
+  <worldbody>{beam_mjcf(params, layout, zeta, settings.beam_damping)}{damper_anchors_mjcf(layout) if dampers else ""}</worldbody>
   <equality><connect body1="{body_name(0)}" anchor="{_n(-layout.lengths_m[0])} 0 0"
-    solref="{_n(CONNECT_TIMECONST_STEPS * settings.step_s)} 1" solimp="{NEAR_HARD_IMPEDANCE} {NEAR_HARD_IMPEDANCE} 0.001"/></equality>
+    solref="{_n(CONNECT_TIMECONST_STEPS * step)} 1" solimp="{NEAR_HARD_IMPEDANCE} {NEAR_HARD_IMPEDANCE} 0.001"/></equality>
+  <tendon>{damper_tendons_mjcf(params, layout, zeta) if dampers else ""}</tendon>
 </mujoco>"""
     model = mujoco.MjModel.from_xml_string(xml)
     return model, mujoco.MjData(model), layout
 
 
-def beam_modes(params, settings, count: int, hinge_damping_ratio: float = 0.0) -> np.ndarray:
+def beam_modes(params, settings, count: int) -> np.ndarray:
     """Lowest `count` continuous-time eigenvalues lambda (Im > 0) of the chain [1/s].
 
     From the one-step transition matrix: each eigenvalue z is exp(lambda dt). The
     support constraint's own modes lie far above the bending ones.
     """
-    model, data, _ = beam_model(params, settings, hinge_damping_ratio)
+    model, data, _ = beam_model(params, settings)
     mujoco.mj_forward(model, data)
     transition = np.zeros((2 * model.nv, 2 * model.nv))
     mujoco.mjd_transitionFD(model, data, 1e-8, True, transition, None, None, None)
-    eigenvalues = np.log(np.linalg.eigvals(transition).astype(complex)) / settings.step_s
+    eigenvalues = np.log(np.linalg.eigvals(transition).astype(complex)) / model.opt.timestep
     oscillating = eigenvalues[eigenvalues.imag > 1e-6]
     return oscillating[np.argsort(np.abs(oscillating))][:count]
 
@@ -43,7 +53,7 @@ def beam_natural_frequencies_hz(params, settings, count: int) -> np.ndarray:
 
 
 def beam_point_load_deflection_m(params, settings, load_N: float) -> float:
-    """Static mid-span deflection (down) under a downward point load at mid-span."""
+    """Static mid-span deflection (down) under a downward point load at mid-span (undamped chain)."""
     model, data, layout = beam_model(params, settings)
     mid = layout.station(params.bridge.span_m / 2.0)
     body = model.body(body_name(mid - 1)).id
@@ -56,23 +66,23 @@ def beam_point_load_deflection_m(params, settings, load_N: float) -> float:
 def resting_on_contact(params, settings) -> dict:
     """Static state of the vehicle standing on the deck through the calibrated contact (h = 0).
 
-    Returns tire compressions [m] (rear: contact penetration; front: tendon) and the
-    mid-span deflection [m], down.
+    Returns tire compressions [m] (contact penetrations, or the front tendon's if it is
+    two-sided), the tire forces [N] and the mid-span deflection [m], down.
     """
-    from .mjcf import WHEEL_HEIGHT_M
-    from .model import BumpModel, calibrate_rear_tire
+    from .model import BumpModel, calibrate_tires
 
     bump = BumpModel(params, 0.0, settings)
-    calibrate_rear_tire(bump)
+    calibrate_tires(bump)
     bump.initial_pose()
-    bump.remove_obstacle()
-    bump.data.qpos[bump.rear_wheel_z] = -START_PENETRATION_M  # Newton needs the tire in contact
+    bump.release()
+    for joint in bump.wheel_z.values():
+        bump.data.qpos[joint] = -START_PENETRATION_M  # Newton needs the tires in contact
     solve_static(bump.model, bump.data)
-    data = bump.data
-    if data.ncon != 1:
-        raise AssertionError(f"expected one rear tire contact, found {data.ncon}")
+    if bump.data.ncon != len(bump.contact_tires):
+        raise AssertionError(f"expected {len(bump.contact_tires)} tire contacts, found {bump.data.ncon}")
+    compressions, forces = bump.tire_compressions_m(), bump.tire_forces_N()
     return {
-        "rear_compression_m": -float(data.contact[0].dist),
-        "front_compression_m": WHEEL_HEIGHT_M - float(data.ten_length[bump.tendon["front_tire"]]),
-        "midspan_deflection_m": -float(data.xpos[bump.midspan_body][2]),
+        "rear_compression_m": compressions["rear"], "front_compression_m": compressions["front"],
+        "rear_force_N": forces["rear"], "front_force_N": forces["front"],
+        "midspan_deflection_m": -float(bump.data.xpos[bump.midspan_body][2]),
     }

@@ -7,11 +7,22 @@ Plane x-z (x along the span from the pin, z up); every hinge turns about +y.
   ends would lock a chain of inextensible links). Link i carries mass (m/phi) dx_i and
   rotational inertia (m/phi) dx_i^3 / 12; the hinge between links of lengths dx_a, dx_b
   has stiffness (EI/phi) / ((dx_a + dx_b) / 2). gravcomp cancels the beam's self-weight.
+- Beam damping (multibody/common.py): "mass_proportional", a vertical damper from
+  each link's mass centre to a world anchor DAMPER_ANCHOR_DEPTH_M below it (spatial
+  tendon), 2 zeta omega_1 times the link's mass (Eq. 1's C dy/dt); or
+  "stiffness_proportional", hinge damping 2 zeta k / omega_1.
 - Vehicle: wheels on vertical slides, the body on a vertical slide and a pitch hinge;
-  suspensions and the front tire are spatial tendons (linear spring-dampers). The
-  rear tire is the frictionless contact pair (condim 1) of the rear wheel's sphere and
-  a small deck geom on the link ending at x = c, which cannot pull. A tendon
-  `obstacle` holds the rear tire on the obstacle of height h in the static state.
+  suspensions are spatial tendons (linear spring-dampers). Each tire is the
+  frictionless contact pair (condim 1) of its wheel's sphere and a small deck geom on
+  the link under the axle, which cannot pull. In the static state the tires are
+  tendons (two-sided): `obstacle` holds the rear tire on the obstacle of height h,
+  `front_tire_static` the front tire on the deck; release turns them off and the
+  contacts on. With front_tire = "two_sided" the front tire stays a tendon.
+- Integrator "Euler": semi-implicit, joint (hinge) damping implicit. The chain's mass
+  matrix is dense, so "implicitfast" with the dampers' tendon damping costs a dense
+  factorisation per step (3x slower at 60 links) and gave a 0.06 % step error at
+  0.1 ms where Euler gives 0.01 %; the dampers (2 zeta omega_1 dt ~ 1e-3) need no
+  implicit treatment.
 """
 
 from dataclasses import dataclass
@@ -25,6 +36,7 @@ BODY_HEIGHT_M = 1.5    # body mass centre above the deck in the reference state
 DECK_GEOM_HALF_SIZE_M = (0.05, 0.5, 0.05)
 CONNECT_TIMECONST_STEPS = 2.0  # equality solref time constant, in time steps (MuJoCo's minimum)
 NEAR_HARD_IMPEDANCE = 0.9999   # solimp of the pin: the equality is nearly hard
+DAMPER_ANCHOR_DEPTH_M = 10.0   # mass-proportional dampers: world anchors this far below the links
 
 
 @dataclass(frozen=True)
@@ -68,15 +80,18 @@ def body_name(link: int) -> str:
     return f"link{link}"
 
 
-def beam_mjcf(params, layout: ChainLayout, hinge_damping_ratio: float) -> str:
+def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: str) -> str:
     """The chain: bodies nested from the roller (last link) down to the pinned first link.
 
-    Hinge damping is stiffness-proportional, d = 2 zeta k / omega_1, so mode 1 has the
-    damping ratio zeta and mode n about zeta omega_n / omega_1.
+    With "stiffness_proportional" the hinges carry d = 2 zeta k / omega_1, so mode 1 has
+    the damping ratio zeta and mode n about zeta omega_n / omega_1; with
+    "mass_proportional" the hinges are undamped (the dampers are in damper_tendons_mjcf)
+    and each link carries a site "damper{j}" at its mass centre.
     """
     mass_per_length, bending = equivalent_beam(params)
     stiffness = layout.hinge_stiffness_Nm_rad(bending)
     omega_1 = params.bridge.natural_frequency_rad_s(1)
+    hinge_damping_ratio = damping_ratio if beam_damping == "stiffness_proportional" else 0.0
     lengths = layout.lengths_m
     count = len(lengths)
     parts = []
@@ -97,8 +112,26 @@ def beam_mjcf(params, layout: ChainLayout, hinge_damping_ratio: float) -> str:
             f'<body name="{body_name(j)}" pos="{pos}" gravcomp="1">{joints}'
             f'<inertial pos="{_n(-lengths[j] / 2.0)} 0 0" mass="{_n(mass)}" diaginertia="{_n(inertia)} {_n(inertia)} {_n(inertia)}"/>'
             f'<site name="{body_name(j)}_end" pos="0 0 0"/>'
+            f'<site name="damper{j}" pos="{_n(-lengths[j] / 2.0)} 0 0"/>'
         )
     return "\n".join(parts) + "</body>" * count
+
+
+def damper_anchors_mjcf(layout: ChainLayout) -> str:
+    """World sites below each link's mass centre (anchors of the mass-proportional dampers)."""
+    centres = 0.5 * (layout.stations_m[:-1] + layout.stations_m[1:])
+    return "".join(f'<site name="damper{j}_anchor" pos="{_n(x)} 0 {_n(-DAMPER_ANCHOR_DEPTH_M)}"/>'
+                   for j, x in enumerate(centres))
+
+
+def damper_tendons_mjcf(params, layout: ChainLayout, damping_ratio: float) -> str:
+    """Eq. 1's C dy/dt per link: a vertical damper 2 zeta omega_1 (m/phi) dx_j to the world."""
+    mass_per_length, _ = equivalent_beam(params)
+    rate = 2.0 * damping_ratio * params.bridge.natural_frequency_rad_s(1)
+    return "\n    ".join(
+        f'<spatial name="damper{j}" damping="{_n(rate * mass_per_length * dx)}">'
+        f'<site site="damper{j}_anchor"/><site site="damper{j}"/></spatial>'
+        for j, dx in enumerate(layout.lengths_m))
 
 
 def vehicle_mjcf(params) -> str:
@@ -111,6 +144,7 @@ def vehicle_mjcf(params) -> str:
     <body name="front_wheel" pos="{_n(front)} 0 {WHEEL_HEIGHT_M}">
       <joint name="front_wheel_z" type="slide" axis="0 0 1"/>
       <inertial pos="0 0 0" mass="{_n(v.front_wheel_mass_kg)}" diaginertia="1 1 1"/>
+      <geom name="front_tire" type="sphere" size="{radius}" mass="0"/>
       <site name="front_wheel"/>
     </body>
     <body name="rear_wheel" pos="{_n(rear)} 0 {WHEEL_HEIGHT_M}">
@@ -129,13 +163,18 @@ def vehicle_mjcf(params) -> str:
 
 
 def deck_attachments_mjcf(params, layout: ChainLayout) -> dict[int, str]:
-    """Sites and the rear contact geom, keyed by the link body they belong to."""
+    """Sites and contact geoms under the axles, keyed by the link body they belong to."""
     rear_link = layout.station(params.rear_axle_x_m) - 1  # link ending at x = c (frame at c)
     front_link = layout.link_containing(params.front_axle_x_m)
     front_local = params.front_axle_x_m - layout.stations_m[front_link + 1]
     hx, hy, hz = DECK_GEOM_HALF_SIZE_M
-    items = {rear_link: f'<site name="deck_rear" pos="0 0 0"/><geom name="deck_rear" type="box" size="{hx} {hy} {hz}" pos="0 0 {-hz}" mass="0"/>'}
-    items[front_link] = items.get(front_link, "") + f'<site name="deck_front" pos="{_n(front_local)} 0 0"/>'
+
+    def deck(name, x_local):
+        return (f'<site name="{name}" pos="{_n(x_local)} 0 0"/>'
+                f'<geom name="{name}" type="box" size="{hx} {hy} {hz}" pos="{_n(x_local)} 0 {-hz}" mass="0"/>')
+
+    items = {rear_link: deck("deck_rear", 0.0)}
+    items[front_link] = items.get(front_link, "") + deck("deck_front", front_local)
     return items
 
 
@@ -152,18 +191,23 @@ def tendons_mjcf(params, height_m: float) -> str:
                v.front_suspension_damping_N_s_m, suspension, "k_t1, c_t1"),
         spring("rear_suspension", "rear_wheel", "body_rear", v.rear_suspension_stiffness_N_m,
                v.rear_suspension_damping_N_s_m, suspension, "k_t2, c_t2"),
-        spring("front_tire", "deck_front", "front_wheel", v.front_tire_stiffness_N_m,
-               v.front_tire_damping_N_s_m, WHEEL_HEIGHT_M, "k_a1, c_a1"),
+        spring("front_tire_static", "deck_front", "front_wheel", v.front_tire_stiffness_N_m,
+               v.front_tire_damping_N_s_m, WHEEL_HEIGHT_M, "k_a1, c_a1: front tire in the static state (and for ever if two-sided)"),
         spring("obstacle", "deck_rear", "rear_wheel", v.rear_tire_stiffness_N_m,
                v.rear_tire_damping_N_s_m, WHEEL_HEIGHT_M + height_m,
                "rear tire standing on the obstacle of height h (static state only)"),
     ])
 
 
-def model_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, hinge_damping_ratio: float,
-               contact_solref=(-1.0, -0.0), contact_impedance: float = 1e-3) -> str:
-    """The whole MJCF document, with the sources of the values as comments."""
-    beam = beam_mjcf(params, layout, hinge_damping_ratio)
+def model_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, beam_damping: str,
+               front_tire: str = "compression_only", contact_solrefs=None, contact_impedance: float = 1e-3) -> str:
+    """The whole MJCF document, with the sources of the values as comments.
+
+    contact_solrefs: {"front": (-k', -b'), "rear": (-k', -b')}, the calibrated direct solrefs.
+    With front_tire = "two_sided" there is no front contact pair (the tendon stays).
+    """
+    zeta = params.bridge.damping_ratio
+    beam = beam_mjcf(params, layout, zeta, beam_damping)
     for link, extra in deck_attachments_mjcf(params, layout).items():
         marker = f'<site name="{body_name(link)}_end" pos="0 0 0"/>'
         beam = beam.replace(marker, marker + extra, 1)
@@ -173,15 +217,27 @@ def model_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, hing
                              for key, value in params.values().items() if value is not None)
     source_lines = source_lines.replace("--", "- -")  # "--" may not stand in an XML comment
     d = contact_impedance
+    solrefs = contact_solrefs or {"front": (-1.0, -0.0), "rear": (-1.0, -0.0)}
+    mass_dampers = beam_damping == "mass_proportional" and zeta > 0
+    anchors = damper_anchors_mjcf(layout) if mass_dampers else ""
+    dampers = damper_tendons_mjcf(params, layout, zeta) if mass_dampers else ""
+
+    def pair(tire, source):
+        k, b = solrefs[tire]
+        return (f'<!-- {source}: direct solref calibrated per unit inverse mass; constant small impedance -->\n'
+                f'    <pair name="{tire}_tire" geom1="deck_{tire}" geom2="{tire}_tire" condim="1" margin="0" '
+                f'solref="{_n(k)} {_n(b)}" solimp="{_n(d)} {_n(d)} 0.001 0.5 2"/>')
+
     return f"""<mujoco model="vehicle bump test">
 <!-- {params.name.replace("--", "- -")}
 {source_lines}
 Beam: m/phi and EI/phi (phi = distribution coefficient); girder moment = phi x hinge moment. -->
   <compiler angle="radian"/>
-  <option timestep="{_n(step_s)}" integrator="implicitfast" gravity="0 0 {_n(-g)}" cone="pyramidal"/>
+  <option timestep="{_n(step_s)}" integrator="Euler" gravity="0 0 {_n(-g)}" cone="pyramidal"/>
   <default><geom contype="0" conaffinity="0"/></default>
   <worldbody>
     {beam}
+    {anchors}
     {vehicle_mjcf(params)}
   </worldbody>
   <equality>
@@ -191,11 +247,11 @@ Beam: m/phi and EI/phi (phi = distribution coefficient); girder moment = phi x h
   </equality>
   <tendon>
     {tendons_mjcf(params, height_m)}
+    {dampers}
   </tendon>
   <contact>
-    <!-- rear tire k_a2, c_a2: direct solref calibrated per unit inverse mass; constant small impedance -->
-    <pair name="rear_tire" geom1="deck_rear" geom2="rear_tire" condim="1" margin="0"
-          solref="{_n(contact_solref[0])} {_n(contact_solref[1])}" solimp="{_n(d)} {_n(d)} 0.001 0.5 2"/>
+    {pair("front", "front tire k_a1, c_a1") if front_tire == "compression_only" else ""}
+    {pair("rear", "rear tire k_a2, c_a2")}
   </contact>
 </mujoco>
 """

@@ -1,11 +1,12 @@
-"""MuJoCo model of the bump test: a chain of rigid links, the half-car, a contact rear tire.
+"""MuJoCo model of the bump test: a chain of rigid links, the half-car, contact tires.
 
     response = simulate_drop(params, height_m=0.25, settings=MujocoSettings())
 
 Procedure (as the Exudyn model): the static state with the rear tire on the obstacle
-(the `obstacle` tendon, two-sided, reaction into the deck at x = c; contacts off),
-found by Newton's method on qacc(q) = 0; then the obstacle is removed (tendon off,
-contact on) and the system is stepped in blocks, one block per output sample.
+(tendons `obstacle` and `front_tire_static`, two-sided, contacts off), found by
+Newton's method on qacc(q) = 0; the step is checked (or chosen) by the spectral
+radius of the one-step transition matrix there; then the tires are released (tendons
+off, contacts on) and the system is stepped in blocks, one block per output sample.
 """
 
 import math
@@ -16,43 +17,69 @@ import numpy as np
 
 from models.response import Response
 
-from ..common import EngineError, check_axles_inside_span, check_positive, engine_response, equivalent_beam
+from ..common import (
+    BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
+    equivalent_beam,
+)
 from .mjcf import WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
 
 ENGINE = "mujoco"
+TIRES = ("front", "rear")
 CONTACT_IMPEDANCE = 1e-4      # solimp d: the solver's own share of the contact force is ~d
 STATIC_TOLERANCE = 1e-12      # Newton step norm [m, rad] at which the static state is accepted
 STATIC_MAX_ITERATIONS = 20
 FD_STEP = 1e-7                # finite-difference step of the static Jacobian [m, rad]
 PROBE_PENETRATION_M = 1e-2
 PROBE_RATE_M_S = 1.0
+PROBE_LIFT_M = 0.2            # the other wheel is held this far above the deck while one tire is probed
+FIRST_STEP_S = 1e-4           # the automatic step starts here (or just below, to divide the output step)
+MIN_STEP_S = 1e-7             # the automatic step gives up below this
+STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
+GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
 
 
 @dataclass(frozen=True)
 class MujocoSettings:
-    """Numerical settings of the MuJoCo model (see the convergence test for the defaults)."""
+    """Numerical settings of the MuJoCo model (see the convergence test for the defaults).
+
+    step_s None: the largest output_step_s / (n 2^k) <= FIRST_STEP_S whose one-step
+    transition is stable (spectral radius <= 1 + STABILITY_TOLERANCE); a given step that
+    is not stable is refused with an EngineError.
+    """
 
     link_count: int = 30
-    step_s: float = 1e-4
+    step_s: float | None = None
     duration_s: float = 2.0
     output_step_s: float = 1e-3
+    beam_damping: str = "mass_proportional"
+    front_tire: str = "compression_only"
 
     def __post_init__(self):
         check_positive("link_count", self.link_count, integer=True)
         if self.link_count < 6:
             raise ValueError(f"link_count = {self.link_count}: expected at least 6 links (a chain of fewer cannot bend like the beam)")
-        for name in ("step_s", "duration_s", "output_step_s"):
+        for name in ("duration_s", "output_step_s"):
             check_positive(name, getattr(self, name))
-        if not self.step_s <= self.output_step_s <= self.duration_s:
-            raise ValueError(f"output_step_s = {self.output_step_s} s: expected between step_s = {self.step_s} s "
-                             f"and duration_s = {self.duration_s} s")
-        ratio = self.output_step_s / self.step_s
-        if abs(ratio - round(ratio)) > 1e-6 * ratio:
-            raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
+        if self.output_step_s > self.duration_s:
+            raise ValueError(f"output_step_s = {self.output_step_s} s: expected at most duration_s = {self.duration_s} s")
+        if self.step_s is not None:
+            check_positive("step_s", self.step_s)
+            ratio = self.output_step_s / self.step_s
+            if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+                raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
+        if self.beam_damping not in BEAM_DAMPING:
+            raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
+        if self.front_tire not in TIRE_LAWS:
+            raise ValueError(f"front_tire = {self.front_tire!r}: expected one of {TIRE_LAWS}")
+
+    def check_inputs(self, params) -> None:
+        """A ValueError for what this model refuses in a parameter set (before any computation)."""
+        check_axles_inside_span(params, ENGINE)
 
     @property
-    def steps_per_output(self) -> int:
-        return int(round(self.output_step_s / self.step_s))
+    def first_step_s(self) -> float:
+        """The given step, or the first automatic candidate (divides the output step)."""
+        return self.step_s or self.output_step_s / math.ceil(self.output_step_s / FIRST_STEP_S - 1e-9)
 
     @property
     def output_count(self) -> int:
@@ -60,18 +87,17 @@ class MujocoSettings:
 
 
 class BumpModel:
-    """A compiled MJCF model of one parameter set at one height, with its named parts."""
+    """A compiled MJCF model of one parameter set at one height and step, with its named parts."""
 
-    def __init__(self, params, height_m: float, settings: MujocoSettings):
-        if not math.isfinite(height_m) or height_m < 0:
-            raise ValueError(f"height_m = {height_m!r}: expected a finite bump height >= 0 m")
-        check_axles_inside_span(params, ENGINE)
+    def __init__(self, params, height_m: float, settings: MujocoSettings, step_s: float | None = None):
+        settings.check_inputs(params)
         self.params = params
-        self.height_m = height_m
+        self.height_m = params.check_bump_height(height_m)
         self.settings = settings
+        self.step_s = step_s or settings.first_step_s
         self.layout: ChainLayout = chain_layout(params, settings.link_count)
-        self.xml = model_mjcf(params, self.layout, height_m, settings.step_s, params.bridge.damping_ratio,
-                              contact_impedance=CONTACT_IMPEDANCE)
+        self.xml = model_mjcf(params, self.layout, self.height_m, self.step_s, settings.beam_damping,
+                              settings.front_tire, contact_impedance=CONTACT_IMPEDANCE)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         midspan_station = self.layout.station(params.bridge.span_m / 2.0)
@@ -81,17 +107,23 @@ class BumpModel:
         hinge_k = self.layout.hinge_stiffness_Nm_rad(bending)[midspan_station - 1]
         # girder moment = phi x hinge moment; a sagging chain turns the hinge positively about +y
         self.moment_per_radian = params.bridge.distribution_coefficient * hinge_k
-        self.tendon = {name: self.model.tendon(name).id for name in ("front_tire", "obstacle")}
-        self.rear_wheel_z = self.model.joint("rear_wheel_z").qposadr[0]
+        self.tendon = {name: self.model.tendon(name).id for name in ("front_tire_static", "obstacle")}
+        self.wheel_z = {tire: self.model.joint(f"{tire}_wheel_z").qposadr[0] for tire in TIRES}
+        self.contact_tires = TIRES if settings.front_tire == "compression_only" else ("rear",)
+        self.pair = {tire: self.model.pair(f"{tire}_tire").id for tire in self.contact_tires}
+        self.geoms = {tire: (self.model.geom(f"deck_{tire}").id, self.model.geom(f"{tire}_tire").id) for tire in TIRES}
 
     def set_contact(self, enabled: bool) -> None:
         flags = self.model.opt.disableflags
         bit = int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         self.model.opt.disableflags = flags & ~bit if enabled else flags | bit
 
-    def remove_obstacle(self) -> None:
-        self.model.tendon_stiffness[self.tendon["obstacle"]] = 0.0
-        self.model.tendon_damping[self.tendon["obstacle"]] = 0.0
+    def release(self) -> None:
+        """The obstacle is removed; the tires that can separate become contacts."""
+        static = ["obstacle"] + (["front_tire_static"] if "front" in self.contact_tires else [])
+        for name in static:
+            self.model.tendon_stiffness[self.tendon[name]] = 0.0
+            self.model.tendon_damping[self.tendon[name]] = 0.0
         self.set_contact(True)
 
     def initial_pose(self) -> None:
@@ -99,54 +131,82 @@ class BumpModel:
         v = self.params.vehicle
         qpos = self.data.qpos
         qpos[:] = 0.0
-        qpos[self.rear_wheel_z] = self.height_m
+        qpos[self.wheel_z["rear"]] = self.height_m
         qpos[self.model.joint("body_z").qposadr[0]] = self.height_m * v.front_axle_to_body_centre_m / v.axle_spacing_m
         qpos[self.model.joint("body_pitch").qposadr[0]] = math.asin(self.height_m / v.axle_spacing_m)
         self.data.qvel[:] = 0.0
 
+    def tire_forces_N(self) -> dict[str, float]:
+        """Force of each tire, compression positive: contact normal force, or the two-sided tendon's."""
+        m, d = self.model, self.data
+        forces = {tire: 0.0 for tire in TIRES}
+        wrench = np.zeros(6)
+        deck_to_tire = {self.geoms[tire][0]: tire for tire in self.contact_tires}
+        for i in range(d.ncon):
+            tire = next((deck_to_tire[g] for g in d.contact.geom[i] if g in deck_to_tire), None)  # either order
+            if tire is not None:
+                mujoco.mj_contactForce(m, d, i, wrench)
+                forces[tire] += wrench[0]
+        if "front" not in self.contact_tires:
+            v = self.params.vehicle
+            tendon = self.tendon["front_tire_static"]
+            forces["front"] = (v.front_tire_stiffness_N_m * (WHEEL_HEIGHT_M - d.ten_length[tendon])
+                               - v.front_tire_damping_N_s_m * d.ten_velocity[tendon])
+        return forces
 
-def calibrate_rear_tire(bump: BumpModel) -> tuple[float, float]:
-    """Direct solref (-k', -b') whose contact force is k_a2 penetration + c_a2 rate [N].
+    def tire_compressions_m(self) -> dict[str, float]:
+        """Compression of each tire [m]: the penetration of wheel sphere and deck geom (negative: a gap)."""
+        if "front" not in self.contact_tires:
+            compressions = {"front": WHEEL_HEIGHT_M - float(self.data.ten_length[self.tendon["front_tire_static"]])}
+        else:
+            compressions = {}
+        for tire in self.contact_tires:
+            deck, wheel = self.geoms[tire]
+            compressions[tire] = -mujoco.mj_geomDistance(self.model, self.data, deck, wheel, GAP_SEARCH_M, None)
+        return compressions
+
+
+def calibrate_tires(bump: BumpModel) -> dict[str, tuple[float, float]]:
+    """Direct solref (-k', -b') per contact tire whose force is k_a penetration + c_a rate [N].
 
     The contact force is linear in solref's stiffness and damping entries (the solver's
-    a0 term cancels in differences), so two probes each give the force per unit entry
-    at the actual inverse mass and impedance of the contact.
+    a0 term cancels in differences), so two probes per tire each give the force per unit
+    entry at the actual inverse mass and impedance of the contact. The other wheel is
+    lifted clear of the deck while one tire is probed.
     """
     m, d = bump.model, bump.data
-    pair = m.pair("rear_tire").id
     saved_qpos, saved_flags = d.qpos.copy(), m.opt.disableflags
+    saved_stiffness = m.tendon_stiffness.copy()
     bump.set_contact(True)
-    m.tendon_stiffness[bump.tendon["obstacle"]] = 0.0
-    d.qpos[:] = 0.0
-    d.qpos[bump.rear_wheel_z] = -PROBE_PENETRATION_M
-
-    def force(stiffness, damping, rate):
-        m.pair_solref[pair] = [-stiffness, -damping]
-        d.qvel[:] = 0.0
-        d.qvel[m.joint("rear_wheel_z").dofadr[0]] = -rate
-        mujoco.mj_forward(m, d)
-        return _rear_contact_force(m, d)
-
-    per_stiffness = (force(2.0, 0.0, 0.0) - force(1.0, 0.0, 0.0)) / PROBE_PENETRATION_M
-    per_damping = (force(1.0, 2.0, PROBE_RATE_M_S) - force(1.0, 1.0, PROBE_RATE_M_S)) / PROBE_RATE_M_S
+    m.tendon_stiffness[list(bump.tendon.values())] = 0.0
     v = bump.params.vehicle
-    solref = (float(-v.rear_tire_stiffness_N_m / per_stiffness), float(-v.rear_tire_damping_N_s_m / per_damping))
-    m.pair_solref[pair] = solref
-    m.tendon_stiffness[bump.tendon["obstacle"]] = v.rear_tire_stiffness_N_m
+    targets = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+               "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+    solrefs = {}
+    for tire in bump.contact_tires:
+        pair = bump.pair[tire]
+        d.qpos[:] = 0.0
+        for other, joint in bump.wheel_z.items():
+            d.qpos[joint] = -PROBE_PENETRATION_M if other == tire else PROBE_LIFT_M
+        dof = m.joint(f"{tire}_wheel_z").dofadr[0]
+
+        def force(stiffness, damping, rate):
+            m.pair_solref[pair] = [-stiffness, -damping]
+            d.qvel[:] = 0.0
+            d.qvel[dof] = -rate
+            mujoco.mj_forward(m, d)
+            return bump.tire_forces_N()[tire]
+
+        per_stiffness = (force(2.0, 0.0, 0.0) - force(1.0, 0.0, 0.0)) / PROBE_PENETRATION_M
+        per_damping = (force(1.0, 2.0, PROBE_RATE_M_S) - force(1.0, 1.0, PROBE_RATE_M_S)) / PROBE_RATE_M_S
+        stiffness, damping = targets[tire]
+        solrefs[tire] = (float(-stiffness / per_stiffness), float(-damping / per_damping))
+        m.pair_solref[pair] = solrefs[tire]
+    m.tendon_stiffness[:] = saved_stiffness
     m.opt.disableflags = saved_flags
     d.qpos[:] = saved_qpos
     d.qvel[:] = 0.0
-    return solref
-
-
-def _rear_contact_force(m, d) -> float:
-    """Normal force of the rear tire contact [N] (0 when not touching)."""
-    wrench = np.zeros(6)
-    total = 0.0
-    for i in range(d.ncon):
-        mujoco.mj_contactForce(m, d, i, wrench)
-        total += wrench[0]
-    return total
+    return solrefs
 
 
 def solve_static(m, d) -> int:
@@ -174,60 +234,76 @@ def solve_static(m, d) -> int:
     raise EngineError(ENGINE, 0.0, f"static state not found in {STATIC_MAX_ITERATIONS} Newton iterations")
 
 
-def check_step_is_stable(m, d, link_count: int) -> float:
-    """Spectral radius of the one-step transition matrix; a ValueError if it exceeds 1."""
+def transition_spectral_radius(m, d) -> float:
+    """Largest |eigenvalue| of the one-step transition matrix at the current state (> 1: unstable)."""
     transition = np.zeros((2 * m.nv, 2 * m.nv))
     mujoco.mjd_transitionFD(m, d, 1e-6, True, transition, None, None, None)
-    radius = float(np.max(np.abs(np.linalg.eigvals(transition))))
-    if radius > 1.0 + 1e-9:
-        raise ValueError(
-            f"step_s = {m.opt.timestep} s is unstable for {link_count} links "
-            f"(transition spectral radius {radius:.6f} > 1): use a smaller step or fewer links"
-        )
-    return radius
+    return float(np.max(np.abs(np.linalg.eigvals(transition))))
+
+
+def static_model(params, height_m: float, settings: MujocoSettings) -> tuple[BumpModel, float]:
+    """The model in its static state on the obstacle, at a stable step; and its spectral radius.
+
+    A given step that is unstable is an EngineError; the automatic step halves until stable.
+    """
+    step = settings.first_step_s
+    while True:
+        bump = BumpModel(params, height_m, settings, step)
+        calibrate_tires(bump)
+        bump.set_contact(False)
+        bump.initial_pose()
+        solve_static(bump.model, bump.data)
+        radius = transition_spectral_radius(bump.model, bump.data)
+        if radius <= 1.0 + STABILITY_TOLERANCE:
+            return bump, radius
+        if settings.step_s is not None:
+            raise EngineError(ENGINE, 0.0, f"step_s = {step} s is unstable for {settings.link_count} links "
+                              f"(transition spectral radius {radius:.6f} > 1): use a smaller step, fewer links, "
+                              "or leave the step to the model")
+        step /= 2.0
+        if step < MIN_STEP_S:
+            raise EngineError(ENGINE, 0.0, f"no stable step down to {MIN_STEP_S} s for {settings.link_count} links")
 
 
 def simulate_drop(params, height_m: float, settings: MujocoSettings = MujocoSettings()) -> Response:
     """Static state on the obstacle of height h, then the drop; the shared Response."""
-    bump = BumpModel(params, height_m, settings)
-    calibrate_rear_tire(bump)
-    bump.set_contact(False)
-    bump.initial_pose()
-    solve_static(bump.model, bump.data)
-    check_step_is_stable(bump.model, bump.data, settings.link_count)
-    bump.remove_obstacle()
+    bump, radius = static_model(params, height_m, settings)
+    bump.release()
     bump.data.time = 0.0
-    return _response(bump, _step_and_record(bump))
+    return _response(bump, _step_and_record(bump), radius)
 
 
 def export_mjcf(params, height_m: float, settings: MujocoSettings = MujocoSettings()) -> str:
-    """The MJCF document with the calibrated rear tire, as simulate_drop builds it.
+    """The MJCF document with the calibrated tires, as simulate_drop builds it.
 
-    It holds the vehicle on the obstacle (tendon `obstacle`); set that tendon's
-    stiffness and damping to 0 to let the rear drop in MuJoCo's own viewer.
+    It holds the vehicle on the obstacle (tendons `obstacle` and `front_tire_static`);
+    set their stiffness and damping to 0 and enable contacts to let the rear drop.
     """
-    bump = BumpModel(params, height_m, settings)
-    solref = calibrate_rear_tire(bump)
-    return model_mjcf(params, bump.layout, height_m, settings.step_s, params.bridge.damping_ratio,
-                      contact_solref=solref, contact_impedance=CONTACT_IMPEDANCE)
+    bump, _ = static_model(params, height_m, settings)
+    solrefs = {tire: tuple(bump.model.pair_solref[bump.pair[tire]]) for tire in bump.contact_tires}
+    solrefs.setdefault("front", (-1.0, -0.0))
+    return model_mjcf(params, bump.layout, bump.height_m, bump.step_s, settings.beam_damping, settings.front_tire,
+                      contact_solrefs=solrefs, contact_impedance=CONTACT_IMPEDANCE)
 
 
 def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     m, d, s = bump.model, bump.data, bump.settings
     count = s.output_count + 1
-    record = {name: np.empty(count) for name in ("time", "deflection", "hinge", "front_length", "front_rate", "rear")}
-    front = bump.tendon["front_tire"]
+    steps_per_output = int(round(s.output_step_s / bump.step_s))
+    names = ("time", "deflection", "hinge", *(f"{tire}_{kind}" for tire in TIRES for kind in ("force", "compression")))
+    record = {name: np.empty(count) for name in names}
     for k in range(count):
         if k:
-            mujoco.mj_step(m, d, nstep=s.steps_per_output)
+            mujoco.mj_step(m, d, nstep=steps_per_output)
         mujoco.mj_forward(m, d)
         _check_health(m, d)
         record["time"][k] = k * s.output_step_s
         record["deflection"][k] = -d.xpos[bump.midspan_body][2]
         record["hinge"][k] = d.qpos[bump.midspan_hinge]
-        record["front_length"][k] = d.ten_length[front]
-        record["front_rate"][k] = d.ten_velocity[front]
-        record["rear"][k] = _rear_contact_force(m, d)
+        for tire, force in bump.tire_forces_N().items():
+            record[f"{tire}_force"][k] = force
+        for tire, compression in bump.tire_compressions_m().items():
+            record[f"{tire}_compression"][k] = compression
     return record
 
 
@@ -241,18 +317,15 @@ def _check_health(m, d) -> None:
             raise EngineError(ENGINE, d.time, f"MuJoCo warning {name} (count {warning.number})")
 
 
-def _response(bump: BumpModel, record: dict) -> Response:
-    v = bump.params.vehicle
-    front = v.front_tire_stiffness_N_m * (WHEEL_HEIGHT_M - record["front_length"]) - v.front_tire_damping_N_s_m * record["front_rate"]
-    return engine_response(
-        model=ENGINE,
-        height_m=bump.height_m,
-        times_s=record["time"],
-        deflection_m=record["deflection"],
-        moment_Nm=bump.moment_per_radian * record["hinge"],
-        front_N=front,
-        rear_N=record["rear"],
-        settings={"engine": ENGINE, "mujoco_version": mujoco.__version__, **asdict(bump.settings),
-                  "beam_damping": "stiffness_proportional"},
-    )
-
+def _response(bump: BumpModel, record: dict, spectral_radius: float) -> Response:
+    return engine_response(ENGINE, bump.params, bump.height_m, {
+        "time_s": record["time"],
+        "midspan_deflection_m": record["deflection"],
+        "midspan_moment_Nm": bump.moment_per_radian * record["hinge"],
+        "front_tire_force_N": record["front_force"],
+        "rear_tire_force_N": record["rear_force"],
+        "front_tire_compression_m": record["front_compression"],
+        "rear_tire_compression_m": record["rear_compression"],
+    }, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__, **asdict(bump.settings),
+                 "step_used_s": bump.step_s, "transition_spectral_radius": spectral_radius},
+       attached=attached_tires(bump.settings.front_tire))
