@@ -5,28 +5,31 @@
     model.moment_history(0.25, x_m=5.0)          # Eq. 17 at any section
 
 Outputs follow models/response.py: deflection down, sagging moment, tire forces in
-compression, all totals (vehicle's static part exact + dynamic modal part).
+compression, all totals. Time origin: the rear tire's landing for the rigid stage I
+readings (stages I-II give the state there); the obstacle's removal for
+stage1 = coupled_fall (the fall is integrated, as in the engines).
 """
 
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from models.contact import ContactEvents, TireEvents, negative_intervals
 from models.parameters import ParameterSet
-from models.contact import contact_events
 from models.response import Response
 
-from .beam import static_state
 from .limit import limit_height
+from .outputs import OUTPUT_NAMES, AffineRows, monitor_rows, section_rows, stack
 from .peaks import refined_maximum
+from .phases import TIRES, contact_status, integrate
 from .readings import DEFAULT_READING, Reading, reading as build_reading
-from .solvers import ExactSolver, rk4_outputs
-from .stages import StageOne, StageTwo, stage_one, stage_two
-from .system import coupled_system, output_rows
+from .solvers import ExactSolver, rk4_outputs, rk4_stability_check
+from .stages import obstacle_state, rigid_vehicle_velocity, stage_one, stage_two
+from .system import BOTH_IN_CONTACT, coupled_system
 
 SOLVERS = ("exact", "rk4")
-OUTPUT_NAMES = ("deflection", "moment", "front_tire_force", "rear_tire_force",
-                "front_tire_compression", "rear_tire_compression")
+HISTORY_NAMES = ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_N", "rear_tire_force_N",
+                 "front_tire_compression_m", "rear_tire_compression_m")
 
 
 @dataclass(frozen=True)
@@ -71,116 +74,183 @@ class AnalyticModel:
         self.reading = build_reading(reading)
         self.settings = settings
         self.system = coupled_system(params, settings.mode_count, self.reading)
-        self.state_matrix = self.system.state_matrix()
-        self.exact = ExactSolver(self.state_matrix)
-        self.midspan_rows = self._rows(params.bridge.span_m / 2.0)
-        self.static_loads = self._static_girder_loads()
+        self.monitors = monitor_rows(self.system)
+        self.midspan_m = params.bridge.span_m / 2.0
+        self._solvers, self._rows = {}, {}
+        self.switching, self.max_changes = self._switching()
+        if settings.solver == "rk4":
+            if self.switching:
+                raise ValueError(f"solver = 'rk4' integrates the paper's attached stage III only; reading "
+                                 f"{self.reading.name!r} switches tire contact: use the exact solver")
+            rk4_stability_check(self.system.state_matrix(), settings.rk4_step_s)
 
-    def _rows(self, x_m: float) -> np.ndarray:
-        rows = output_rows(self.params, self.system, x_m)
-        return np.vstack([rows[name] for name in OUTPUT_NAMES])
+    def _switching(self) -> tuple[tuple[str, ...], int]:
+        """The tires whose contact may change, and how many changes to follow."""
+        if self.reading.stage3_contact == "compression_only":
+            return TIRES, 10**9
+        if self.reading.stage1 == "coupled_fall":
+            return ("rear",), 1  # the landing that ends the fall; attached afterwards
+        return (), 0
 
-    def _static_girder_loads(self):
-        """[(x, phi W), ...]: the girder's share of the static axle loads."""
-        front, rear = self.params.static_axle_loads_N()
-        phi = self.params.bridge.distribution_coefficient
-        return [(self.params.front_axle_x_m, phi * front), (self.params.rear_axle_x_m, phi * rear)]
+    def solver_for(self, in_contact) -> ExactSolver:
+        if in_contact not in self._solvers:
+            self._solvers[in_contact] = ExactSolver(self.system.configuration(in_contact))
+        return self._solvers[in_contact]
+
+    def rows_for(self, x_m: float, in_contact, names=OUTPUT_NAMES, monitored: bool = False) -> AffineRows:
+        """The outputs `names` at section x in a configuration (after the four monitors if monitored).
+
+        Kept per key: the solvers keep their projections per rows object.
+        """
+        key = (x_m, in_contact, tuple(names), monitored)
+        if key not in self._rows:
+            rows = section_rows(self.params, self.system, x_m, in_contact, self.reading.eq17_moment).select(names)
+            self._rows[key] = stack(self.monitors, rows) if monitored else rows
+        return self._rows[key]
 
     def static_midspan(self) -> tuple[float, float]:
         """(deflection [m], moment [N m]) at mid-span under the vehicle at rest, exact."""
-        b = self.params.bridge
-        deflection, moment = static_state(b.span_m / 2.0, self.static_loads, b.span_m, b.bending_stiffness_Nm2)
-        return float(deflection), float(moment)
+        rows = section_rows(self.params, self.system, self.midspan_m, BOTH_IN_CONTACT, "modal_sum")
+        return float(rows.offsets[0]), float(rows.offsets[1])
 
-    def initial_conditions(self, height_m: float) -> tuple[StageOne, StageTwo, np.ndarray]:
-        """Stages I and II; x0 = [u = 0, u' = stage II velocities]."""
+    def initial_conditions(self, height_m: float) -> tuple[np.ndarray, tuple[bool, bool], dict]:
+        """(x0, contact at t = 0, stage summary): after stages I-II, or on the obstacle (coupled fall)."""
         height_m = self.params.check_bump_height(height_m)
+        if self.reading.stage1 == "coupled_fall":
+            state = obstacle_state(self.system, height_m)
+            values = self.monitors.rows @ state + self.monitors.offsets
+            return state, tuple(bool(c) for c in contact_status(values[:, None])[:, 0]), {}
         first = stage_one(self.params, height_m, self.reading)
         second = stage_two(self.params, first, self.settings.mode_count, self.reading)
         state = np.concatenate([np.zeros(self.system.size), second.initial_velocity])
-        return first, second, state
+        summary = {"stage_one": asdict(first), "girder_momentum_kg_m_s": second.girder_momentum_kg_m_s,
+                   "landing_vehicle_velocity": rigid_vehicle_velocity(self.params, first).tolist()}
+        return state, BOTH_IN_CONTACT, summary
 
-    def dynamic_outputs(self, height_m: float, rows: np.ndarray, times_s: np.ndarray) -> np.ndarray:
-        """Dynamic parts r . x(t) by the configured solver."""
-        return self._dynamic(self.initial_conditions(height_m)[2], rows, times_s)
+    def solve(self, height_m: float, x_m: float | None = None, names=("moment",)):
+        """The piecewise solution (phases, contact changes, the outputs `names` at x sampled on the grid)."""
+        x_m = self.midspan_m if x_m is None else x_m
+        state, in_contact, _ = self.initial_conditions(height_m)
+        return integrate(self.solver_for, lambda c: self.rows_for(x_m, c, names, monitored=True), state,
+                         in_contact, self.settings.times_s, self.switching, self.max_changes)
 
-    def _dynamic(self, state: np.ndarray, rows: np.ndarray, times_s: np.ndarray) -> np.ndarray:
+    def outputs_at(self, solution, x_m: float, names, times_s) -> np.ndarray:
+        return solution.outputs(lambda c: self.rows_for(x_m, c, names), times_s)
+
+    def _samples(self, height_m: float, x_m: float, names):
+        """(solution or None for RK4, samples (len(names), T)) on the output grid."""
         if self.settings.solver == "rk4":
-            return rk4_outputs(self.state_matrix, state, rows, self.settings.rk4_step_s, times_s)
-        return self.exact.solution(state).outputs(rows, times_s)
+            state, _, _ = self.initial_conditions(height_m)
+            rows = self.rows_for(x_m, BOTH_IN_CONTACT, names)
+            values = rk4_outputs(self.system.state_matrix(), state, rows.rows, self.settings.rk4_step_s,
+                                 self.settings.times_s)
+            return None, values + rows.offsets[:, None]
+        solution = self.solve(height_m, x_m, names)
+        return solution, solution.samples
 
-    def run(self, height_m: float):
+    def run(self, height_m: float) -> Response:
         """The shared Response at mid-span for bump height h [m]."""
         times = self.settings.times_s
-        first, second, state = self.initial_conditions(height_m)
-        dynamic = self._dynamic(state, self.midspan_rows, times)
-        static_deflection, static_moment = self.static_midspan()
-        statics = [static_deflection, static_moment, *self.params.static_axle_loads_N(),
-                   *self.params.static_tire_compressions_m()]
-        totals = dynamic + np.array(statics)[:, None]
-        peak_deflection = self._peak(state, 0, static_deflection, times, totals[0])
-        peak_moment = self._peak(state, 1, static_moment, times, totals[1])
+        solution, values = self._samples(height_m, self.midspan_m, OUTPUT_NAMES)
+        histories = dict(zip(HISTORY_NAMES, values))
+        peaks = [self._peak(solution, name, histories[f"midspan_{name}_{unit}"])
+                 for name, unit in (("deflection", "m"), ("moment", "Nm"))]
+        _, in_contact, stages = self.initial_conditions(height_m)
         return Response(
             model=f"analytic[{self.reading.name}]",
             height_m=float(height_m),
             time_s=times,
-            midspan_deflection_m=totals[0],
-            midspan_moment_Nm=totals[1],
-            front_tire_force_N=totals[2],
-            rear_tire_force_N=totals[3],
-            front_tire_compression_m=totals[4],
-            rear_tire_compression_m=totals[5],
-            contact=contact_events(self.params, times, {"front": totals[2], "rear": totals[3]},
-                                   {"front": totals[4], "rear": totals[5]}, attached=("front", "rear")),
-            peak_midspan_deflection_m=peak_deflection,
-            peak_midspan_moment_Nm=peak_moment,
-            settings=self._settings_summary(first, second),
+            **histories,
+            contact=self._contact(solution, in_contact, times, histories),
+            peak_midspan_deflection_m=peaks[0],
+            peak_midspan_moment_Nm=peaks[1],
+            settings=self._settings_summary(solution, stages),
         )
 
     def peak_midspan_moment_Nm(self, height_m: float) -> float:
         """Peak total sagging moment at mid-span for height h: the quantity of Eq. 18."""
-        times = self.settings.times_s
-        _, _, state = self.initial_conditions(height_m)
-        static_moment = self.static_midspan()[1]
-        samples = static_moment + self._dynamic(state, self.midspan_rows[1], times)[0]
-        return self._peak(state, 1, static_moment, times, samples)
+        solution, values = self._samples(height_m, self.midspan_m, ("moment",))
+        return self._peak(solution, "moment", values[0])
 
     def limit_height(self, design_moment_Nm: float):
         """Eq. 18 for this model: the h whose peak mid-span moment is the design moment."""
-        return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm)
+        return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm,
+                            max_height_m=self.params.vehicle.axle_spacing_m)
 
-    def _peak(self, state, row: int, static: float, times, samples) -> float:
-        """Largest value of an output; refined between samples by the exact solver."""
-        if self.settings.solver == "rk4":
+    def _peak(self, solution, name: str, samples) -> float:
+        """Largest value of a mid-span output; refined between samples by the exact solution."""
+        if solution is None:
             return float(np.max(samples))
-        solution = self.exact.solution(state)
-        rows = self.midspan_rows[row]
-        return refined_maximum(lambda t: static + solution.outputs(rows, t)[0], times, samples)[1]
+        return refined_maximum(lambda t: self.outputs_at(solution, self.midspan_m, (name,), t)[0],
+                               self.settings.times_s, samples)[1]
 
-    def _settings_summary(self, first: StageOne, second: StageTwo) -> dict:
-        return {
-            "reading": self.reading.name,
-            "choices": self.reading.choices(),
-            **asdict(self.settings),
-            "stage_one": asdict(first),
-            "girder_momentum_kg_m_s": second.girder_momentum_kg_m_s,
-            "eigenvector_solver": self.exact.uses_eigenvectors,
-        }
+    def _contact(self, solution, in_contact, times, histories) -> ContactEvents:
+        """Landings and lift-offs at the exact change times; tensile intervals of attached tires."""
+        changes = solution.changes if solution is not None else []
+        after_landing = ("front", "rear") if not self.switching or self.max_changes == 1 else ()
+        compressions = self.params.static_tire_compressions_m()
+        tires = []
+        for index, (tire, load) in enumerate(zip(TIRES, self.params.static_axle_loads_N())):
+            force = histories[f"{tire}_tire_force_N"]
+            tires.append(TireEvents(
+                tire=tire, starts_in_contact=in_contact[index],
+                landings_s=tuple(c.time_s for c in changes if c.tire == tire and c.kind == "landing"),
+                liftoffs_s=tuple(c.time_s for c in changes if c.tire == tire and c.kind == "lift-off"),
+                end_s=float(times[-1]), peak_force_N=float(np.max(force)), static_load_N=load,
+                peak_compression_m=float(np.max(histories[f"{tire}_tire_compression_m"])),
+                static_compression_m=compressions[index],
+                tensile_intervals_s=tuple(negative_intervals(times, force)) if tire in after_landing else (),
+            ))
+        v = self.params.vehicle
+        return ContactEvents(tires[0], tires[1], v.tire_linear_force_ratio_max, v.tire_linear_compression_ratio_max)
+
+    def _settings_summary(self, solution, stages: dict) -> dict:
+        changes = [asdict(c) for c in solution.changes] if solution is not None else []
+        return {"reading": self.reading.name, "choices": self.reading.choices(), **asdict(self.settings),
+                **stages, "contact_changes": changes,
+                "eigenvector_solver": all(s.uses_eigenvectors for s in self._solvers.values())}
 
     def moment_history(self, height_m: float, x_m: float) -> tuple[np.ndarray, np.ndarray]:
-        """(times, total sagging moment [N m]) at section x (Eq. 17), static part exact."""
-        return self._history_at(height_m, x_m, row=1)
+        """(times, total sagging moment [N m]) at section x (Eq. 17 or mode acceleration)."""
+        return self._history_at(height_m, x_m, "moment")
 
     def deflection_history(self, height_m: float, x_m: float) -> tuple[np.ndarray, np.ndarray]:
         """(times, total deflection [m], down) at section x."""
-        return self._history_at(height_m, x_m, row=0)
+        return self._history_at(height_m, x_m, "deflection")
 
-    def _history_at(self, height_m: float, x_m: float, row: int):
-        b = self.params.bridge
-        if not 0 <= x_m <= b.span_m:
-            raise ValueError(f"x_m = {x_m!r}: expected a section on the span [0, {b.span_m}] m")
-        times = self.settings.times_s
-        dynamic = self.dynamic_outputs(height_m, self._rows(x_m)[row], times)[0]
-        static = static_state(x_m, self.static_loads, b.span_m, b.bending_stiffness_Nm2)[row]
-        return times, float(static) + dynamic
+    def _history_at(self, height_m: float, x_m: float, name: str):
+        span = self.params.bridge.span_m
+        if not 0 <= x_m <= span:
+            raise ValueError(f"x_m = {x_m!r}: expected a section on the span [0, {span}] m")
+        return self.settings.times_s, self._samples(height_m, x_m, (name,))[1][0]
 
+    def energy_audit(self, height_m: float) -> dict:
+        """Drop energy, kinetic energy at landing and after stage II, and what stage II lost or created [J].
+
+        Drop energy: the potential energy the obstacle gave the vehicle, g h (m_t2 + m_b r_1 / a)
+        (Eq. 9's right-hand side). Rigid stage I: the landing velocities of Eq. 9 with the true
+        inertias; coupled fall: the state at the first rear landing.
+        """
+        v, g = self.params.vehicle, self.params.test.gravity_m_s2
+        drop = g * height_m * (v.rear_wheel_mass_kg + v.body_mass_kg * v.front_axle_to_body_centre_m / v.axle_spacing_m)
+        state, _, stages = self.initial_conditions(height_m)
+        if self.reading.stage1 == "coupled_fall":
+            solution = self.solve(height_m)
+            landings = [i for i, c in enumerate(solution.changes) if c.tire == "rear" and c.kind == "landing"]
+            landing_state = solution.phases[landings[0] + 1].solution.state(solution.changes[landings[0]].time_s) \
+                if landings else state
+            at_landing = after = self.system.kinetic_energy_J(landing_state)
+        else:
+            vehicle = np.concatenate([stages["landing_vehicle_velocity"], np.zeros(self.system.mode_count)])
+            at_landing = self.system.kinetic_energy_J(np.concatenate([np.zeros(self.system.size), vehicle]))
+            after = self.system.kinetic_energy_J(state)
+        change = sum(after) - sum(at_landing)
+        return {
+            "drop_energy_J": drop,
+            "landing_kinetic_energy_J": {"vehicle": at_landing[0], "girder": at_landing[1]},
+            "after_stage_two_kinetic_energy_J": {"vehicle": after[0], "girder": after[1], "total": sum(after)},
+            "stage_one_change_J": sum(at_landing) - drop,
+            "stage_one_change_of_drop": (sum(at_landing) - drop) / drop if drop else 0.0,
+            "stage_two_change_J": change,
+            "stage_two_change_of_drop": change / drop if drop else 0.0,
+        }

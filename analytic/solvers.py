@@ -1,60 +1,122 @@
-"""Solvers for the linear time-invariant stage III, x' = A x, x(0) = x0.
+"""Solvers for the linear time-invariant phases, x' = A x + f, x(t0) = x0.
 
-- ExactSolver / ExactSolution: x(t) = V exp(Lambda t) V^-1 x0 from the eigendecomposition of A
-  (or the matrix exponential where A's eigenvectors are ill-conditioned). It can be
-  evaluated at any t, so peaks are found between samples.
-- rk4_outputs: the paper's fixed-step classical 4th-order Runge-Kutta (Section 3.5).
+- ExactSolver / ExactSolution: x(t) from the eigendecomposition of A, exact up to
+  round-off and evaluable at any t (so peaks and contact changes are found between
+  samples). A configuration with a tire out of contact may have rigid vehicle modes
+  (K N = 0, C N = 0: e.g. the pitch about the front axle while the rear is in the air),
+  whose zero eigenvalues are defective; they are split off and solved in closed form,
+  a polynomial of second degree in t, so the remaining eigenvectors stay well
+  conditioned. Where they are not (cond > EIGENVECTOR_CONDITION_LIMIT), the matrix
+  exponential of the augmented system [[A, f], [0, 0]] is used at each time instead.
+- rk4_outputs: the paper's fixed-step classical 4th-order Runge-Kutta (Section 3.5),
+  refused where the step is unstable for the fastest eigenvalue.
 """
 
 import numpy as np
 import scipy.linalg
 
+from .outputs import AffineRows
+
 EIGENVECTOR_CONDITION_LIMIT = 1e10
 
 
 class ExactSolver:
-    """Eigendecomposition of A, computed once and shared by every initial state."""
+    """The decomposition of one configuration x' = A x + f, computed once, shared by every start state.
 
-    def __init__(self, state_matrix: np.ndarray):
-        self.state_matrix = state_matrix
-        eigenvalues, eigenvectors = np.linalg.eig(state_matrix)
-        self.uses_eigenvectors = np.linalg.cond(eigenvectors) < EIGENVECTOR_CONDITION_LIMIT
-        self.eigenvalues = eigenvalues
-        self.eigenvectors = eigenvectors
+    x = V_e c + R d: V_e the eigenvectors of the nonzero eigenvalues Lambda, R = [[N, 0], [0, N]]
+    the rigid modes' displacements and velocities. c' = Lambda c + g_e; d_pos' = d_vel + g_pos,
+    d_vel' = g_vel, with [g_e, g_pos, g_vel] the coordinates of f in that basis.
+    """
+
+    def __init__(self, configuration):
+        a, f = configuration.state_matrix, configuration.forcing
+        rigid = configuration.rigid_modes
+        eigenvalues, vectors = np.linalg.eig(a)
+        count = rigid.shape[1]
+        if count:
+            elastic = np.argsort(np.abs(eigenvalues))[2 * count:]
+            eigenvalues, vectors = eigenvalues[elastic], vectors[:, elastic]
+        zeros = np.zeros_like(rigid)
+        self.rigid = np.block([[rigid, zeros], [zeros, rigid]])
+        self.basis = np.hstack([vectors, self.rigid])
+        self.configuration, self.rigid_count = configuration, count
+        self.identity = AffineRows(tuple(range(len(a))), np.eye(len(a)), np.zeros(len(a)))
+        self.uses_eigenvectors = bool(np.linalg.cond(self.basis) < EIGENVECTOR_CONDITION_LIMIT)
+        self.eigenvalues, self.vectors = eigenvalues, vectors
         self.kept = eigenvalues.imag >= 0
         self.multiplicity = np.where(eigenvalues[self.kept].imag > 0, 2.0, 1.0)
+        self._projections = {}
+        if self.uses_eigenvectors:
+            forcing = np.linalg.solve(self.basis, f.astype(complex))
+            self.particular = -forcing[:len(eigenvalues)] / eigenvalues  # constant elastic part
+            self.rigid_forcing = forcing[len(eigenvalues):].real
 
-    def solution(self, initial_state) -> "ExactSolution":
-        return ExactSolution(self, np.asarray(initial_state, float))
+    def solution(self, initial_state, start_s: float = 0.0) -> "ExactSolution":
+        return ExactSolution(self, np.asarray(initial_state, float), start_s)
+
+    def projection(self, rows) -> tuple:
+        """(rows V_e for Im >= 0, constant part, rigid position rows, rigid velocity rows), kept per rows object."""
+        key = id(rows)
+        if key not in self._projections:
+            matrix = np.atleast_2d(rows.rows)
+            projected = matrix @ self.vectors
+            r = self.rigid_count
+            constant = (projected @ self.particular).real + rows.offsets
+            self._projections[key] = (rows, projected[:, self.kept], constant, matrix @ self.rigid[:, :r],
+                                      matrix @ self.rigid[:, r:])
+        return self._projections[key][1:]
 
 
 class ExactSolution:
-    """Outputs r . x(t) of x' = A x, x(0) = x0, at any times, exact up to round-off."""
+    """Outputs rows . x(t) + offsets of one phase from x(start_s) = x0, at any t, exact up to round-off."""
 
-    def __init__(self, solver: ExactSolver, initial_state: np.ndarray):
-        self.solver = solver
-        self.initial_state = initial_state
+    def __init__(self, solver: ExactSolver, initial_state: np.ndarray, start_s: float):
+        self.solver, self.initial_state, self.start_s = solver, initial_state, start_s
         if solver.uses_eigenvectors:
-            self.modal_state = np.linalg.solve(solver.eigenvectors, initial_state)
+            coordinates = np.linalg.solve(solver.basis, initial_state.astype(complex))
+            elastic = len(solver.eigenvalues)
+            self.transient = coordinates[:elastic] - solver.particular
+            self.rigid_state = coordinates[elastic:].real
 
-    def outputs(self, rows: np.ndarray, times_s) -> np.ndarray:
-        """rows (k, 2n) -> outputs (k, len(times_s)).
+    def outputs(self, rows, times_s) -> np.ndarray:
+        """rows: an AffineRows (outputs.py); returns (len(rows.names), len(times_s)).
 
-        A real A has conjugate eigenpairs with conjugate weights, so
-        r . x(t) = Re sum_j w_j exp(lambda_j t) needs only Im(lambda_j) >= 0, the
-        complex ones counted twice.
+        A real A has conjugate eigenpairs with conjugate weights, so the elastic part
+        Re sum_j w_j exp(lambda_j t) needs only Im(lambda_j) >= 0, the complex ones counted twice.
         """
-        rows = np.atleast_2d(rows)
-        times_s = np.atleast_1d(np.asarray(times_s, float))
-        if not self.solver.uses_eigenvectors:
-            return rows @ self._states_by_expm(times_s)
-        solver = self.solver
-        weights = (rows @ solver.eigenvectors[:, solver.kept]) * (self.modal_state[solver.kept] * solver.multiplicity)
-        return (weights @ _exponentials(solver.eigenvalues[solver.kept], times_s)).real
+        tau = np.atleast_1d(np.asarray(times_s, float)) - self.start_s
+        s = self.solver
+        if not s.uses_eigenvectors:
+            return np.atleast_2d(rows.rows) @ self._states_by_expm(tau) + rows.offsets[:, None]
+        projected, constant, position_rows, velocity_rows = s.projection(rows)
+        weights = projected * (self.transient[s.kept] * s.multiplicity)
+        values = (weights @ _exponentials(s.eigenvalues[s.kept], tau)).real + constant[:, None]
+        if s.rigid_count:
+            values += self._rigid_outputs(position_rows, velocity_rows, tau)
+        return values
 
-    def _states_by_expm(self, times_s: np.ndarray) -> np.ndarray:
-        a = self.solver.state_matrix
-        return np.column_stack([scipy.linalg.expm(a * t) @ self.initial_state for t in times_s])
+    def _rigid_outputs(self, position_rows, velocity_rows, tau):
+        """Rigid modes: d_pos = d0 + (v0 + g_pos) t + g_vel t^2 / 2, d_vel = v0 + g_vel t."""
+        s, r = self.solver, self.solver.rigid_count
+        d0, v0 = self.rigid_state[:r], self.rigid_state[r:]
+        g_pos, g_vel = s.rigid_forcing[:r], s.rigid_forcing[r:]
+        constant = position_rows @ d0 + velocity_rows @ v0
+        linear = position_rows @ (v0 + g_pos) + velocity_rows @ g_vel
+        quadratic = position_rows @ g_vel / 2.0
+        return constant[:, None] + np.outer(linear, tau) + np.outer(quadratic, tau**2)
+
+    def state(self, time_s: float) -> np.ndarray:
+        """The full state x at one time."""
+        return self.outputs(self.solver.identity, [time_s])[:, 0]
+
+    def _states_by_expm(self, tau: np.ndarray) -> np.ndarray:
+        """States by the matrix exponential of [[A, f], [0, 0]] (the fallback)."""
+        c = self.solver.configuration
+        n = len(self.initial_state)
+        augmented = np.zeros((n + 1, n + 1))
+        augmented[:n, :n], augmented[:n, n] = c.state_matrix, c.forcing
+        start = np.append(self.initial_state, 1.0)
+        return np.column_stack([(scipy.linalg.expm(augmented * t) @ start)[:n] for t in tau])
 
 
 def _exponentials(eigenvalues: np.ndarray, times_s: np.ndarray) -> np.ndarray:
@@ -66,8 +128,10 @@ def _exponentials(eigenvalues: np.ndarray, times_s: np.ndarray) -> np.ndarray:
     with no error accumulation.
     """
     count = len(times_s)
+    if count < 64:
+        return np.exp(np.multiply.outer(eigenvalues, times_s))
     steps = np.diff(times_s)
-    if count < 64 or not np.allclose(steps, steps[0], rtol=1e-9, atol=0):
+    if steps.max() - steps.min() > 1e-9 * abs(steps[0]):
         return np.exp(np.multiply.outer(eigenvalues, times_s))
     step = (times_s[-1] - times_s[0]) / (count - 1)
     block = int(np.ceil(np.sqrt(count)))
@@ -76,6 +140,24 @@ def _exponentials(eigenvalues: np.ndarray, times_s: np.ndarray) -> np.ndarray:
     within = np.exp(np.multiply.outer(eigenvalues, np.arange(block) * step))
     grid = block_start[:, :, None] * within[:, None, :]
     return grid.reshape(len(eigenvalues), blocks * block)[:, :count]
+
+
+def rk4_stability_check(state_matrix: np.ndarray, step_s: float) -> None:
+    """A ValueError unless |R(lambda dt)| <= 1 for every eigenvalue, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24.
+
+    RK4's stability region reaches |omega dt| = 2.83 on the imaginary axis: a step above
+    2.83 / omega_max makes the highest mode grow without bound (NaN after a few seconds).
+    """
+    z = np.linalg.eigvals(state_matrix) * step_s
+    growth = np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
+    worst = int(np.argmax(growth))
+    if growth[worst] > 1.0 + 1e-12:
+        fastest = float(np.max(np.abs(z))) / step_s
+        raise ValueError(
+            f"rk4_step_s = {step_s} s is unstable for this system (|R(lambda dt)| = {growth[worst]:.6g} > 1 at "
+            f"|lambda| = {abs(z[worst]) / step_s:.4g} 1/s): expected rk4_step_s <= about {2.8 / fastest:.3g} s, "
+            "or fewer modes, or the exact solver"
+        )
 
 
 def rk4_outputs(state_matrix, initial_state, rows, step_s: float, times_s) -> np.ndarray:

@@ -62,14 +62,35 @@ def modal_velocity_per_momentum(params, mode_count: int, distribution: str = "un
     return 2.0 * (1.0 - (-1.0) ** modes) / (modes * math.pi * b.mass_per_length_kg_m * b.span_m)
 
 
+def rigid_vehicle_velocity(params, stage1: StageOne) -> np.ndarray:
+    """[y_t1, y_t2, y_b, theta]' of the rigid rotation about the front wheel at omega (down, rear-down)."""
+    v = params.vehicle
+    return stage1.angular_velocity_rad_s * np.array([0.0, v.axle_spacing_m, v.front_axle_to_body_centre_m, 1.0])
+
+
+def obstacle_state(system, height_m: float) -> np.ndarray:
+    """x = [u, 0] of the static state with the rear tire standing on the obstacle of height h.
+
+    The obstacle adds h to the rear tire's compression: K u + k_a2 h b_2 = 0, so
+    u = -h k_a2 K^-1 b_2 (the rear raised, the deck loaded at x = c as by the tire).
+    """
+    tire = system.rear_tire
+    u = -height_m * tire.stiffness_N_m * np.linalg.solve(system.stiffness, tire.compression)
+    return np.concatenate([u, np.zeros(system.size)])
+
+
 def stage_two(params, stage1: StageOne, mode_count: int, reading: Reading) -> StageTwo:
     """Eq. 16, p1 = phi [p0 - (vehicle momentum after impact)], solved for p1.
+
+    eq16_impact = continuous: no impulse, p1 = 0; the vehicle keeps its stage I velocities.
 
     The printed "+" of Eq. 16 is read as momentum conservation in this file's sign
     convention (the paper's Eqs. 6-7 mix directions). Vehicle velocities after impact
     are linear in p1 (reading eq16_impact), so p1 = phi p0 / (1 + phi mu), where mu is
     the vehicle momentum per unit p1.
     """
+    if reading.eq16_impact == "continuous":
+        return StageTwo(0.0, np.concatenate([rigid_vehicle_velocity(params, stage1), np.zeros(mode_count)]))
     per_p1 = _initial_velocity_per_momentum(params, mode_count, reading)
     v = params.vehicle
     mu = v.front_wheel_mass_kg * per_p1[0] + v.rear_wheel_mass_kg * per_p1[1] + v.body_mass_kg * per_p1[2]

@@ -3,7 +3,14 @@
 u = [y_t1, y_t2, y_b, theta, q_1 .. q_n], measured from the static equilibrium,
 all displacements positive downward, theta positive when the rear goes down
 (see stages.py). Tire forces use the spring form of Eq. 2 (audit point 6):
-P_i = k_ai (y_ti - y_i) + c_ai (dy_ti - dy_i), compression positive.
+P_i = W_i + k_ai b_i.u + c_ai b_i.u', compression positive, b_i.u the change of the
+tire's compression from its static value delta_i = W_i / k_ai.
+
+A tire out of contact (compression-only reading, or the fall of stage I) carries no
+force: its spring leaves K and C, and its static load W_i, which the static
+equilibrium balanced, acts as a constant generalised force W_i b_i (the wheel loses
+its support, the deck the wheel's load). Each contact configuration is linear
+time-invariant: x' = A x + f, x = [u, u'] (see `configuration`).
 
 The distribution coefficient phi: the girder carries phi P_i while the vehicle rides
 on the girder's deflection (Eq. 2, Eq. 8's A_n..D_n). Dividing the girder's modal
@@ -15,26 +22,54 @@ EI y'' either way.
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
-from .beam import mode_curvature_factors, mode_shapes
+from .beam import mode_shapes
 from .readings import Reading
 
 VEHICLE_DOFS = 4
 FRONT_WHEEL, REAR_WHEEL, BODY, PITCH = range(VEHICLE_DOFS)
 
 
+BOTH_IN_CONTACT = (True, True)
+RIGID_TOLERANCE = 1e-9  # a mode with omega^2 below this fraction of the largest is rigid (round-off ~1e-16)
+
+
 @dataclass(frozen=True)
 class Spring:
-    """A linear spring-damper whose compression is b . u [m]."""
+    """A linear spring-damper whose compression changes by b . u [m] from its static value."""
 
     stiffness_N_m: float
     damping_N_s_m: float
     compression: np.ndarray
+    static_load_N: float = 0.0  # W, carried in the static equilibrium (tires)
+
+    @property
+    def static_compression_m(self) -> float:
+        return self.static_load_N / self.stiffness_N_m
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One contact configuration (front, rear in contact): x' = A x + f.
+
+    rigid_modes: displacement shapes N (columns) with K N = 0 and C N = 0, e.g. the
+    vehicle pitching about its front axle while the rear wheel is in the air.
+    """
+
+    in_contact: tuple[bool, bool]
+    state_matrix: np.ndarray
+    forcing: np.ndarray
+    rigid_modes: np.ndarray
+
+    @property
+    def is_homogeneous(self) -> bool:
+        return not np.any(self.forcing)
 
 
 @dataclass(frozen=True)
 class CoupledSystem:
-    """Matrices of Eq. 8 and the springs that make them."""
+    """Matrices of Eq. 8 (both tires in contact) and the springs that make them."""
 
     mass: np.ndarray
     damping: np.ndarray
@@ -42,19 +77,76 @@ class CoupledSystem:
     front_tire: Spring
     rear_tire: Spring
     mode_count: int
+    girder_modal_stiffness: np.ndarray  # k_n = omega_n^2 s_n / phi of the equivalent beam [N/m]
 
     @property
     def size(self) -> int:
         return self.mass.shape[0]
 
+    @property
+    def tires(self) -> tuple[Spring, Spring]:
+        return self.front_tire, self.rear_tire
+
     def state_matrix(self) -> np.ndarray:
-        """A of x' = A x, x = [u, u']."""
+        """A of x' = A x, x = [u, u'], both tires in contact."""
+        return self.configuration(BOTH_IN_CONTACT).state_matrix
+
+    def configuration(self, in_contact: tuple[bool, bool]) -> Configuration:
+        """A and f with the tires out of contact removed: K - k b b^T, C - c b b^T, f_u = W b."""
+        stiffness, damping = self.stiffness.copy(), self.damping.copy()
+        force = np.zeros(self.size)
+        for tire, touching in zip(self.tires, in_contact):
+            if not touching:
+                b = tire.compression
+                stiffness -= tire.stiffness_N_m * np.outer(b, b)
+                damping -= tire.damping_N_s_m * np.outer(b, b)
+                force += tire.static_load_N * b
         n = self.size
-        inverse_mass = np.diag(1.0 / np.diag(self.mass))
-        return np.block([
+        inverse_mass = 1.0 / np.diag(self.mass)
+        state_matrix = np.block([
             [np.zeros((n, n)), np.eye(n)],
-            [-inverse_mass @ self.stiffness, -inverse_mass @ self.damping],
+            [-inverse_mass[:, None] * stiffness, -inverse_mass[:, None] * damping],
         ])
+        return Configuration(tuple(in_contact), state_matrix, np.concatenate([np.zeros(n), inverse_mass * force]),
+                             _rigid_modes(self.mass, stiffness, damping))
+
+    def energy_J(self, state: np.ndarray, in_contact: tuple[bool, bool]) -> float:
+        """Mechanical energy of the linear system, up to a constant, conserved without damping:
+
+        E = 1/2 u'^T M u' + 1/2 u^T K_0 u + sum_(in contact) 1/2 k_i (delta_i + b_i.u)^2 - sum_i W_i b_i.u,
+        K_0 = K without the tires. A tire touching the deck with zero compression adds nothing,
+        so E is continuous at a landing.
+        """
+        n = self.size
+        u, velocity = state[:n], state[n:]
+        base = self.stiffness - sum(t.stiffness_N_m * np.outer(t.compression, t.compression) for t in self.tires)
+        energy = 0.5 * velocity @ self.mass @ velocity + 0.5 * u @ base @ u
+        for tire, touching in zip(self.tires, in_contact):
+            stretch = tire.compression @ u
+            energy -= tire.static_load_N * stretch
+            if touching:
+                energy += 0.5 * tire.stiffness_N_m * (tire.static_compression_m + stretch) ** 2
+        return float(energy)
+
+    def kinetic_energy_J(self, state: np.ndarray) -> tuple[float, float]:
+        """(vehicle, girder) kinetic energy 1/2 u'^T M u' [J] (the girder's in the equivalent beam m/phi)."""
+        n = self.size
+        velocity = state[n:]
+        per_dof = 0.5 * np.diag(self.mass) * velocity**2
+        return float(per_dof[:VEHICLE_DOFS].sum()), float(per_dof[VEHICLE_DOFS:].sum())
+
+
+def _rigid_modes(mass, stiffness, damping) -> np.ndarray:
+    """Columns N with K N = 0 (omega^2 below RIGID_TOLERANCE of the largest) and C N = 0.
+
+    If a zero-stiffness mode were damped (C N != 0) it would not be a free rigid motion:
+    none is returned and the solver falls back to the matrix exponential.
+    """
+    squares, shapes = scipy.linalg.eigh(stiffness, mass)
+    rigid = shapes[:, np.abs(squares) < RIGID_TOLERANCE * np.max(np.abs(squares))]
+    if rigid.shape[1] and np.linalg.norm(damping @ rigid) > RIGID_TOLERANCE * np.linalg.norm(damping) * np.linalg.norm(rigid):
+        return np.zeros((mass.shape[0], 0))
+    return rigid
 
 
 def coupled_system(params, mode_count: int, reading: Reading) -> CoupledSystem:
@@ -74,7 +166,7 @@ def coupled_system(params, mode_count: int, reading: Reading) -> CoupledSystem:
     girder = slice(VEHICLE_DOFS, size)
     stiffness[girder, girder] += np.diag(modal_stiffness)
     damping[girder, girder] += np.diag(modal_damping)
-    return CoupledSystem(mass, damping, stiffness, springs[0], springs[1], mode_count)
+    return CoupledSystem(mass, damping, stiffness, springs[0], springs[1], mode_count, modal_stiffness)
 
 
 def _girder_modal_terms(params, mode_count: int, reading: Reading):
@@ -99,6 +191,7 @@ def _vehicle_springs(params, mode_count: int) -> list[Spring]:
     v = params.vehicle
     span = params.bridge.span_m
     size = VEHICLE_DOFS + mode_count
+    front_load, rear_load = params.static_axle_loads_N()
 
     def tire(wheel, x_m):
         b = np.zeros(size)
@@ -112,37 +205,10 @@ def _vehicle_springs(params, mode_count: int) -> list[Spring]:
         return b
 
     return [
-        Spring(v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, tire(FRONT_WHEEL, params.front_axle_x_m)),
-        Spring(v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, tire(REAR_WHEEL, params.rear_axle_x_m)),
+        Spring(v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, tire(FRONT_WHEEL, params.front_axle_x_m), front_load),
+        Spring(v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, tire(REAR_WHEEL, params.rear_axle_x_m), rear_load),
         Spring(v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m,
                suspension(FRONT_WHEEL, -v.front_axle_to_body_centre_m)),
         Spring(v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m,
                suspension(REAR_WHEEL, v.rear_axle_to_body_centre_m)),
     ]
-
-
-def output_rows(params, system: CoupledSystem, x_m: float) -> dict[str, np.ndarray]:
-    """Rows r with output = r . [u, u'] for the dynamic parts at section x.
-
-    deflection [m] (down), moment [N m] (sagging, girder's EI), tire forces [N],
-    tire compressions [m].
-    """
-    b = params.bridge
-    n = system.mode_count
-    zeros = np.zeros(system.size)
-    girder = np.zeros(system.size)
-    girder[VEHICLE_DOFS:] = mode_shapes(x_m, b.span_m, n)
-    curvature = np.zeros(system.size)
-    curvature[VEHICLE_DOFS:] = b.bending_stiffness_Nm2 * mode_curvature_factors(x_m, b.span_m, n)
-
-    def spring_row(s: Spring):
-        return np.concatenate([s.stiffness_N_m * s.compression, s.damping_N_s_m * s.compression])
-
-    return {
-        "deflection": np.concatenate([girder, zeros]),
-        "moment": np.concatenate([curvature, zeros]),
-        "front_tire_force": spring_row(system.front_tire),
-        "rear_tire_force": spring_row(system.rear_tire),
-        "front_tire_compression": np.concatenate([system.front_tire.compression, zeros]),
-        "rear_tire_compression": np.concatenate([system.rear_tire.compression, zeros]),
-    }

@@ -1,9 +1,11 @@
 """python -m compare.benchmark: speed figures, measured in one run (not a test).
 
-Targets: exact solver <= 1 ms for a 2 s response with 10 modes; one limit height
-search <= 10 ms; one converged 2 s drop <= 0.3 s per engine; the whole default run
-of compare.run <= 30 s. Each figure is the best of
-several repeats (wall time).
+Targets: the paper reading <= 1 ms for a 2 s response with 10 modes, one limit height
+search <= 10 ms; the corrected method (`mechanics`, 20 modes, piecewise-exact) <= 5 ms
+per response and <= 50 ms per limit search; one converged 2 s drop <= 0.3 s per engine
+(not met yet); the unilateral front tire costs each engine at most 20 %; the whole
+default run of compare.run <= 30 s. Each figure is the best of several repeats (wall
+time), ratios are measured in the same run.
 """
 
 import argparse
@@ -26,21 +28,26 @@ def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     settings = MethodSettings(mode_count=10, duration_s=2.0)
     exact = AnalyticModel(params, settings=settings)
     rk4 = AnalyticModel(params, settings=MethodSettings(mode_count=10, duration_s=2.0, solver="rk4", rk4_step_s=1e-4))
-    times = settings.times_s
     design = exact.peak_midspan_moment_Nm(0.25)
-    exact_s = best_time_s(lambda: exact.dynamic_outputs(0.25, exact.midspan_rows, times), repeats)
-    build_s = best_time_s(lambda: AnalyticModel(params, settings=settings), repeats)
     run_s = best_time_s(lambda: exact.run(0.25), repeats)
-    rk4_s = best_time_s(lambda: rk4.dynamic_outputs(0.25, rk4.midspan_rows, times), max(1, repeats // 10))
+    build_s = best_time_s(lambda: AnalyticModel(params, settings=settings).run(0.25), repeats)
+    rk4_s = best_time_s(lambda: rk4.run(0.25), max(1, repeats // 10))
     limit_s = best_time_s(lambda: exact.limit_height(design), repeats)
-    samples = len(times)
+    samples = len(settings.times_s)
     return [
-        (f"exact solver, 2 s response, 10 modes, {samples} samples", exact_s, "target <= 1 ms"),
-        ("model build (assembly + eigendecomposition, once per case)", build_s, ""),
-        ("full run() incl. peak refinement and contact check", run_s, ""),
-        ("RK4 at 0.1 ms step, same response", rk4_s, f"RK4 / exact = {rk4_s / exact_s:.0f}x"),
+        (f"paper reading, 2 s response, 10 modes, {samples} samples", run_s, "target <= 1 ms (exact solver)"),
+        ("model build + first response (assembly, eigendecomposition)", build_s, ""),
+        ("RK4 at 0.1 ms step, same response", rk4_s, f"RK4 / exact = {rk4_s / run_s:.0f}x"),
         ("one limit-height search (Eq. 18, to 1 mm)", limit_s, "target <= 10 ms"),
     ]
+
+
+def mechanics_times_s(params, repeats: int) -> dict[str, float]:
+    """The corrected method (reading `mechanics`, 20 modes): one 2 s response, one limit search."""
+    model = AnalyticModel(params, "mechanics", MethodSettings(mode_count=20, duration_s=2.0))
+    design = model.peak_midspan_moment_Nm(0.25)
+    return {"response": best_time_s(lambda: model.run(0.25), repeats),
+            "limit": best_time_s(lambda: model.limit_height(design), max(1, repeats // 5))}
 
 
 def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
@@ -50,14 +57,18 @@ def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     from multibody.mujoco import MujocoSettings
     from multibody.mujoco import simulate_drop as mujoco_drop
 
-    rows = []
+    mechanics = mechanics_times_s(params, 5 * repeats)
+    rows = [("mechanics reading (the corrected method), 2 s response, 20 modes", mechanics["response"],
+             "target <= 5 ms"),
+            ("mechanics reading, one limit-height search", mechanics["limit"], "target <= 50 ms")]
     target = "target <= 0.3 s (converged to 0.2 %: tests/test_tire_contact.py)"
     for name, simulate, settings_type in (("Exudyn", exudyn_drop, ExudynSettings), ("MuJoCo", mujoco_drop, MujocoSettings)):
         times = {law: best_time_s(lambda: simulate(params, 0.25, settings_type(front_tire=law)), repeats)
                  for law in ("compression_only", "two_sided")}
         step = simulate(params, 0.25, settings_type()).settings["step_used_s"]
         rows.append((f"{name} drop, 2 s, {step * 1e3:g} ms step, both tires compression-only",
-                     times["compression_only"], target))
+                     times["compression_only"],
+                     f"{target}; / mechanics = {times['compression_only'] / mechanics['response']:.0f}x"))
         rows.append((f"{name} drop, same, front tire two-sided (first release)", times["two_sided"],
                      f"unilateral / two-sided = {times['compression_only'] / times['two_sided']:.2f} (target <= 1.20)"))
     return rows

@@ -29,7 +29,7 @@ def atomic_path(path: Path):
 
 def write_json(path: Path, data) -> None:
     with atomic_path(path) as temporary:
-        temporary.write_text(json.dumps(data, indent=2, default=json_default))
+        temporary.write_text(json.dumps(data, indent=2, default=json_default, allow_nan=False))
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:

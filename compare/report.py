@@ -113,8 +113,11 @@ def reduction_page(figure, data, _histories):
                   f"({reduction['design_moment_source']})"]
     for model, height in reduction["limit_heights_m"].items():
         ratio = reduction["height_ratio"].get(model)
-        suffix = f"   h_lim(engine) / h_lim(method) = {100 * ratio:.1f} %" if ratio is not None else ""
-        lines.append(f"    {model:<18} {('failed' if height is None else f'{100 * height:.1f} cm'):>10}{suffix}")
+        found = reduction["limit_conditioning"].get(model)
+        suffix = (f"  dM/dh {found['moment_slope_Nm_per_m'] / 1e3:.0f} kN m/m, 1 % of moment = "
+                  f"{100 * found['height_per_percent_m']:.2f} cm") if found else ""
+        suffix += f"   h_lim(engine) / h_lim(method) = {100 * ratio:.1f} %" if ratio is not None else ""
+        lines.append(f"    {model[:26]:<26} {('failed' if height is None else f'{100 * height:.1f} cm'):>10}{suffix}")
     lines += ["", "Paper: reduction 90 %.", reduction["statement"]]
     _text_block(figure, _wrap(lines, 130), 0.02, 0.92, size=9)
     axes = figure.add_axes([0.55, 0.1, 0.4, 0.45])
@@ -140,17 +143,42 @@ def _wrap(lines, width):
 
 def convergence_page(figure, data, _histories):
     convergence = data["modal_convergence"]
-    modes = convergence["modes"]
-    heights = [k for k in convergence if k != "modes"]
+    modes = np.asarray(convergence["modes"])
+    lines = []
     for column, (quantity, label, scale) in enumerate((("peak_deflection_m", "peak deflection [mm]", 1e3),
                                                         ("peak_moment_Nm", "peak moment [kN m]", 1e-3))):
-        axes = figure.add_subplot(1, 2, column + 1)
-        for height in heights:
-            axes.plot(modes, scale * np.asarray(convergence[height][quantity]), "o-", label=f"h = {height} m")
-        axes.set(xlabel="mode count n", ylabel=label, title=f"{label.split(' [')[0]} vs n (paper Figs. 6-7)")
+        axes = figure.add_axes([0.06 + 0.48 * column, 0.1, 0.4, 0.62])
+        number = 0
+        for reading, by_height in convergence["readings"].items():
+            for height, values in by_height.items():
+                axes.plot(modes, scale * np.asarray(values[quantity]), marker="o", ms=3, lw=1,
+                          label=f"{reading}, h = {height} m", **model_style(number))
+                number += 1
+                if column == 1:
+                    change = values[quantity][-1] / values[quantity][modes.tolist().index(20)] - 1 if 20 in modes else 0
+                    lines.append(f"{reading}, h = {height} m: peak moment n = 20 -> {modes[-1]}: {change:+.3%}")
+        axes.set(xscale="log", xlabel="mode count n", ylabel=label, title=f"{label.split(' [')[0]} vs n (paper Figs. 6-7)")
+        axes.set_xticks(modes, [str(m) for m in modes])
+        axes.minorticks_off()
         axes.grid(alpha=0.3)
-        axes.legend(fontsize=8)
-    figure.text(0.02, 0.91, "Uniform initial velocity (Eq. 13) incl. the supports: deflection settles, the moment keeps changing.", fontsize=9)
+        axes.legend(fontsize=6)
+    _text_block(figure, ["Uniform initial velocity (Eq. 13) incl. the supports: the moment keeps growing with n; "
+                         "mode acceleration (mechanics) converges."] + lines, 0.02, 0.92, size=7)
+
+
+def energy_page(figure, data, _histories):
+    lines = ["Energy audit [J] (drop energy g h (m_t2 + m_b r_1 / a), Eq. 9):",
+             f"{'reading':<44} {'h [m]':>6} {'drop':>9} {'KE landing':>11} {'KE after II':>12} {'stage II change':>16}"]
+    for row in data["energy_audit"]:
+        landing = sum(row["landing_kinetic_energy_J"].values())
+        lines.append(f"{row['reading'][:44]:<44} {row['height_m']:>6.3f} {row['drop_energy_J']:>9.0f} {landing:>11.0f} "
+                     f"{row['after_stage_two_kinetic_energy_J']['total']:>12.0f} {row['stage_two_change_J']:>9.0f} "
+                     f"({row['stage_two_change_of_drop']:+.0%})")
+    lines += ["", "The corrections one at a time (peak mid-span deflection; error = (method - engine) / engine):"]
+    for row in data["correction_ladder"]:
+        errors = ", ".join(f"{engine} {error:+.1%}" for engine, error in row["deflection_error"].items())
+        lines.append(f"  h = {row['height_m']:.3f} m  {row['step']:<44} {1e3 * row['peak_deflection_m']:8.2f} mm  {errors}")
+    _text_block(figure, _wrap(lines, 150), 0.02, 0.92, size=7)
 
 
 def damping_page(figure, data, _histories):
@@ -248,7 +276,8 @@ def audit_page(figure, data, _histories):
 VALIDATION_PAGES = (
     ("Cover", cover), ("Mid-span deflection histories", deflection_histories),
     ("Peak errors: method against engines", error_tables), ("Reduction factor", reduction_page),
-    ("Modal convergence of the method", convergence_page),
+    ("Modal convergence of the method, every reading", convergence_page),
+    ("Energy audit and the corrections one at a time", energy_page),
     ("Damping: ratio and beam damping law", damping_page),
     ("Tire contact: both tires, every model", contact_page), ("Audit: readings and assumptions", audit_page),
 )

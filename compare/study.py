@@ -21,7 +21,14 @@ from .errors import PAPER_ERRORS, claim_verdict, compare_peaks
 REFERENCE_HEIGHT_M = 0.25   # Sec. 4.1 gives no design moment: the method's moment at 0.25 m is used
 PAPER_REDUCTION = 0.90      # Sec. 4.1, "the reduction coefficient is 90 %"
 TYPICAL_DAMPING_RATIO = 0.02
-CONVERGENCE_MODES = tuple(range(1, 16))
+CONVERGENCE_MODES = (2, 3, 5, 7, 10, 15, 20, 30, 40)
+CORRECTION_STEPS = (  # from the consistent reading to the method done as mechanics, one change at a time
+    ("consistent: Eqs. 9-10 corrected, plastic impact", ""),
+    ("+ no impulse at landing", "eq16_impact=continuous"),
+    ("+ stage I as the coupled fall", "stage1=coupled_fall"),
+    ("+ compression-only tires in stage III", "stage3_contact=compression_only"),
+    ("+ mode-acceleration moments (= mechanics)", "eq17_moment=mode_acceleration"),
+)
 DEFAULT_BEAM_DAMPING = "mass_proportional"      # both engines, as the method's Eq. 1 / eq5_damping default
 OTHER_BEAM_DAMPING = "stiffness_proportional"   # the damping-law sensitivity
 
@@ -126,17 +133,25 @@ def reduction_factor(study: Study) -> dict:
         for engine in study.engines
     }
     design, design_source = design_moment(study)
-    method_limit = study.method[DEFAULT_READING].limit_height(design).height_m
-    limits = {f"analytic[{DEFAULT_READING}]": method_limit}
+    limits = {f"analytic[{name}]": limit_summary(model.limit_height(design)) for name, model in study.method.items()}
     for engine in study.engines:
         limits[engine] = engine_limit_height(study, engine, design)
-    ratios = {e: (limits[e] / method_limit if limits[e] is not None else None) for e in study.engines}
+    method_limit = limits[f"analytic[{DEFAULT_READING}]"]["height_m"]
+    heights = {model: (None if found is None else found["height_m"]) for model, found in limits.items()}
+    ratios = {e: (heights[e] / method_limit if heights[e] is not None else None) for e in study.engines}
     conservative = {e: (None if r is None else bool(PAPER_REDUCTION <= r)) for e, r in ratios.items()}
     return {
         "deflection_ratio": by_ratio, "design_moment_Nm": design, "design_moment_source": design_source,
-        "limit_heights_m": limits, "height_ratio": ratios, "paper_reduction": PAPER_REDUCTION,
-        "rule_90_conservative": conservative, "statement": reduction_statement(method_limit, limits, conservative),
+        "limit_heights_m": heights, "limit_conditioning": limits, "height_ratio": ratios,
+        "paper_reduction": PAPER_REDUCTION, "rule_90_conservative": conservative,
+        "statement": reduction_statement(method_limit, heights, conservative),
     }
+
+
+def limit_summary(found) -> dict:
+    """A LimitHeight as JSON: h_lim, dM/dh there, and how far 1 % of moment moves it."""
+    return {"height_m": found.height_m, "moment_slope_Nm_per_m": found.moment_slope_Nm_per_m,
+            "height_per_percent_m": found.height_per_percent_m, "evaluations": found.evaluations}
 
 
 def design_moment(study: Study) -> tuple[float, str]:
@@ -155,7 +170,7 @@ def engine_limit_height(study: Study, engine: str, design_Nm: float):
         return response.peak_midspan_moment_Nm
 
     try:
-        return limit_height(peak, design_Nm).height_m
+        return limit_summary(limit_height(peak, design_Nm, max_height_m=study.params.vehicle.axle_spacing_m))
     except (EngineError, ValueError) as error:
         study.failures.append({"engine": engine, "purpose": "limit-height search", "error": str(error)})
         return None
@@ -173,15 +188,39 @@ def reduction_statement(method_limit, limits, conservative) -> str:
 
 
 def modal_convergence(study: Study) -> dict:
-    """Peak deflection and moment of the method (default reading) for n = 1..15."""
-    result = {"modes": list(CONVERGENCE_MODES)}
-    for h in study.heights:
-        runs = [AnalyticModel(study.params, DEFAULT_READING, MethodSettings(mode_count=n)).run(h) for n in CONVERGENCE_MODES]
-        result[height_key(h)] = {
-            "peak_deflection_m": [r.peak_midspan_deflection_m for r in runs],
-            "peak_moment_Nm": [r.peak_midspan_moment_Nm for r in runs],
-        }
+    """Peak deflection and moment of every reading against the mode count n."""
+    result = {"modes": list(CONVERGENCE_MODES), "readings": {}}
+    for name in study.readings:
+        models = [AnalyticModel(study.params, name, MethodSettings(mode_count=n)) for n in CONVERGENCE_MODES]
+        by_height = {}
+        for h in study.heights:
+            runs = [model.run(h) for model in models]
+            by_height[height_key(h)] = {"peak_deflection_m": [r.peak_midspan_deflection_m for r in runs],
+                                        "peak_moment_Nm": [r.peak_midspan_moment_Nm for r in runs]}
+        result["readings"][name] = by_height
     return result
+
+
+def energy_audit(study: Study) -> list[dict]:
+    """Drop energy, kinetic energy at landing and after stage II, per reading and height [J]."""
+    return [{"reading": name, "height_m": h, **model.energy_audit(h)}
+            for name, model in study.method.items() for h in study.heights]
+
+
+def correction_ladder(study: Study) -> list[dict]:
+    """The corrections applied one at a time from `consistent`: peaks and error against each engine."""
+    rows, spec = [], "consistent"
+    for label, change in CORRECTION_STEPS:
+        spec = f"{spec},{change}" if change else spec
+        model = AnalyticModel(study.params, spec)
+        for h in study.heights:
+            response = model.run(h)
+            errors = {e: compare_peaks(response, r)[0].method_error
+                      for e, r in ((e, study.engine[e][h]) for e in study.engines) if r is not None}
+            rows.append({"step": label, "reading": spec, "height_m": h,
+                         "peak_deflection_m": response.peak_midspan_deflection_m,
+                         "peak_moment_Nm": response.peak_midspan_moment_Nm, "deflection_error": errors})
+    return rows
 
 
 def damping_sensitivity(study: Study) -> list[dict]:
@@ -266,9 +305,8 @@ def audit_rows(study: Study) -> list[dict]:
     baseline = {h: study.default_method(h).peak_midspan_deflection_m for h in study.heights}
     for choice in CHOICES:
         for option, description in choice.options.items():
-            spec = f"{DEFAULT_READING},{choice.name}={option}"
-            if option == "point_at_rear_axle":
-                spec = f"{DEFAULT_READING},eq16_impact=vehicle_at_rest,{choice.name}={option}"
+            needed = "".join(f",{other}={value}" for other, value in choice.needs(option).items())
+            spec = f"{DEFAULT_READING}{needed},{choice.name}={option}"
             model = AnalyticModel(study.params, spec)
             peaks = {height_key(h): model.run(h).peak_midspan_deflection_m for h in study.heights}
             rows.append({
@@ -312,6 +350,8 @@ def run_study(params, heights, engines, readings, quick: bool, progress: Progres
         "paper_claim": paper_claim(errors),
         "reduction_factor": reduction,
         "modal_convergence": modal_convergence(study),
+        "energy_audit": energy_audit(study),
+        "correction_ladder": correction_ladder(study),
         "damping": damping_sensitivity(study),
         "damping_law": damping_law_sensitivity(study),
         "contact": contact_summary(study),

@@ -48,7 +48,7 @@ def fail(message: str):
 
 def print_summary(summary: dict, as_json: bool) -> None:
     if as_json:
-        print(json.dumps(summary, indent=2, default=json_default))
+        print(json.dumps(summary, indent=2, default=json_default, allow_nan=False))
         return
     for key, value in summary.items():
         print(f"{key}: {value}")

@@ -2,6 +2,7 @@
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from models import builtin_parameter_file, load_parameters
@@ -30,3 +31,49 @@ def assert_phi_is_a_beam_of_m_over_phi(simulate, params, settings):
     full = simulate(doubled, 0.2, settings)
     assert shared.midspan_deflection_m == pytest.approx(full.midspan_deflection_m, rel=1e-6, abs=1e-9)
     assert shared.midspan_moment_Nm == pytest.approx(0.5 * full.midspan_moment_Nm, rel=1e-6, abs=1e-3)
+
+
+_ENGINE_RUNS = {}
+
+
+def engine_drop(engine: str, params, height_m: float, **settings):
+    """An engine's drop, run once per test session for the same inputs (tests share the slow runs)."""
+    from compare.engines import engine_runner, engine_settings
+
+    chosen = engine_settings(engine, **settings)
+    key = (params.name, tuple(params.values().items()), height_m, chosen)
+    if key not in _ENGINE_RUNS:
+        _ENGINE_RUNS[key] = engine_runner(engine, **settings)(params, height_m)
+    return _ENGINE_RUNS[key]
+
+
+EVENT_TIME_S = 2e-3          # the issues' bound on contact event times between models
+GRAZING = 1e-2               # an unmatched event is a grazing one if the other force stays within 1 % of W_i
+GRAZING_WINDOW_S = 5e-3
+
+
+def contact_changes(response, tire):
+    """[(time, kind)] of a tire's landings and lift-offs."""
+    events = getattr(response.contact, tire)
+    return sorted([(t, "landing") for t in events.landings_s] + [(t, "lift-off") for t in events.liftoffs_s])
+
+
+def is_grazing(response, tire, time_s):
+    """The tire's force comes within GRAZING of zero around time_s (a near-contact, not a clear event)."""
+    force = getattr(response, f"{tire}_tire_force_N")
+    near = np.abs(response.time_s - time_s) <= GRAZING_WINDOW_S
+    return np.min(force[near]) < GRAZING * getattr(response.contact, tire).static_load_N
+
+
+def assert_same_events(first, second, tire, time_shift_s=0.0):
+    """Every landing and lift-off of one model has its twin in the other within EVENT_TIME_S,
+    unless it is a grazing contact that the other model passes within GRAZING of zero force.
+
+    time_shift_s: second's time origin minus first's (0 when both start at the obstacle's removal).
+    """
+    pairs = ((first, second, time_shift_s), (second, first, -time_shift_s))
+    for this, other, shift in pairs:
+        twins = [(t + shift, k) for t, k in contact_changes(other, tire)]
+        for time_s, kind in contact_changes(this, tire):
+            matched = any(k == kind and abs(t - time_s) <= EVENT_TIME_S for t, k in twins)
+            assert matched or is_grazing(other, tire, time_s - shift), (this.model, tire, kind, time_s, twins)

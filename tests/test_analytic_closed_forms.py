@@ -129,15 +129,13 @@ def test_rk4_agrees_with_exact_solver(section41):
 
 def test_rk4_converges_at_fourth_order(section41):
     """Error at t = 0.5 s against the exact solver; fitted log-log slope 4 +- 0.3."""
-    settings = MethodSettings(mode_count=5, output_step_s=1.6e-3, duration_s=0.8)
-    model = AnalyticModel(section41, settings=settings)
-    times = np.array([0.0, 0.5])
-    exact = model.dynamic_outputs(0.25, model.midspan_rows, times)[:, -1]
+    settings = MethodSettings(mode_count=5, output_step_s=1e-1, duration_s=0.5)
+    exact = AnalyticModel(section41, settings=settings).deflection_history(0.25, 10.0)[1][-1]
     steps = np.array([8e-4, 4e-4, 2e-4, 1e-4])
     errors = []
     for step in steps:
         rk4 = AnalyticModel(section41, settings=dataclasses.replace(settings, solver="rk4", rk4_step_s=step))
-        errors.append(abs(rk4.dynamic_outputs(0.25, rk4.midspan_rows, times)[0, -1] - exact[0]))
+        errors.append(abs(rk4.deflection_history(0.25, 10.0)[1][-1] - exact))
     slope = np.polyfit(np.log(steps), np.log(errors), 1)[0]
     assert slope == pytest.approx(4.0, abs=0.3), f"errors {errors}"
 

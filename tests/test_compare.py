@@ -104,12 +104,12 @@ def test_quick_report_end_to_end(quick_report):
     assert "mujoco: drop at h = 0.250 m" in done.stderr  # progress on stderr
     pdf = out / "bump_audit.pdf"
     assert pdf.read_bytes().startswith(b"%PDF")
-    assert pdf_page_count(pdf) == len(VALIDATION_PAGES) == 8
+    assert pdf_page_count(pdf) == len(VALIDATION_PAGES)
     assert not list(out.glob("*.part"))
     data = json.loads((out / "bump_audit.json").read_text())
     assert data["meta"]["quick"] is True and data["failures"] == []
-    for key in ("errors", "paper_claim", "reduction_factor", "modal_convergence", "damping", "damping_law", "contact",
-                "flags", "audit", "parameters"):
+    for key in ("errors", "paper_claim", "reduction_factor", "modal_convergence", "energy_audit", "correction_ladder",
+                "damping", "damping_law", "contact", "flags", "audit", "parameters"):
         assert data[key], key
 
 
@@ -144,7 +144,7 @@ def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch
     data = json.loads((tmp_path / "bump_audit.json").read_text())
     assert any(f["engine"] == "mujoco" and "t = 0.123 s" in f["error"] for f in data["failures"])
     assert any(row["engine"] == "exudyn" for row in data["errors"])
-    assert pdf_page_count(tmp_path / "bump_audit.pdf") == 8
+    assert pdf_page_count(tmp_path / "bump_audit.pdf") == len(VALIDATION_PAGES)
 
 
 def test_bad_options_exit_with_a_message():

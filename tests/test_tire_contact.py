@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import replaced
+from conftest import EVENT_TIME_S, assert_same_events, engine_drop, replaced
 
 from models.contact import contact_events
 from models.response import Response
@@ -21,7 +21,6 @@ from multibody.mujoco import MujocoSettings
 from multibody.mujoco import simulate_drop as mujoco_drop
 from multibody.mujoco.model import CONTACT_IMPEDANCE
 
-EVENT_TIME_S = 2e-3          # the issue's bound on contact event times between engines
 CROSS_ENGINE_PEAK = 5e-3     # 0.5 % on the peak mid-span deflection
 CONVERGED = 2e-3             # 0.2 %: halved step and doubled elements / links
 LIFTOFF_HEIGHT_M = 0.25      # the shipped case in which the front wheel leaves the deck
@@ -36,38 +35,9 @@ def case_params(section41, zeta):
 @pytest.fixture(scope="module")
 def liftoff_drops(section41):
     """{(law, zeta): (Exudyn, MuJoCo)} at h = 0.25 m; zeta None: the parameter file's 0.2."""
-    return {
-        (law, zeta): (exudyn_drop(case_params(section41, zeta), LIFTOFF_HEIGHT_M, ExudynSettings(beam_damping=law)),
-                      mujoco_drop(case_params(section41, zeta), LIFTOFF_HEIGHT_M, MujocoSettings(beam_damping=law)))
-        for law, zeta in CASES
-    }
-
-
-GRAZING = 1e-2              # an unmatched event is a grazing one if the other force stays within 1 % of W_i
-GRAZING_WINDOW_S = 5e-3
-
-
-def contact_changes(response, tire):
-    """[(time, kind)] of a tire's landings and lift-offs."""
-    events = getattr(response.contact, tire)
-    return sorted([(t, "landing") for t in events.landings_s] + [(t, "lift-off") for t in events.liftoffs_s])
-
-
-def is_grazing(response, tire, time_s):
-    """The tire's force stays within GRAZING of zero around time_s (a near-contact, not a clear event)."""
-    force = getattr(response, f"{tire}_tire_force_N")
-    near = np.abs(response.time_s - time_s) <= GRAZING_WINDOW_S
-    return np.min(force[near]) < GRAZING * getattr(response.contact, tire).static_load_N
-
-
-def assert_same_events(first, second, tire):
-    """Every landing and lift-off of one engine has its twin in the other within EVENT_TIME_S,
-    unless it is a grazing contact that the other engine passes within GRAZING of zero force."""
-    for this, other in ((first, second), (second, first)):
-        twins = contact_changes(other, tire)
-        for time_s, kind in contact_changes(this, tire):
-            matched = any(k == kind and abs(t - time_s) <= EVENT_TIME_S for t, k in twins)
-            assert matched or is_grazing(other, tire, time_s), (this.model, tire, kind, time_s, twins)
+    return {(law, zeta): tuple(engine_drop(engine, case_params(section41, zeta), LIFTOFF_HEIGHT_M, beam_damping=law)
+                               for engine in ("exudyn", "mujoco"))
+            for law, zeta in CASES}
 
 
 @pytest.mark.parametrize("law, zeta", CASES)
