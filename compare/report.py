@@ -97,6 +97,8 @@ def error_tables(figure, data, _histories):
                           f"{scale * row['engine_value']:>10.3f} {row['method_error']:>11.1%} {row['engine_excess']:>14.1%} {paper:>7}")
         blocks.append("")
     blocks.append("method err = (method - engine) / engine; engine excess = (engine - method) / method (the paper's 'FEM larger by').")
+    blocks.append("Readings: paper = the equations as printed; consistent = printed inconsistencies corrected; "
+                  "mechanics = the method, corrected (coupled fall, no impulse, compression-only tires).")
     blocks.append("The paper's claim (default reading, peak deflection), judged within 2 percentage points:")
     for claim in data["paper_claim"]:
         blocks.append(f"  h = {claim['height_m']:.3f} m, {claim['engine']}: paper {claim['paper_engine_excess']:.2%}, "

@@ -152,3 +152,17 @@ def test_bad_options_exit_with_a_message():
     assert done.returncode == 2 and "unknown engine 'ansys'" in done.stderr
     done = subprocess.run([sys.executable, "-m", "compare.run", "--set", "bridge.span_m=-1"], capture_output=True, text=True)
     assert done.returncode == 2 and "bridge.span_m" in done.stderr
+
+
+def test_correction_ladder_ends_on_the_corrected_method(quick_report):
+    """The report's corrections one at a time start at `consistent` and end on `mechanics` itself."""
+    out, _ = quick_report
+    data = json.loads((out / "bump_audit.json").read_text())
+    ladder = data["correction_ladder"]
+    method = {(r["reading"], r["height_m"]): r["method"] for r in data["errors"]
+              if r["quantity"] == "peak_midspan_deflection_m"}
+    for height in data["meta"]["heights_m"]:
+        steps = [row for row in ladder if row["height_m"] == height]
+        assert steps[0]["reading"] == "consistent"
+        assert steps[0]["peak_deflection_m"] == pytest.approx(method["consistent", height], rel=1e-12)
+        assert steps[-1]["peak_deflection_m"] == pytest.approx(method["mechanics", height], rel=1e-9)
