@@ -14,26 +14,48 @@ HEIGHT_TOLERANCE_M = 1e-3
 FIRST_TRIAL_HEIGHT_M = 0.05
 MAX_HEIGHT_M = 5.0
 
-# Eq. 19: h_p = 30 / phi_p * 0.215 * 90 % = 5.8 / phi_p (cm)
-EQ19_COEFFICIENT_M = 0.058
+
+REACHED, NOT_REACHED, EXCEEDED_AT_REST = "reached", "not reached", "exceeded at rest"
 
 
 @dataclass(frozen=True)
 class LimitHeight:
-    """h_lim [m], the peak moment reached there, the search's bracket, and its conditioning.
+    """The result of Eq. 18 for one model: a limit height, or why there is none.
 
-    moment_slope_Nm_per_m: dM/dh at the limit (the secant in sqrt(h), where the method's
-    moment is linear, through the two evaluations nearest the limit); height_per_percent_m: how far one per cent of the design
-    moment moves h_lim, 0.01 M_s / (dM/dh). A flat moment curve makes h_lim ill-conditioned.
+    status: "reached" (height_m is h_lim); "not reached" (the moment stays below M_s up to
+    searched_up_to_m); "exceeded at rest" (the vehicle standing still already exceeds M_s:
+    no bump height is admissible). moment_slope_Nm_per_m: dM/dh at the limit (the secant
+    in sqrt(h), where the method's moment is linear, through the two evaluations nearest
+    the limit); height_per_percent_m: how far one per cent of the design moment moves
+    h_lim, 0.01 M_s / (dM/dh). A flat moment curve makes h_lim ill-conditioned.
     """
 
-    height_m: float
-    peak_moment_Nm: float
+    status: str
     design_moment_Nm: float
-    bracket_m: tuple[float, float]
+    searched_up_to_m: float
     evaluations: int
-    moment_slope_Nm_per_m: float
-    height_per_percent_m: float
+    height_m: float | None = None
+    peak_moment_Nm: float | None = None
+    bracket_m: tuple[float, float] | None = None
+    moment_slope_Nm_per_m: float | None = None
+    height_per_percent_m: float | None = None
+
+    @property
+    def reached(self) -> bool:
+        return self.status == REACHED
+
+    def text(self) -> str:
+        if self.status == REACHED:
+            return f"{100 * self.height_m:.1f} cm"
+        if self.status == NOT_REACHED:
+            return f"not reached up to h = {self.searched_up_to_m:.3g} m"
+        return "exceeded at rest (no bump height is admissible)"
+
+    def summary(self) -> dict:
+        return {"status": self.status, "height_m": self.height_m, "text": self.text(),
+                "design_moment_Nm": self.design_moment_Nm, "searched_up_to_m": self.searched_up_to_m,
+                "moment_slope_Nm_per_m": self.moment_slope_Nm_per_m, "height_per_percent_m": self.height_per_percent_m,
+                "evaluations": self.evaluations}
 
 
 def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = HEIGHT_TOLERANCE_M,
@@ -42,10 +64,11 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
 
     The bracket starts at h = 0 and doubles from FIRST_TRIAL_HEIGHT_M until the
     moment exceeds the design moment, the last trial at the highest admissible height
-    (below max_height_m, the axle spacing for a drop, and MAX_HEIGHT_M); then Brent's
-    method in s = sqrt(h), in which the method's peak moment is linear (the drop
-    momentum goes as sqrt(h)), so few evaluations are needed; any model's function
-    works. The tolerance in s is set so that |h - h_root| <= tolerance_m / 2.
+    (just below max_height_m, the axle spacing for a drop, and at most MAX_HEIGHT_M);
+    then Brent's method in s = sqrt(h), in which the method's peak moment is linear
+    (the drop momentum goes as sqrt(h)), so few evaluations are needed; any model's
+    function works. The tolerance in s is set so that |h - h_root| <= tolerance_m / 2.
+    A moment that is not reached, or exceeded already at rest, is a result (status).
     """
     if not math.isfinite(design_moment_Nm) or design_moment_Nm <= 0:
         raise ValueError(f"design_moment_Nm = {design_moment_Nm!r}: expected a finite moment > 0 N m")
@@ -62,19 +85,16 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     top = min(MAX_HEIGHT_M, max_height_m * (1.0 - 1e-9))
     low, high = 0.0, min(FIRST_TRIAL_HEIGHT_M, top)
     if excess(low) >= 0:
-        raise ValueError(
-            f"design_moment_Nm = {design_moment_Nm:.6g}: the static moment {moment(0.0):.6g} N m "
-            "already reaches it at h = 0; no bump height is admissible"
-        )
+        return LimitHeight(EXCEEDED_AT_REST, design_moment_Nm, 0.0, len(moments), peak_moment_Nm=moment(0.0))
     while excess(high) < 0:
         if high >= top:
-            raise ValueError(f"design_moment_Nm = {design_moment_Nm:.6g}: not reached for h up to {top:.4g} m")
+            return LimitHeight(NOT_REACHED, design_moment_Nm, top, len(moments), peak_moment_Nm=moment(top))
         low, high = high, min(2.0 * high, top)
     bracket = (low, high)
     root_tolerance = tolerance_m / (4.0 * math.sqrt(high))
     height = brentq(lambda s: excess(s * s), math.sqrt(low), math.sqrt(high), xtol=root_tolerance) ** 2
     slope = _secant_slope(moments, height)
-    return LimitHeight(height, moment(height), design_moment_Nm, bracket, len(moments), slope,
+    return LimitHeight(REACHED, design_moment_Nm, top, len(moments), height, moment(height), bracket, slope,
                        0.01 * design_moment_Nm / slope)
 
 
@@ -85,8 +105,8 @@ def _secant_slope(moments: dict, height: float) -> float:
     return per_root / (2.0 * math.sqrt(height))
 
 
-def practical_limit_height_m(distribution_coefficient: float, coefficient_m: float = EQ19_COEFFICIENT_M) -> float:
-    """Eq. 19: h_p = 5.8 / phi_p cm, i.e. coefficient_m / phi [m]."""
+def practical_limit_height_m(distribution_coefficient: float, coefficient_m: float) -> float:
+    """Eq. 19: h_p = coefficient / phi_p [m] (the paper's coefficient is 5.8 cm: its slab file's [reference])."""
     if not 0 < distribution_coefficient <= 1:
         raise ValueError(f"distribution_coefficient = {distribution_coefficient!r}: expected a number in (0, 1]")
     return coefficient_m / distribution_coefficient

@@ -172,10 +172,11 @@ class AnalyticModel:
         solution, values = self._samples(height_m, self.midspan_m, ("moment",))
         return self._peak(solution, "moment", values[0])
 
-    def limit_height(self, design_moment_Nm: float):
-        """Eq. 18 for this model: the h whose peak mid-span moment is the design moment."""
+    def limit_height(self, design_moment_Nm: float, max_height_m: float | None = None):
+        """Eq. 18 for this model: the h whose peak mid-span moment is the design moment (searched up to
+        max_height_m, default just below the axle spacing)."""
         return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm,
-                            max_height_m=self.params.vehicle.axle_spacing_m)
+                            max_height_m=max_height_m or self.params.vehicle.axle_spacing_m)
 
     def _peak(self, solution, name: str, samples) -> float:
         """Largest value of a mid-span output; refined between samples by the exact solution."""

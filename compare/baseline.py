@@ -13,9 +13,11 @@ import sys
 from pathlib import Path
 
 from models import builtin_parameter_file, load_parameters
+from models.cli import add_version_argument
 
 from .engines import ENGINE_NAMES
-from .study import Progress, Study, error_rows, height_key
+from .keys import height_key
+from .study import Progress, Study, StudyInputs, error_rows
 
 BASELINE_PATH = Path(__file__).resolve().parent.parent / "tests" / "baselines" / "section41_errors.json"
 
@@ -23,7 +25,8 @@ BASELINE_PATH = Path(__file__).resolve().parent.parent / "tests" / "baselines" /
 def live_errors(progress=None) -> dict:
     """{engine: {height: method_error of the peak deflection, default reading}} for Sec. 4.1."""
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
-    study = Study(params, params.test.bump_heights_m, ENGINE_NAMES, ("paper",), False, progress or Progress(io.StringIO()))
+    inputs = StudyInputs(params, params.test.bump_heights_m, ENGINE_NAMES, ("paper",))
+    study = Study(inputs, progress or Progress(io.StringIO()))
     errors = {}
     for row in error_rows(study):
         if row["quantity"] == "peak_midspan_deflection_m":
@@ -33,6 +36,7 @@ def live_errors(progress=None) -> dict:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m compare.baseline", description=__doc__.splitlines()[0])
+    add_version_argument(parser)
     parser.add_argument("--write", action="store_true", help=f"record the live errors in {BASELINE_PATH}")
     args = parser.parse_args(argv)
     errors = live_errors(Progress())

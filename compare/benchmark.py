@@ -13,6 +13,7 @@ import time
 
 from analytic import AnalyticModel, MethodSettings
 from models import builtin_parameter_file, load_parameters
+from models.cli import add_version_argument
 
 
 def best_time_s(function, repeats: int) -> float:
@@ -87,15 +88,26 @@ def default_run_rows() -> list[tuple[str, float, str]]:
         start = time.perf_counter()
         run_main(["--out", folder])
         total = time.perf_counter() - start
-        timings = json.loads((Path(folder) / f"{REPORT_NAME}.json").read_text())["timings_s"]
+        timings = json.loads((Path(folder) / REPORT_NAME / f"{REPORT_NAME}.json").read_text())["timings_s"]
     rows = [("whole default run (python -m compare.run)", total, "target <= 30 s")]
     rows += [(f"  of which {name}", seconds, "") for name, seconds in timings.items()]
     return rows
 
 
+def _positive_count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--repeats {text!r}: expected a whole number >= 1") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--repeats {value}: expected a whole number >= 1")
+    return value
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m compare.benchmark", description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=50)
+    add_version_argument(parser)
+    parser.add_argument("--repeats", type=_positive_count, default=50, help="repeats per figure (best of), >= 1")
     parser.add_argument("--skip-default-run", action="store_true", help="leave out the whole-run row (about 20 s)")
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))

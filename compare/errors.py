@@ -1,7 +1,7 @@
 """The one place where a method-vs-engine error is computed (report and tests call it).
 
-The paper says the FEM peak is larger than the method's "by 9.02 %" without naming
-the base of the percentage, so both are given:
+A source may say the FEM peak is larger than the method's "by x %" without naming the
+base of the percentage (as the paper does), so both are given:
 - method_error: (method - engine) / engine, the method's error against the reference
   (negative: the method underestimates);
 - engine_excess: (engine - method) / method, how much larger the engine's value is
@@ -9,9 +9,6 @@ the base of the percentage, so both are given:
 """
 
 from dataclasses import dataclass
-
-PAPER_ERRORS = {0.20: 0.0902, 0.25: 0.0912}  # Sec. 4.1, peak mid-span deflection, FEM vs method
-
 
 @dataclass(frozen=True)
 class PeakComparison:
@@ -42,9 +39,9 @@ def compare_peaks(method_response, engine_response) -> list[PeakComparison]:
     ]
 
 
-CLAIM_TOLERANCE = 0.02  # the paper's error is "reproduced" if ours is within 2 percentage points
+CLAIM_TOLERANCE = 0.02  # a claimed error is "reproduced" if ours is within 2 percentage points
 
 
-def claim_verdict(measured_excess: float, paper_excess: float, tolerance: float = CLAIM_TOLERANCE) -> str:
-    """'reproduced' if the engine's excess over the method is within tolerance of the paper's."""
-    return "reproduced" if abs(measured_excess - paper_excess) <= tolerance else "not reproduced"
+def claim_verdict(measured_excess: float, claimed_excess: float, tolerance: float = CLAIM_TOLERANCE) -> str:
+    """'reproduced' if the engine's excess over the method is within tolerance of the claimed one."""
+    return "reproduced" if abs(measured_excess - claimed_excess) <= tolerance else "not reproduced"

@@ -9,6 +9,13 @@ from pathlib import Path
 PACKAGES = ("numpy", "scipy", "matplotlib", "exudyn", "mujoco")
 
 
+def tool_version() -> str:
+    try:
+        return metadata.version("bump-audit")
+    except metadata.PackageNotFoundError:
+        return "unknown (not installed)"
+
+
 def software_versions() -> dict[str, str]:
     versions = {"python": platform.python_version()}
     for name in PACKAGES:

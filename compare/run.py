@@ -1,52 +1,70 @@
-"""python -m compare.run: the audit of the paper's method against the multibody models.
+"""python -m compare.run: the audit of a published limit-bump-height method on the user's bridge.
 
-Runs the case (default: the paper's Section 4.1 validation case at h = 0.20 and
-0.25 m) with the analytic method (every reading) and both engines, and writes to
---out a PDF report, a JSON file with every number the PDF shows, and CSV time
-histories. Exit code 0 when every model ran, 1 when an engine failed (the report is
-still written and shows the failure), 2 on bad input.
+Runs the case of --params (default: the paper's Section 4.1 case) with the analytic
+method (every reading) and both engines, and writes into --out/bump_audit/ a PDF
+report, a JSON file with every number the PDF shows, CSV time histories and a
+manifest, as one set. Exit code 0 when every model ran, 1 when an engine failed (the
+report is still written and shows the failure), 2 on bad input (nothing computed or
+written), 130 when interrupted (the previous set is left as it was).
 """
 
 import argparse
+import os
+import shlex
+import signal
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
-from analytic import PRESETS
-from models.cli import DEFAULT_PARAMETER_SET, add_parameter_arguments, fail, parameters_from_args
-from models.slab_bridge import SlabBridgeError, load_slab_bridge
+from analytic import PRESETS, reading as build_reading
+from models.cli import (
+    DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, fail, parameters_from_args,
+)
+from models.errors import ParameterError
+from models.slab_file import load_slab_bridge
 
 from .engines import ENGINE_NAMES
-from .output import write_csv, write_json
-from .provenance import git_commit, software_versions, utc_now
+from .output import ReportSet, write_csv, write_json
+from .provenance import git_commit, software_versions, tool_version, utc_now
 from .report import write_report
 from .slab_report import SLAB_PAGES
-from .slab_study import METHOD_READINGS, run_slab_study
-from .study import Progress, run_study
+from .validation_pages import VALIDATION_PAGES
+from .slab_study import METHOD_READINGS, SlabInputs, run_slab_study
+from .study import Progress, StudyInputs, run_study
 
 UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_N_m", "N/m"),
                  ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"))
 REPORT_NAME = "bump_audit"
 STUDIES = ("validation", "slab-bridge")
 DEFAULT_SLABS = Path(__file__).resolve().parent.parent / "models" / "tan2017_section5_slabs.toml"
+STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs"}}
+INTERRUPTED = 130
 
 
 def parse_args(argv):
     parser = argparse.ArgumentParser(prog="python -m compare.run", description=__doc__.splitlines()[0],
                                      epilog="Readings: see python -m analytic --help.")
+    add_version_argument(parser)
     add_parameter_arguments(parser, height=False, default=None)
     parser.add_argument("--study", choices=STUDIES, default=STUDIES[0],
-                        help="validation: the paper's Sec. 4.1 check (default); slab-bridge: its Sec. 5 limit "
-                        "heights of the 5-slab bridge and Eq. 19 (parameters from --slabs)")
-    parser.add_argument("--slabs", type=Path, default=DEFAULT_SLABS, metavar="FILE",
+                        help="validation (default): the method against the engines on one bridge; slab-bridge: limit "
+                        "heights of a hinge-jointed slab bridge's load cases (from --slabs)")
+    parser.add_argument("--slabs", type=Path, default=None, metavar="FILE",
                         help="slab-bridge description for --study slab-bridge (default: the paper's Sec. 5 bridge)")
     parser.add_argument("--heights", type=_heights, default=None, metavar="H1,H2",
                         help="bump heights [m] (default: the parameter file's test.bump_heights_m)")
-    parser.add_argument("--engines", type=_names(ENGINE_NAMES), default=ENGINE_NAMES, metavar="E1,E2",
+    parser.add_argument("--engines", type=_engines, default=ENGINE_NAMES, metavar="E1,E2",
                         help=f"engines to run, of {', '.join(ENGINE_NAMES)} (default: all)")
-    parser.add_argument("--readings", type=lambda text: tuple(text.split(",")), default=tuple(PRESETS),
-                        metavar="R1,R2", help=f"readings of the method (default: {', '.join(PRESETS)}); "
-                        "a reading may add choices after ';', e.g. consistent;eq16_impact=vehicle_at_rest")
-    parser.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default: reports/)")
+    parser.add_argument("--reading", action="append", dest="readings", default=None, metavar="READING",
+                        help=f"a reading of the method, repeatable (default: the presets {', '.join(PRESETS)}), in the "
+                        "one reading syntax, e.g. --reading consistent,eq16_impact=vehicle_at_rest")
+    parser.add_argument("--design-moment", type=float, default=None, metavar="M",
+                        help="design moment M_s [N m] of Eq. 18, the girder's design live-load moment (overrides "
+                        "bridge.design_moment_Nm); without one no limit height is computed")
+    parser.add_argument("--max-height", type=float, default=None, metavar="H",
+                        help="upper end of the limit-height search [m] (default: just below the axle spacing)")
+    parser.add_argument("--out", type=Path, default=Path("reports"),
+                        help=f"output folder (default: reports/); the report goes to OUT/{REPORT_NAME}/")
     parser.add_argument("--quick", action="store_true", help="coarse engine settings for a fast look (marked on every page)")
     return parser.parse_args(argv)
 
@@ -56,19 +74,22 @@ def _heights(text):
         values = tuple(float(part) for part in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"--heights {text!r}: expected comma-separated numbers in m") from None
-    if any(not 0 <= h < float("inf") for h in values):
-        raise argparse.ArgumentTypeError(f"--heights {text!r}: expected heights >= 0 m")
+    if len(set(values)) != len(values):
+        raise argparse.ArgumentTypeError(f"--heights {text!r}: a height is given twice")
     return values
 
 
-def _names(allowed):
-    def parse(text):
-        names = tuple(part.strip() for part in text.split(",") if part.strip())
-        unknown = [n for n in names if n not in allowed]
-        if unknown:
-            raise argparse.ArgumentTypeError(f"unknown engine {unknown[0]!r}; expected some of {', '.join(allowed)}")
-        return names
-    return parse
+def _engines(text):
+    names = tuple(part.strip() for part in text.split(","))
+    if not text.strip() or any(not name for name in names):
+        raise argparse.ArgumentTypeError(f"--engines {text!r}: expected engine names separated by commas, "
+                                         f"of {', '.join(ENGINE_NAMES)}")
+    unknown = [n for n in names if n not in ENGINE_NAMES]
+    if unknown:
+        raise argparse.ArgumentTypeError(f"unknown engine {unknown[0]!r}; expected some of {', '.join(ENGINE_NAMES)}")
+    if len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError(f"--engines {text!r}: an engine is given twice")
+    return names
 
 
 def unit_of(key: str) -> str:
@@ -80,69 +101,142 @@ def parameter_rows(params) -> list[dict]:
             for key, value in params.values().items() if value is not None]
 
 
-def main(argv=None) -> int:
-    args = parse_args(argv)
+@dataclass
+class Job:
+    """A checked run: everything is validated before it is made."""
+
+    study: str
+    params: object
+    inputs: object
+    out: Path
+    name: str
+    files: tuple
+
+
+def check_output_folder(out: Path) -> None:
+    """--out must be a folder (or not exist yet) under folders only, and writable."""
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--out {out}: is a file; expected a folder")
+    existing = out
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ParameterError(f"--out {out}: {existing} is a file; expected a folder path")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ParameterError(f"--out {out}: {existing} is not writable")
+
+
+def prepare(args) -> Job:
+    """Every input checked, in order, before any computation; a ParameterError names the first bad one."""
+    given = {name for name in ("heights", "readings", "max_height", "slabs") if getattr(args, name) is not None}
+    ignored = sorted(given - STUDY_OPTIONS[args.study])
+    if ignored:
+        raise ParameterError(f"--{ignored[0].replace('_', '-')} does not apply to --study {args.study}")
+    check_output_folder(args.out)
+    if args.design_moment is not None and not (0 < args.design_moment < float("inf")):
+        raise ParameterError(f"--design-moment {args.design_moment}: expected a finite moment > 0 N m")
     if args.study == "slab-bridge":
-        return run_slab_bridge(args)
+        return _prepare_slab_bridge(args)
     args.params = args.params or DEFAULT_PARAMETER_SET
-    params = parameters_from_args(args)
-    heights = args.heights or params.test.bump_heights_m
-    readings = tuple(r.replace(";", ",") for r in args.readings)
-    progress = Progress()
-    try:
-        results, histories = run_study(params, heights, args.engines, readings, args.quick, progress)
-    except ValueError as error:
-        fail(str(error))
-    results["meta"] = meta(params, args, progress, heights_m=list(heights), readings=list(readings))
-    results["parameters"] = parameter_rows(params)
-    results["histories_csv"] = write_histories(args.out, histories)
+    params = parameters_from_args(args, exit_on_error=False)
+    readings = tuple(args.readings or PRESETS)
+    for spec in readings:
+        build_reading(spec)
+    design, source = _design_moment(args, params)
+    inputs = StudyInputs(params, args.heights or params.test.bump_heights_m, args.engines, readings, args.quick,
+                         design, source, args.max_height).check()
+    return Job("validation", params, inputs, args.out, REPORT_NAME, params.files)
+
+
+def _prepare_slab_bridge(args) -> Job:
+    bridge = load_slab_bridge(args.slabs or DEFAULT_SLABS)
+    args.params = args.params or bridge.parameter_file
+    params = parameters_from_args(args, exit_on_error=False)
+    design, source = _design_moment(args, params)
+    inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source).check()
+    return Job("slab-bridge", params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
+
+
+def _design_moment(args, params) -> tuple[float | None, str]:
+    if args.design_moment is not None:
+        return args.design_moment, "--design-moment"
+    given = params.bridge.design_moment_Nm
+    return given, (params.sources.get("bridge.design_moment_Nm", "") if given is not None else "")
+
+
+def meta(job: Job, argv, progress, quick: bool, engines) -> dict:
+    return {"case": job.params.name, "citation": job.params.citation, "quick": quick, "engines": list(engines),
+            "study": job.study, "command": shlex.join(["python -m compare.run", *argv]), "tool_version": tool_version(),
+            "input_files": [{"path": p, "sha256": h} for p, h in job.files],
+            "versions": software_versions(), "git_commit": git_commit(), "date": utc_now(),
+            "run_time_s": progress.elapsed_s,
+            "time_origin": "every history starts at the model's release of the obstacle; plots and the CSV column "
+                           "time_from_first_rear_landing_s put t = 0 at each model's first rear-tire landing"}
+
+
+def run_validation(job: Job, files: ReportSet, argv, progress) -> int:
+    results, histories = run_study(job.inputs, progress)
+    inputs = job.inputs
+    results["meta"] = meta(job, argv, progress, inputs.quick, inputs.engines) | {
+        "heights_m": list(inputs.heights_m), "readings": list(inputs.readings)}
+    results["parameters"] = parameter_rows(job.params)
+    results["histories_csv"] = write_histories(files, histories)
     progress("writing the report")
-    writing = progress.elapsed_s
-    write_report(args.out / f"{REPORT_NAME}.pdf", results, histories)
-    results["timings_s"]["report (PDF, CSV)"] = progress.elapsed_s - writing
+    write_report(files.path(f"{job.name}.pdf"), results, histories, VALIDATION_PAGES)
     results["meta"]["run_time_s"] = progress.elapsed_s
-    write_json(args.out / f"{REPORT_NAME}.json", results)
-    progress(f"wrote {args.out / REPORT_NAME}.pdf, .json and {len(histories)} CSV files")
+    write_json(files.path(f"{job.name}.json"), results)
     return 1 if results["failures"] else 0
 
 
-def meta(params, args, progress, **extra) -> dict:
-    return {"case": params.name, "citation": params.citation, "quick": args.quick, "engines": list(args.engines),
-            "versions": software_versions(), "git_commit": git_commit(), "date": utc_now(),
-            "run_time_s": progress.elapsed_s, "heights_m": [], "readings": [], **extra}
-
-
-def run_slab_bridge(args) -> int:
-    """The Section 5 study: its own PDF and JSON (bump_audit_slab_bridge.*)."""
-    try:
-        bridge = load_slab_bridge(args.slabs)
-    except SlabBridgeError as error:
-        fail(str(error))
-    args.params = args.params or bridge.parameter_file
-    params = parameters_from_args(args)
-    progress = Progress()
-    try:
-        slab = run_slab_study(params, bridge, args.engines, args.quick, progress)
-    except (ValueError, SlabBridgeError) as error:
-        fail(str(error))
-    data = {"meta": meta(params, args, progress, readings=list(METHOD_READINGS), slab_file=str(args.slabs)),
-            "parameters": parameter_rows(params), "slab_bridge": slab, "failures": []}
-    name = f"{REPORT_NAME}_slab_bridge"
+def run_slab_bridge(job: Job, files: ReportSet, argv, progress) -> int:
+    slab = run_slab_study(job.inputs, progress)
+    data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.engines) | {
+                "readings": list(METHOD_READINGS), "heights_m": []},
+            "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
+            "flags": [], "verdict": {"lines": slab["verdict"]}}
     progress("writing the report")
-    write_report(args.out / f"{name}.pdf", data, {}, pages=SLAB_PAGES)
+    write_report(files.path(f"{job.name}.pdf"), data, {}, pages=SLAB_PAGES)
     data["meta"]["run_time_s"] = progress.elapsed_s
-    write_json(args.out / f"{name}.json", data)
-    progress(f"wrote {args.out / name}.pdf and .json")
+    write_json(files.path(f"{job.name}.json"), data)
     return 1 if slab["failures"] else 0
 
 
-def write_histories(folder: Path, histories: dict) -> list[str]:
+def write_histories(files: ReportSet, histories: dict) -> list[str]:
     names = []
     for (height, model), columns in histories.items():
-        name = f"{REPORT_NAME}_h{height}_{model.replace('[', '_').replace(']', '')}.csv"
-        write_csv(folder / name, columns)
+        name = f"{REPORT_NAME}_h{height}_{model.replace('[', '_').replace(']', '').replace(',', '_').replace('=', '-')}.csv"
+        write_csv(files.path(name), columns)
         names.append(name)
     return names
+
+
+def _interrupt(signum, _frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parse_args(argv)
+    try:
+        job = prepare(args)
+    except ParameterError as error:
+        fail(str(error))
+    except ValueError as error:
+        fail(str(error))
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    progress = Progress()
+    try:
+        with ReportSet(job.out, job.name, announce=progress) as files:
+            runner = run_validation if job.study == "validation" else run_slab_bridge
+            code = runner(job, files, argv, progress)
+            files.commit()
+        progress(f"wrote {job.out / job.name}/ (PDF, JSON, CSV, manifest)")
+        return code
+    except KeyboardInterrupt:
+        print(f"interrupted: nothing written; {job.out / job.name} is as it was", file=sys.stderr)
+        return INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """Parameter sets (one TOML file per source case) and the result type shared by all models."""
 
-from .loading import ParameterError, builtin_parameter_file, load_parameters, parse_override
+from .errors import ParameterError
+from .loading import builtin_parameter_file, load_parameters, parse_override
 from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
 from .contact import ContactEvents, TireEvents
 from .response import Response

@@ -7,9 +7,20 @@ from pathlib import Path
 
 import numpy as np
 
-from .loading import ParameterError, builtin_parameter_file, load_parameters
+from .errors import ParameterError
+from .loading import builtin_parameter_file, load_parameters
 
 DEFAULT_PARAMETER_SET = "tan2017_section41"
+
+
+def add_version_argument(parser: argparse.ArgumentParser) -> None:
+    from importlib import metadata
+
+    try:
+        version = metadata.version("bump-audit")
+    except metadata.PackageNotFoundError:
+        version = "unknown (not installed)"
+    parser.add_argument("--version", action="version", version=f"%(prog)s (bump-audit {version})")
 
 
 def add_parameter_arguments(parser: argparse.ArgumentParser, height: bool = True,
@@ -29,15 +40,18 @@ def add_parameter_arguments(parser: argparse.ArgumentParser, height: bool = True
 
 
 def resolve_parameter_path(spec: str) -> Path:
+    """A path (a .toml file, or anything that exists, so that a directory is named as such), or a shipped set."""
     path = Path(spec)
-    return path if path.suffix == ".toml" or path.exists() else builtin_parameter_file(spec)
+    return path if path.suffix == ".toml" or path.exists() or "/" in spec else builtin_parameter_file(spec)
 
 
-def parameters_from_args(args):
-    """Load --params with --set overrides; exit with status 2 and the message on error."""
+def parameters_from_args(args, exit_on_error: bool = True):
+    """Load --params with --set overrides; on error exit with status 2 and the message (or raise)."""
     try:
         return load_parameters(resolve_parameter_path(args.params), args.overrides)
     except ParameterError as error:
+        if not exit_on_error:
+            raise
         fail(str(error))
 
 

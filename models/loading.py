@@ -6,13 +6,14 @@ expected; nothing is clamped or guessed.
 """
 
 import math
-import tomllib
 from pathlib import Path
 
-from .parameters import Bridge, BumpTest, ParameterError, ParameterSet, Vehicle
+from .files import read_toml, resolve_named_file, sha256_of, shipped_file
+from .errors import ParameterError
+from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
+from .reference import Reference, parse_reference
 from .schema import ABOVE_ONE, EXPECTED, KEYS, KEYS_BY_PATH, NON_NEGATIVE, POSITIVE, RATIO, SECTIONS, SHARE
 
-PACKAGE_DIR = Path(__file__).resolve().parent
 CASE_KEYS = {"name", "citation", "notes", "based_on"}
 ENTRY_KEYS = {"value", "source"}
 AXLE_SPACING_TOLERANCE_M = 1e-6
@@ -20,11 +21,7 @@ AXLE_SPACING_TOLERANCE_M = 1e-6
 
 def builtin_parameter_file(name: str) -> Path:
     """Path of a parameter set shipped in models/ (e.g. "tan2017_section41")."""
-    path = PACKAGE_DIR / f"{name.removesuffix('.toml')}.toml"
-    if not path.is_file():
-        shipped = sorted(p.stem for p in PACKAGE_DIR.glob("*.toml"))
-        raise ParameterError(f"no parameter set named {name!r}; shipped: {', '.join(shipped)}")
-    return path
+    return shipped_file(name)
 
 
 def load_parameters(path, overrides=()) -> ParameterSet:
@@ -33,7 +30,7 @@ def load_parameters(path, overrides=()) -> ParameterSet:
     Returns a ParameterSet; raises ParameterError naming file, key and value.
     """
     path = Path(path)
-    case, entries = _read_file_with_bases(path, seen=())
+    case, entries, reference, files = _read_file_with_bases(path, seen=())
     for text in overrides:
         key_path, value = parse_override(text)
         entries[key_path] = (value, "--set", "--set")
@@ -49,7 +46,7 @@ def load_parameters(path, overrides=()) -> ParameterSet:
         values[key.path] = _checked_value(key, value, origin)
     sources = {k: entries[k][1] for k in values}
     origins = {k: entries[k][2] for k in values}
-    return _build(path, case, values, sources, origins)
+    return _build(path, case, values, sources, origins, reference, files)
 
 
 def parse_override(text: str) -> tuple[str, object]:
@@ -78,45 +75,54 @@ def parse_override(text: str) -> tuple[str, object]:
 def _read_file_with_bases(path: Path, seen: tuple[Path, ...]):
     """Flatten a file and the chain of files it is `based_on` into entries.
 
-    Returns (case table, {"section.key": (value, source, origin)}); the file's own
-    entries override its base's.
+    Returns (case table, {"section.key": (value, source, origin)}, the file's own
+    Reference, ((path, sha256), ...) of every file read); the file's own entries
+    override its base's. The base's case table and reference are not inherited.
     """
     if path.resolve() in seen:
         raise ParameterError(f"{path}: based_on forms a cycle through {', '.join(map(str, seen))}")
-    try:
-        with open(path, "rb") as handle:
-            document = tomllib.load(handle)
-    except FileNotFoundError:
-        raise ParameterError(f"{path}: parameter file not found") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ParameterError(f"{path}: not valid TOML ({error})") from None
+    document = read_toml(path)
     case = document.get("case", {})
-    entries = {}
+    if not isinstance(case, dict):
+        raise ParameterError(f"{path}: case = {case!r}: expected a table [case] (name, citation, notes, based_on)")
+    _check_case(path, case)
+    entries, files = {}, ()
     if "based_on" in case:
-        base = (path.parent / case["based_on"]).resolve()
-        _base_case, entries = _read_file_with_bases(base, seen + (path.resolve(),))
+        base = resolve_named_file(path, "case.based_on", case["based_on"])
+        _base_case, entries, _base_reference, files = _read_file_with_bases(base, seen + (path.resolve(),))
     entries.update(_entries_of(path, document))
-    return case, entries
+    reference = parse_reference(path, document["reference"]) if "reference" in document else Reference()
+    return case, entries, reference, ((str(path), sha256_of(path)),) + files
+
+
+def _check_case(path: Path, case: dict) -> None:
+    unknown = set(case) - CASE_KEYS
+    if unknown:
+        raise ParameterError(f"{path}: unknown key case.{sorted(unknown)[0]}; expected one of {sorted(CASE_KEYS)}")
+    for key in ("name", "citation"):
+        if key in case and not isinstance(case[key], str):
+            raise ParameterError(f"{path}: case.{key} = {case[key]!r}: expected text")
+    notes = case.get("notes", [])
+    if not isinstance(notes, list) or not all(isinstance(note, str) for note in notes):
+        raise ParameterError(f"{path}: case.notes = {notes!r}: expected a list of text")
 
 
 def _entries_of(path: Path, document: dict) -> dict:
     """The file's own "section.key" entries, with unknown names rejected."""
     entries = {}
     for section, table in document.items():
-        if section == "case":
-            unknown = set(table) - CASE_KEYS
-            if unknown:
-                raise ParameterError(f"{path}: unknown key case.{sorted(unknown)[0]}; expected one of {sorted(CASE_KEYS)}")
+        if section in ("case", "reference"):
             continue
         if section not in SECTIONS:
-            raise ParameterError(f"{path}: unknown section [{section}]; expected one of case, {', '.join(SECTIONS)}")
+            raise ParameterError(f"{path}: unknown section [{section}]; expected one of case, reference, "
+                                 f"{', '.join(SECTIONS)}")
         if not isinstance(table, dict):
             raise ParameterError(f"{path}: {section} must be a table, got {table!r}")
         for name, entry in table.items():
             key_path = f"{section}.{name}"
             if key_path not in KEYS_BY_PATH:
                 raise ParameterError(f"{path}: unknown key {key_path} (a typo?); {_known_in(section)}")
-            value, source = _unpack_entry(path, key_path, entry)
+            value, source = unpack_entry(path, key_path, entry)
             entries[key_path] = (value, source, str(path))
     return entries
 
@@ -125,7 +131,7 @@ def _known_in(section: str) -> str:
     return "known keys in [" + section + "]: " + ", ".join(k.name for k in KEYS if k.section == section)
 
 
-def _unpack_entry(path: Path, key_path: str, entry):
+def unpack_entry(path: Path, key_path: str, entry):
     """An entry is a bare value or {value = ..., source = "..."}."""
     if not isinstance(entry, dict):
         return entry, f"{path.name} (no source given)"
@@ -142,23 +148,27 @@ def _checked_value(key, value, origin: str):
     if key.is_list:
         if not isinstance(value, list) or not value:
             raise ParameterError(f"{origin}: {key.path} = {value!r}: expected a non-empty list of numbers, each {EXPECTED[key.kind]}")
-        return tuple(_checked_number(key, item, origin) for item in value)
-    return _checked_number(key, value, origin)
+        return tuple(check_number(origin, key.path, item, key.kind, key.meaning) for item in value)
+    return check_number(origin, key.path, value, key.kind, key.meaning)
 
 
-def _checked_number(key, value, origin: str) -> float:
+ADMISSIBLE = {
+    POSITIVE: lambda v: v > 0,
+    NON_NEGATIVE: lambda v: v >= 0,
+    RATIO: lambda v: 0 <= v < 1,
+    SHARE: lambda v: 0 < v <= 1,
+    ABOVE_ONE: lambda v: v > 1,
+}
+
+
+def check_number(origin: str, key_path: str, value, kind: str, meaning: str = "") -> float:
+    """value as a float if it is a finite number of the kind (schema.py), else a ParameterError naming it."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{origin}: {key.path} = {value!r} is not a number; expected {EXPECTED[key.kind]}")
+        raise ParameterError(f"{origin}: {key_path} = {value!r} is not a number; expected {EXPECTED[kind]}")
     number = float(value)
-    admissible = {
-        POSITIVE: lambda v: v > 0,
-        NON_NEGATIVE: lambda v: v >= 0,
-        RATIO: lambda v: 0 <= v < 1,
-        SHARE: lambda v: 0 < v <= 1,
-        ABOVE_ONE: lambda v: v > 1,
-    }[key.kind]
-    if not math.isfinite(number) or not admissible(number):
-        raise ParameterError(f"{origin}: {key.path} = {value!r}: expected {EXPECTED[key.kind]} ({key.meaning})")
+    if not math.isfinite(number) or not ADMISSIBLE[kind](number):
+        raise ParameterError(f"{origin}: {key_path} = {value!r}: expected {EXPECTED[kind]}"
+                             + (f" ({meaning})" if meaning else ""))
     return number
 
 
@@ -167,12 +177,11 @@ def _section_values(values: dict, section: str) -> dict:
     return {k.removeprefix(prefix): v for k, v in values.items() if k.startswith(prefix)}
 
 
-def _build(path: Path, case: dict, values: dict, sources: dict, origins: dict) -> ParameterSet:
+def _build(path: Path, case: dict, values: dict, sources: dict, origins: dict, reference, files) -> ParameterSet:
     bridge = Bridge(**_section_values(values, "bridge"))
     vehicle = Vehicle(**_section_values(values, "vehicle"))
     test = BumpTest(**_section_values(values, "test"))
     _check_geometry(origins, bridge, vehicle, test)
-    notes = case.get("notes", ())
     return ParameterSet(
         name=str(case.get("name", path.stem)),
         bridge=bridge,
@@ -180,7 +189,9 @@ def _build(path: Path, case: dict, values: dict, sources: dict, origins: dict) -
         test=test,
         sources=sources,
         citation=str(case.get("citation", "")),
-        notes=tuple(notes) if isinstance(notes, list) else (str(notes),),
+        notes=tuple(case.get("notes", ())),
+        reference=reference,
+        files=files,
     )
 
 

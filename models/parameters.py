@@ -9,9 +9,8 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Mapping
 
-
-class ParameterError(ValueError):
-    """A parameter file, override or run input holds a value the models cannot accept."""
+from .errors import ParameterError
+from .reference import Reference
 
 
 @dataclass(frozen=True)
@@ -105,13 +104,16 @@ class ParameterSet:
     sources: Mapping[str, str] = field(default_factory=dict)
     citation: str = ""
     notes: tuple[str, ...] = ()
+    reference: Reference = Reference()  # what the source claims about this case
+    files: tuple[tuple[str, str], ...] = ()  # (path, sha256) of the file and every file it is based on
 
     def __post_init__(self):
         object.__setattr__(self, "sources", MappingProxyType(dict(self.sources)))
 
     def __reduce__(self):
         """Picklable (for worker processes) although `sources` is a read-only mapping."""
-        return (ParameterSet, (self.name, self.bridge, self.vehicle, self.test, dict(self.sources), self.citation, self.notes))
+        return (ParameterSet, (self.name, self.bridge, self.vehicle, self.test, dict(self.sources), self.citation,
+                               self.notes, self.reference, self.files))
 
     @property
     def rear_axle_x_m(self) -> float:

@@ -22,8 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ParameterError
 
-class SlabBridgeError(ValueError):
+
+class SlabBridgeError(ParameterError):
     """A slab-bridge description or vehicle position the method cannot accept."""
 
 
@@ -157,7 +159,12 @@ class LoadCase:
 
 @dataclass(frozen=True)
 class SlabBridge:
-    """The slabs, their material, and the vehicle positions of the cases."""
+    """The slabs, their material, and the vehicle positions of the cases.
+
+    eq19_coefficient_m: the source's practical rule h_p = coefficient / phi (the paper's
+    Eq. 19, 0.058 m), or None when the file carries none; figures: the source's figure
+    names for the report's pages.
+    """
 
     name: str
     parameter_file: str
@@ -166,6 +173,9 @@ class SlabBridge:
     poisson_ratio: float
     cases: tuple[LoadCase, ...]
     sources: dict
+    eq19_coefficient_m: float | None = None
+    figures: tuple[tuple[str, str], ...] = ()
+    files: tuple[tuple[str, str], ...] = ()
 
     def gamma(self, params) -> float:
         b = params.bridge
@@ -178,72 +188,3 @@ class SlabBridge:
         return {case.name: (case.given_coefficients[case.slab - 1] if case.given_coefficients
                             else distribution_coefficient(eta, self.slab.width_m, case.slab, case.placement))
                 for case in self.cases}
-
-
-SLAB_KEYS = ("count", "width_m", "depth_m", "void_width_m", "void_depth_m", "poisson_ratio")
-CASE_KEYS = ("name", "slab", "vehicle_centre_y_m", "paper_limit_height_m", "paper_distribution_coefficient",
-             "distribution_coefficients")
-
-
-def load_slab_bridge(path) -> SlabBridge:
-    """Read a slab-bridge file (format: models/tan2017_section5_slabs.toml); errors name file and key."""
-    import tomllib
-    from pathlib import Path
-
-    path = Path(path)
-    try:
-        document = tomllib.loads(path.read_text())
-    except (OSError, tomllib.TOMLDecodeError) as error:
-        raise SlabBridgeError(f"{path}: cannot read ({error})") from None
-    sources = {}
-
-    def value(table, key, where):
-        if key not in table:
-            raise SlabBridgeError(f"{path}: missing key {where}.{key}")
-        entry = table[key]
-        if isinstance(entry, dict):
-            sources[f"{where}.{key}"] = entry.get("source", "")
-            entry = entry.get("value")
-        if isinstance(entry, bool) or not isinstance(entry, (int, float, str)):
-            raise SlabBridgeError(f"{path}: {where}.{key} = {entry!r}: expected a number")
-        return entry
-
-    def known(table, keys, where):
-        unknown = set(table) - set(keys)
-        if unknown:
-            raise SlabBridgeError(f"{path}: unknown key {where}.{sorted(unknown)[0]}; expected some of {', '.join(keys)}")
-
-    slabs = document.get("slabs", {})
-    known(slabs, SLAB_KEYS, "slabs")
-    count = value(slabs, "count", "slabs")
-    if not isinstance(count, int) or count < 2:
-        raise SlabBridgeError(f"{path}: slabs.count = {count!r}: expected a whole number >= 2")
-    poisson = float(value(slabs, "poisson_ratio", "slabs"))
-    if not 0 <= poisson < 0.5:
-        raise SlabBridgeError(f"{path}: slabs.poisson_ratio = {poisson!r}: expected a number in [0, 0.5)")
-    slab = HollowSlab(*(float(value(slabs, key, "slabs")) for key in ("width_m", "depth_m", "void_width_m", "void_depth_m")))
-    width = float(value(document.get("vehicle", {}), "width_m", "vehicle"))
-    cases = []
-    for index, table in enumerate(document.get("cases", [])):
-        where = f"cases[{index}]"
-        known(table, CASE_KEYS, where)
-        optional = {key: float(value(table, key, where)) for key in ("paper_limit_height_m", "paper_distribution_coefficient") if key in table}
-        placement = VehiclePlacement(float(value(table, "vehicle_centre_y_m", where)), width)
-        if "distribution_coefficients" in table:
-            given = table["distribution_coefficients"]
-            given = given.get("value") if isinstance(given, dict) else given
-            try:
-                values = check_given_coefficients(given)
-            except SlabBridgeError as error:
-                raise SlabBridgeError(f"{path}: {where}.distribution_coefficients: {error}") from None
-            if len(values) != count:
-                raise SlabBridgeError(f"{path}: {where}.distribution_coefficients has {len(values)} values: expected {count}, one per slab")
-            optional["given_coefficients"] = tuple(values)
-        case = LoadCase(str(value(table, "name", where)), int(value(table, "slab", where)), placement, **optional)
-        distribution_coefficient(np.eye(count), slab.width_m, case.slab, case.placement)  # checks slab index and wheels
-        cases.append(case)
-    if not cases:
-        raise SlabBridgeError(f"{path}: no [[cases]] given")
-    case_table = document.get("case", {})
-    parameter_file = str(path.parent / case_table.get("parameters", ""))
-    return SlabBridge(str(case_table.get("name", path.stem)), parameter_file, slab, count, poisson, tuple(cases), sources)

@@ -30,22 +30,27 @@ def test_limit_height_of_the_moment_at_quarter_metre_is_quarter_metre(section41)
     assert model.limit_height(model.peak_midspan_moment_Nm(0.25)).height_m == pytest.approx(0.25, abs=1e-3)
 
 
-def test_limit_height_refuses_unreachable_design_moments(section41):
+def test_unreachable_design_moments_are_results_not_errors(section41):
+    """Exceeded at rest and not reached up to the search bound are statuses with their numbers."""
     model = AnalyticModel(section41)
     static = model.static_midspan()[1]
-    with pytest.raises(ValueError, match="already reaches it at h = 0"):
-        model.limit_height(0.9 * static)
-    with pytest.raises(ValueError, match="not reached"):
-        limit_height(lambda h: 1.0, 2.0)
+    at_rest = model.limit_height(0.9 * static)
+    assert at_rest.status == "exceeded at rest" and at_rest.height_m is None
+    assert at_rest.peak_moment_Nm == pytest.approx(static, rel=1e-12)
+    never = limit_height(lambda h: 1.0, 2.0, max_height_m=0.3)
+    assert never.status == "not reached" and never.searched_up_to_m == pytest.approx(0.3)
+    assert never.text() == "not reached up to h = 0.3 m"
+    bounded = model.limit_height(1e9)  # far above any moment: searched up to just below the axle spacing
+    assert bounded.status == "not reached" and bounded.searched_up_to_m == pytest.approx(4.27, rel=1e-6)
     with pytest.raises(ValueError, match="design_moment_Nm"):
         model.limit_height(-1.0)
 
 
 def test_eq19_practical_height():
     """h_p = 5.8 / phi cm: phi = 0.215 gives 26.98 cm."""
-    assert practical_limit_height_m(0.215) == pytest.approx(0.058 / 0.215, rel=1e-12)
+    assert practical_limit_height_m(0.215, 0.058) == pytest.approx(0.058 / 0.215, rel=1e-12)
     with pytest.raises(ValueError, match=r"\(0, 1\]"):
-        practical_limit_height_m(0.0)
+        practical_limit_height_m(0.0, 0.058)
 
 
 @pytest.mark.parametrize("settings, message", [

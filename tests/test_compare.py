@@ -12,16 +12,14 @@ from compare import run as run_module
 from compare import study as study_module
 from compare.baseline import BASELINE_PATH, live_errors
 from compare.errors import CLAIM_TOLERANCE, claim_verdict, compare_peaks
-from compare.output import atomic_path
-from compare.report import VALIDATION_PAGES
+from compare.keys import height_key
+from compare.validation_pages import VALIDATION_PAGES
 from models import builtin_parameter_file, load_parameters
 from models.contact import contact_events
 from models.response import Response
 from multibody.common import EngineError
 
 BASELINE_TOLERANCE = 1e-3  # 0.1 percentage point: any real model change moves the error by more
-
-
 PARAMS = load_parameters(builtin_parameter_file("tan2017_section41"))
 
 
@@ -50,6 +48,10 @@ def test_claim_verdict_follows_the_numbers():
     assert claim_verdict(0.39, 0.0902) == "not reproduced"
 
 
+def test_close_heights_have_their_own_keys():
+    assert height_key(0.2) != height_key(0.2004) and height_key(0.2) == "0.2"
+
+
 @pytest.fixture(scope="module")
 def live():
     return live_errors()
@@ -63,6 +65,7 @@ def test_method_error_matches_the_recorded_baseline(live):
     recorded = json.loads(BASELINE_PATH.read_text())["method_error"]
     assert set(live) == set(recorded)
     for engine, by_height in recorded.items():
+        assert set(by_height) == set(live[engine])
         for height, error in by_height.items():
             assert live[engine][height] == pytest.approx(error, abs=BASELINE_TOLERANCE), (engine, height)
 
@@ -75,17 +78,6 @@ def test_engines_agree_in_the_report_case(live):
         assert method_over_exudyn / method_over_mujoco == pytest.approx(1.0, abs=5e-3)
 
 
-def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
-    target = tmp_path / "report.pdf"
-    target.write_text("good report")
-    with pytest.raises(RuntimeError):
-        with atomic_path(target) as temporary:
-            temporary.write_text("half a rep")
-            raise RuntimeError("interrupted")
-    assert target.read_text() == "good report"
-    assert [p.name for p in tmp_path.iterdir()] == ["report.pdf"]
-
-
 def pdf_page_count(path) -> int:
     return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
 
@@ -95,37 +87,64 @@ def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
     done = subprocess.run([sys.executable, "-m", "compare.run", "--quick", "--out", str(out)],
                           capture_output=True, text=True, timeout=600)
-    return out, done
+    return out / "bump_audit", done
 
 
 def test_quick_report_end_to_end(quick_report):
-    out, done = quick_report
+    folder, done = quick_report
     assert done.returncode == 0, done.stderr
-    assert "mujoco: drop at h = 0.250 m" in done.stderr  # progress on stderr
-    pdf = out / "bump_audit.pdf"
+    assert "mujoco: drop at h = 0.25 m" in done.stderr  # progress on stderr
+    pdf = folder / "bump_audit.pdf"
     assert pdf.read_bytes().startswith(b"%PDF")
     assert pdf_page_count(pdf) == len(VALIDATION_PAGES)
-    assert not list(out.glob("*.part"))
-    data = json.loads((out / "bump_audit.json").read_text())
+    assert not list(folder.parent.glob(".*"))  # no staging or stale folders beside the set
+    data = json.loads((folder / "bump_audit.json").read_text())
     assert data["meta"]["quick"] is True and data["failures"] == []
-    for key in ("errors", "paper_claim", "reduction_factor", "modal_convergence", "energy_audit", "correction_ladder",
-                "damping", "damping_law", "contact", "flags", "audit", "parameters"):
+    for key in ("peaks", "errors", "claims", "limit", "modal_convergence", "energy_audit", "correction_ladder",
+                "damping", "damping_law", "contact", "flags", "audit", "parameters", "verdict"):
         assert data[key], key
+    manifest = json.loads((folder / "manifest.json").read_text())["files"]
+    assert set(manifest) == {p.name for p in folder.iterdir()} - {"manifest.json"}
 
 
 def test_json_tables_agree_with_the_csv_histories(quick_report):
     """The error table's engine peaks are the maxima of the engine histories written beside it."""
-    out, _ = quick_report
-    data = json.loads((out / "bump_audit.json").read_text())
+    folder, _ = quick_report
+    data = json.loads((folder / "bump_audit.json").read_text())
     for row in data["errors"]:
         if row["quantity"] != "peak_midspan_deflection_m" or row["reading"] != "paper":
             continue
-        csv = out / f"bump_audit_h{row['height_m']:.3f}_{row['engine']}.csv"
+        csv = folder / f"bump_audit_h{height_key(row['height_m'])}_{row['engine']}.csv"
         columns = np.genfromtxt(csv, delimiter=",", names=True)
         assert row["engine_value"] == pytest.approx(columns["midspan_deflection_m"].max(), rel=1e-12)
-        verdicts = [c for c in data["paper_claim"] if c["engine"] == row["engine"] and c["height_m"] == row["height_m"]]
-        expected = claim_verdict(row["engine_excess"], row["paper_engine_excess"])
+        landing = data["contact"][row["engine"]][height_key(row["height_m"])]["first_landing_s"]
+        assert columns["time_from_first_rear_landing_s"] == pytest.approx(columns["model_time_s"] - landing)
+        verdicts = [c for c in data["claims"] if c["engine"] == row["engine"] and c["height_m"] == row["height_m"]]
+        expected = claim_verdict(row["engine_excess"], verdicts[0]["claimed_engine_excess"])
         assert [c["verdict"] for c in verdicts] == [expected]
+
+
+def test_correction_ladder_ends_on_the_corrected_method(quick_report):
+    """The report's corrections one at a time start at `consistent` and end on `mechanics` itself."""
+    folder, _ = quick_report
+    data = json.loads((folder / "bump_audit.json").read_text())
+    ladder = data["correction_ladder"]
+    method = {(r["reading"], r["height_m"]): r["method"] for r in data["errors"]
+              if r["quantity"] == "peak_midspan_deflection_m"}
+    for height in data["meta"]["heights_m"]:
+        steps = [row for row in ladder if row["height_m"] == height]
+        assert steps[0]["reading"] == "consistent"
+        assert steps[0]["peak_deflection_m"] == pytest.approx(method["consistent", height], rel=1e-12)
+        assert steps[-1]["peak_deflection_m"] == pytest.approx(method["mechanics", height], rel=1e-9)
+
+
+def test_no_design_moment_means_no_limit_height(quick_report):
+    """The paper gives none for Sec. 4.1: the report says limit heights need one and invents none."""
+    folder, _ = quick_report
+    data = json.loads((folder / "bump_audit.json").read_text())
+    assert data["limit"]["design_moment_Nm"] is None and "limits" not in data["limit"]
+    assert any("Limit heights need a design moment" in line for line in data["verdict"]["lines"])
+    assert data["limit"]["moment_curves"]["exudyn"]
 
 
 def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch):
@@ -139,12 +158,14 @@ def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch
         return real(name, quick, **overrides)
 
     monkeypatch.setattr(study_module, "engine_runner", failing)
-    code = run_module.main(["--quick", "--heights", "0.2", "--out", str(tmp_path)])
+    code = run_module.main(["--quick", "--heights", "0.2", "--design-moment", "1.2e6", "--out", str(tmp_path)])
     assert code == 1
-    data = json.loads((tmp_path / "bump_audit.json").read_text())
+    data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
     assert any(f["engine"] == "mujoco" and "t = 0.123 s" in f["error"] for f in data["failures"])
     assert any(row["engine"] == "exudyn" for row in data["errors"])
-    assert pdf_page_count(tmp_path / "bump_audit.pdf") == len(VALIDATION_PAGES)
+    assert any(flag["kind"] == "engine failed" and flag["model"] == "mujoco" for flag in data["flags"])
+    assert data["limit"]["limits"]["mujoco"] is None and data["limit"]["limits"]["exudyn"]["status"] == "reached"
+    assert pdf_page_count(tmp_path / "bump_audit" / "bump_audit.pdf") == len(VALIDATION_PAGES)
 
 
 def test_bad_options_exit_with_a_message():
@@ -152,17 +173,3 @@ def test_bad_options_exit_with_a_message():
     assert done.returncode == 2 and "unknown engine 'ansys'" in done.stderr
     done = subprocess.run([sys.executable, "-m", "compare.run", "--set", "bridge.span_m=-1"], capture_output=True, text=True)
     assert done.returncode == 2 and "bridge.span_m" in done.stderr
-
-
-def test_correction_ladder_ends_on_the_corrected_method(quick_report):
-    """The report's corrections one at a time start at `consistent` and end on `mechanics` itself."""
-    out, _ = quick_report
-    data = json.loads((out / "bump_audit.json").read_text())
-    ladder = data["correction_ladder"]
-    method = {(r["reading"], r["height_m"]): r["method"] for r in data["errors"]
-              if r["quantity"] == "peak_midspan_deflection_m"}
-    for height in data["meta"]["heights_m"]:
-        steps = [row for row in ladder if row["height_m"] == height]
-        assert steps[0]["reading"] == "consistent"
-        assert steps[0]["peak_deflection_m"] == pytest.approx(method["consistent", height], rel=1e-12)
-        assert steps[-1]["peak_deflection_m"] == pytest.approx(method["mechanics", height], rel=1e-9)

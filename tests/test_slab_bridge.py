@@ -9,10 +9,12 @@ from analytic import AnalyticModel
 from compare import run as run_module
 from compare.slab_study import engine_case, with_phi
 from models import load_parameters
+from compare.slab_report import SLAB_PAGES
 from models.slab_bridge import (
     HollowSlab, SlabBridgeError, VehiclePlacement, check_given_coefficients, distribution_coefficient,
-    influence_matrix, load_slab_bridge,
+    influence_matrix,
 )
+from models.slab_file import load_slab_bridge
 
 SLABS = run_module.DEFAULT_SLABS
 
@@ -123,15 +125,19 @@ def test_bad_slab_file_names_file_and_key(tmp_path):
 def test_slab_study_report_quick(tmp_path):
     code = run_module.main(["--study", "slab-bridge", "--quick", "--engines", "exudyn", "--out", str(tmp_path)])
     assert code == 0
-    data = json.loads((tmp_path / "bump_audit_slab_bridge.json").read_text())
+    folder = tmp_path / "bump_audit_slab_bridge"
+    data = json.loads((folder / "bump_audit_slab_bridge.json").read_text())
     slab = data["slab_bridge"]
     assert [c["name"] for c in slab["cases"]] == ["case 1", "case 2", "case 3"]
     for case in slab["cases"]:
         for model, result in slab["results"][case["name"]].items():
             assert result["moment_at_limit_Nm"] == pytest.approx(slab["design_moment_Nm"], rel=5e-3), model
-    assert set(slab["eq19_safe"].values()) <= {True, False}
-    pdf = (tmp_path / "bump_audit_slab_bridge.pdf").read_bytes()
-    assert pdf.startswith(b"%PDF") and len(__import__("re").findall(rb"/Type\s*/Page[^s]", pdf)) == 5
+            # Eq. 19 (the slab file's coefficient) is judged against each model's limit height
+            safe = case["eq19_height_m"] <= result["limit_height_m"]
+            assert slab["eq19_safe"][f"{case['name']}, {model}"] is safe
+    assert case["eq19_height_m"] == pytest.approx(0.058 / case["phi"], rel=1e-12)
+    pdf = (folder / "bump_audit_slab_bridge.pdf").read_bytes()
+    assert pdf.startswith(b"%PDF") and len(__import__("re").findall(rb"/Type\s*/Page[^s]", pdf)) == len(SLAB_PAGES)
 
 
 def test_coefficients_given_per_slab_are_used_and_checked(tmp_path, slab_params):

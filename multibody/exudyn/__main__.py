@@ -2,7 +2,7 @@
 
 import argparse
 
-from models.cli import add_parameter_arguments, fail, parameters_from_args, print_engine_summary
+from models.cli import add_parameter_arguments, add_version_argument, fail, parameters_from_args, print_engine_summary
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
 from .model import ExudynSettings, simulate_drop
@@ -10,6 +10,7 @@ from .model import ExudynSettings, simulate_drop
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m multibody.exudyn", description="Exudyn ANCF model of the bump test at one height.")
+    add_version_argument(parser)
     add_parameter_arguments(parser)
     defaults = ExudynSettings()
     parser.add_argument("--elements", type=int, default=defaults.element_count, help="ANCF elements")

@@ -3,7 +3,7 @@
 import argparse
 from pathlib import Path
 
-from models.cli import add_parameter_arguments, fail, parameters_from_args, print_engine_summary
+from models.cli import add_parameter_arguments, add_version_argument, fail, parameters_from_args, print_engine_summary
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
 from .model import MujocoSettings, export_mjcf, simulate_drop
@@ -11,6 +11,7 @@ from .model import MujocoSettings, export_mjcf, simulate_drop
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m multibody.mujoco", description="MuJoCo chain-of-links model of the bump test at one height.")
+    add_version_argument(parser)
     add_parameter_arguments(parser, height=False)
     parser.add_argument("--height", type=float, default=None, metavar="H", help="bump height h [m] (required to simulate)")
     parser.add_argument("--json", action="store_true", help="print the JSON summary")

@@ -1,0 +1,42 @@
+"""Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged, engine failed."""
+
+from .method_audit import CONVERGED
+
+
+def contact_flags(responses: dict) -> list[dict]:
+    """Per model and height, from {model: {height: Response}}."""
+    flags = []
+    for model, by_height in responses.items():
+        for h, response in by_height.items():
+            contact = response.contact
+            for tire in contact.tires:
+                if tire.leaves_deck:
+                    flags.append({"model": model, "height_m": h, "kind": "wheel lift-off",
+                                  "text": f"the {tire.tire} wheel leaves the deck at "
+                                          f"{', '.join(f'{t:.3f}' for t in tire.liftoffs_s)} s "
+                                          f"(airborne {tire.airborne_s:.3f} s in all)"})
+                if tire.tensile_intervals_s:
+                    flags.append({"model": model, "height_m": h, "kind": "tensile tire force",
+                                  "text": f"the {tire.tire} tire force would be tensile over "
+                                          + ", ".join(f"{a:.3f}-{b:.3f} s" for a, b in tire.tensile_intervals_s)
+                                          + ": this linear model cannot separate, a real wheel would leave the deck"})
+            flags += [{"model": model, "height_m": h, "kind": "outside the linear tire's range", "text": text}
+                      for text in contact.outside_linear_range()]
+    return flags
+
+
+def convergence_flags(convergence: dict) -> list[dict]:
+    """A reading whose peak moment moves by more than CONVERGED from n = 20 to 40."""
+    flags = []
+    for reading, by_height in convergence["readings"].items():
+        for height, values in by_height.items():
+            change = values["moment_change_20_to_40"]
+            if abs(change) > CONVERGED:
+                flags.append({"model": f"analytic[{reading}]", "height_m": float(height), "kind": "unconverged",
+                              "text": f"the peak moment changes by {change:+.2%} from n = 20 to 40 modes"})
+    return flags
+
+
+def failure_flags(failures: list[dict]) -> list[dict]:
+    return [{"model": f["engine"], "height_m": f.get("height_m"), "kind": "engine failed",
+             "text": f"{f.get('purpose', '')}: {f['error']}"} for f in failures]

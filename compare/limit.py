@@ -1,0 +1,102 @@
+"""python -m compare.limit: the limit bump height (Eq. 18) by every model, as a table or JSON.
+
+    python -m compare.limit --params my_bridge.toml --design-moment 1.5e6
+    python -m compare.limit --params tan2017_section5 --model paper --model mechanics --model exudyn --json
+
+M_s is the girder's design live-load moment [N m]: it is compared with the vehicle-induced
+mid-span moment (static + dynamic), the girder's self-weight excluded (Eq. 18).
+"""
+
+import argparse
+import json
+import sys
+
+from analytic import PRESETS, AnalyticModel, reading as build_reading
+from analytic.limit import limit_height
+from models.cli import add_parameter_arguments, add_version_argument, fail, json_default, parameters_from_args
+from models.errors import ParameterError
+
+from .engines import ENGINE_NAMES, check_engine_inputs, engine_runner
+
+DEFAULT_MODELS = ("paper", "mechanics", *ENGINE_NAMES)
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(prog="python -m compare.limit", description=__doc__.splitlines()[0])
+    add_version_argument(parser)
+    add_parameter_arguments(parser, height=False)
+    parser.add_argument("--design-moment", type=float, default=None, metavar="M",
+                        help="design moment M_s [N m] (default: bridge.design_moment_Nm of the parameter file)")
+    parser.add_argument("--model", action="append", dest="models", default=None, metavar="MODEL",
+                        help=f"a model, repeatable (default: {', '.join(DEFAULT_MODELS)}): an engine "
+                        f"({', '.join(ENGINE_NAMES)}) or a reading of the method (a preset of {', '.join(PRESETS)}, "
+                        "optionally with choices, e.g. consistent,eq16_impact=continuous)")
+    parser.add_argument("--max-height", type=float, default=None, metavar="H",
+                        help="upper end of the search [m] (default: just below the axle spacing)")
+    parser.add_argument("--quick", action="store_true", help="coarse engine settings")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of the table")
+    return parser.parse_args(argv)
+
+
+def check_inputs(args):
+    """(params, design moment, models) or a ParameterError / ValueError naming the bad input."""
+    params = parameters_from_args(args, exit_on_error=False)
+    design = args.design_moment if args.design_moment is not None else params.bridge.design_moment_Nm
+    if design is None:
+        raise ParameterError("no design moment: give bridge.design_moment_Nm in the parameter file or "
+                             "--design-moment (N m, the girder's design live-load moment)")
+    if not 0 < design < float("inf"):
+        raise ParameterError(f"--design-moment {design}: expected a finite moment > 0 N m")
+    if args.max_height is not None:
+        params.check_bump_height(args.max_height)
+    models = tuple(args.models or DEFAULT_MODELS)
+    if len(set(models)) != len(models):
+        raise ParameterError(f"--model: {list(models)} names a model twice")
+    for model in models:
+        if model in ENGINE_NAMES:
+            check_engine_inputs(model, params, args.quick)
+        else:
+            build_reading(model)
+    return params, design, models
+
+
+def limits(params, design: float, models, quick: bool = False, max_height_m=None) -> dict:
+    """{model: LimitHeight summary}."""
+    top = max_height_m or params.vehicle.axle_spacing_m
+    result = {}
+    for model in models:
+        if model in ENGINE_NAMES:
+            run = engine_runner(model, quick)
+            found = limit_height(lambda h: run(params, h).peak_midspan_moment_Nm, design, max_height_m=top)
+            result[model] = found.summary()
+        else:
+            result[f"analytic[{model}]"] = AnalyticModel(params, model).limit_height(design, top).summary()
+    return result
+
+
+def table(found: dict, design: float) -> str:
+    lines = [f"limit bump height for M_s = {design / 1e3:.1f} kN m (Eq. 18)",
+             f"{'model':<40} {'h_lim':>28} {'dM/dh [kN m/m]':>15} {'1 % of M_s [cm]':>16}"]
+    for model, row in found.items():
+        slope = f"{row['moment_slope_Nm_per_m'] / 1e3:.0f}" if row["moment_slope_Nm_per_m"] else "-"
+        percent = f"{100 * row['height_per_percent_m']:.2f}" if row["height_per_percent_m"] else "-"
+        lines.append(f"{model:<40} {row['text']:>28} {slope:>15} {percent:>16}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        params, design, models = check_inputs(args)
+    except ValueError as error:
+        fail(str(error))
+    found = limits(params, design, models, args.quick, args.max_height)
+    if args.json:
+        print(json.dumps({"design_moment_Nm": design, "limits": found}, indent=2, default=json_default, allow_nan=False))
+    else:
+        print(table(found, design))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

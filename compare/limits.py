@@ -1,0 +1,85 @@
+"""Eq. 18 for every model: limit heights, their conditioning, the reduction factor, the recommendation.
+
+M_s is compared with the vehicle-induced mid-span moment (static + dynamic, the girder's
+self-weight excluded, as the paper's Eq. 18): a user enters the moment the girder may
+carry from the test vehicle, i.e. its design live-load moment (with the impact factor
+the design used), not the total design moment including dead load. Without one, no
+limit height is computed and the report says so; nothing is invented.
+"""
+
+import numpy as np
+
+from analytic.limit import limit_height
+from analytic.readings import DEFAULT_READING
+from multibody.common import EngineError
+
+CURVE_POINTS = 11  # the method's peak moment against h: 0 .. the largest run height x CURVE_SPAN
+CURVE_SPAN = 2.0
+
+
+def limit_heights(study) -> dict:
+    """{model: LimitHeight summary} for every method reading and engine (engine: None if it failed)."""
+    design = study.inputs.design_moment_Nm
+    top = study.inputs.search_up_to_m
+    result = {f"analytic[{name}]": model.limit_height(design, top).summary() for name, model in study.method.items()}
+    for engine in study.engines:
+        result[engine] = engine_limit_height(study, engine, design, top)
+    return result
+
+
+def engine_limit_height(study, engine: str, design_Nm: float, top_m: float):
+    def peak(h):
+        response = study.run_engine(engine, study.params, h, purpose="limit-height search")
+        if response is None:
+            raise EngineError(engine, 0.0, f"failed during the limit-height search at h = {h:.4g} m")
+        return response.peak_midspan_moment_Nm
+
+    try:
+        return limit_height(peak, design_Nm, max_height_m=top_m).summary()
+    except EngineError as error:
+        study.failures.append({"engine": engine, "height_m": None, "purpose": "limit-height search", "error": str(error)})
+        return None
+
+
+def reduction_factors(limits: dict, engines, readings) -> dict:
+    """h_lim(engine) / h_lim(method reading), where both are reached: the reduction the engines imply."""
+    ratios = {}
+    for name in readings:
+        method = limits.get(f"analytic[{name}]")
+        for engine in engines:
+            found = limits.get(engine)
+            if method and found and method["status"] == found["status"] == "reached":
+                ratios.setdefault(name, {})[engine] = found["height_m"] / method["height_m"]
+    return ratios
+
+
+def source_reduction_verdict(reference, ratios: dict) -> list[dict]:
+    """The source's reduction factor (only when the input carries one) against the engines' ratios."""
+    if reference.reduction_factor is None:
+        return []
+    rule = reference.reduction_factor
+    return [{"reading": DEFAULT_READING, "engine": engine, "ratio": ratio, "source_factor": rule,
+             "source": reference.reduction_factor_source, "conservative": bool(rule <= ratio)}
+            for engine, ratio in ratios.get(DEFAULT_READING, {}).items()]
+
+
+def recommendation(limits: dict, engines) -> dict | None:
+    """The lowest verified engine limit height, with the spread of the engines and its conditioning."""
+    found = {e: limits[e] for e in engines if limits.get(e) and limits[e]["status"] == "reached"}
+    if not found:
+        return None
+    engine = min(found, key=lambda e: found[e]["height_m"])
+    heights = [f["height_m"] for f in found.values()]
+    return {"height_m": found[engine]["height_m"], "engine": engine, "engines_spread_m": max(heights) - min(heights),
+            "height_per_percent_m": found[engine]["height_per_percent_m"], "engines": len(found)}
+
+
+def moment_curves(study) -> dict:
+    """Peak mid-span moment against h: every method reading on a grid, every engine at its run heights."""
+    grid = np.linspace(0.0, CURVE_SPAN * max(study.heights), CURVE_POINTS)
+    grid = grid[grid < study.inputs.search_up_to_m]
+    curves = {f"analytic[{name}]": [[float(h), model.peak_midspan_moment_Nm(float(h))] for h in grid]
+              for name, model in study.method.items()}
+    for engine in study.engines:
+        curves[engine] = [[h, r.peak_midspan_moment_Nm] for h, r in study.engine[engine].items() if r is not None]
+    return curves

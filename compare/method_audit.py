@@ -1,0 +1,95 @@
+"""The audit of the method itself: modal convergence, energy, the corrections one at a time, each reading's effect."""
+
+from analytic import AnalyticModel, MethodSettings
+from analytic.readings import CHOICES, DEFAULT_READING, reading as build_reading
+
+from .errors import compare_peaks
+from .keys import height_key
+
+CONVERGENCE_MODES = (2, 3, 5, 7, 10, 15, 20, 30, 40)
+CONVERGED = 1e-3  # a reading's peak moment is "converged" if it moves less than 0.1 % from n = 20 to 40
+CORRECTION_STEPS = (  # from the consistent reading to the method done as mechanics, one change at a time
+    ("consistent: Eqs. 9-10 corrected, plastic impact", ""),
+    ("+ no impulse at landing", "eq16_impact=continuous"),
+    ("+ stage I as the coupled fall", "stage1=coupled_fall"),
+    ("+ compression-only tires in stage III", "stage3_contact=compression_only"),
+    ("+ mode-acceleration moments (= mechanics)", "eq17_moment=mode_acceleration"),
+)
+ASSUMPTIONS = (  # what the code assumes for every bridge (case-specific assumptions: the parameter file's notes)
+    ("Sign of Eq. 16", "Eq. 16", "the printed '+' is read as momentum conservation (the paper's Eqs. 6-7 mix directions)"),
+    ("Wheel loads, Eq. 2", "Eqs. 2, 6-7", "spring form P = k_a (y_t - y) + c_a (dy_t - dy), equivalent to the printed "
+     "inertia form"),
+    ("Sign convention", "Eqs. 6-7", "all displacements down from the static equilibrium; pitch positive rear-down"),
+    ("Error base", "-", "a source's 'FEM larger by' has no base: both (method - engine)/engine and "
+     "(engine - method)/method are given"),
+    ("Mode count", "Figs. 6-7 of the paper", f"n = {MethodSettings.mode_count} (modal convergence page)"),
+    ("Design moment", "Eq. 18", "compared with the vehicle-induced moment (static + dynamic), the girder's "
+     "self-weight excluded: the girder's design live-load moment"),
+    ("Engine beam damping", "Eq. 1", "both engines mass-proportional (Eq. 1's C dy/dt, as the method's eq5_damping "
+     "default); stiffness-proportional shown as a sensitivity on the damping page"),
+    ("Engine tires", "Eq. 2", "both tires compression-only in both engines (a force only while compressed and "
+     "compressive: a wheel can leave the deck); the method's attached readings keep both on (tension flagged)"),
+)
+
+
+def modal_convergence(study) -> dict:
+    """Peak deflection and moment of every reading against the mode count n."""
+    result = {"modes": list(CONVERGENCE_MODES), "readings": {}}
+    for name in study.readings:
+        models = [AnalyticModel(study.params, name, MethodSettings(mode_count=n)) for n in CONVERGENCE_MODES]
+        by_height = {}
+        for h in study.heights:
+            runs = [model.run(h) for model in models]
+            moments = [r.peak_midspan_moment_Nm for r in runs]
+            by_height[height_key(h)] = {"peak_deflection_m": [r.peak_midspan_deflection_m for r in runs],
+                                        "peak_moment_Nm": moments,
+                                        "moment_change_20_to_40": moments[-1] / moments[CONVERGENCE_MODES.index(20)] - 1}
+        result["readings"][name] = by_height
+    return result
+
+
+def energy_audit(study) -> list[dict]:
+    """Drop energy, kinetic energy at landing and after stage II, per reading and height [J]."""
+    return [{"reading": name, "height_m": h, **model.energy_audit(h)}
+            for name, model in study.method.items() for h in study.heights]
+
+
+def correction_ladder(study) -> list[dict]:
+    """The corrections applied one at a time from `consistent`: peaks and error against each engine."""
+    rows, spec = [], "consistent"
+    for label, change in CORRECTION_STEPS:
+        spec = f"{spec},{change}" if change else spec
+        model = AnalyticModel(study.params, spec)
+        for h in study.heights:
+            response = model.run(h)
+            errors = {e: compare_peaks(response, r)[0].method_error
+                      for e, r in ((e, study.engine[e][h]) for e in study.engines) if r is not None}
+            rows.append({"step": label, "reading": spec, "height_m": h,
+                         "peak_deflection_m": response.peak_midspan_deflection_m,
+                         "peak_moment_Nm": response.peak_midspan_moment_Nm, "deflection_error": errors})
+    return rows
+
+
+def audit_rows(study) -> list[dict]:
+    """Each reading choice switched alone from the paper's reading: effect on the peak deflection."""
+    rows = []
+    baseline = {h: study.default_method(h).peak_midspan_deflection_m for h in study.heights}
+    for choice in CHOICES:
+        for option, description in choice.options.items():
+            needed = "".join(f",{other}={value}" for other, value in choice.needs(option).items())
+            spec = f"{DEFAULT_READING}{needed},{choice.name}={option}"
+            model = AnalyticModel(study.params, spec)
+            peaks = {height_key(h): model.run(h).peak_midspan_deflection_m for h in study.heights}
+            rows.append({
+                "choice": choice.name, "equation": choice.equation, "issue": choice.issue, "option": option,
+                "description": description, "is_paper": option == getattr(build_reading(DEFAULT_READING), choice.name),
+                "reading": spec, "peak_deflection_m": peaks,
+                "change_vs_paper": {height_key(h): peaks[height_key(h)] / baseline[h] - 1 for h in study.heights},
+            })
+    return rows
+
+
+def assumptions(params) -> list[dict]:
+    """The code's own assumptions, then the parameter file's notes (what the input says it assumed)."""
+    rows = [{"what": w, "equation": e, "reading": r} for w, e, r in ASSUMPTIONS]
+    return rows + [{"what": "Input", "equation": "parameter file", "reading": note} for note in params.notes]

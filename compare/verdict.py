@@ -1,0 +1,105 @@
+"""Page 1 of the report: the verdict, as lines of text built only from the results and the inputs.
+
+The lines are stored in the JSON and printed on page 1 as they are, so every number on
+that page is the JSON's. Readable in a minute: the case, the peaks, the method's error,
+the source's claims (only where the input carries them), limit heights with their
+conditioning, the reduction the engines imply, the recommended maximum bump height,
+and every flag raised.
+"""
+
+from .keys import height_key
+
+
+def verdict(results: dict, params, heights, engines) -> dict:
+    lines = [params.name]
+    if params.citation:
+        lines.append(f"Source: {params.citation}")
+    if params.files:
+        path, digest = params.files[0]
+        lines.append(f"Input: {path} (SHA-256 {digest[:16]}...)")
+    lines += ["", "Peak mid-span deflection and moment (static + dynamic, the girder's self-weight excluded):"]
+    lines += _peak_lines(results, heights)
+    lines += ["", "The method against the engines, peak deflection, (method - engine) / engine:"]
+    lines += _error_lines(results, heights) or ["  no engine ran: nothing to compare the method with"]
+    lines += _claim_lines(results["claims"])
+    lines += [""] + _limit_lines(results["limit"], engines)
+    lines += [""] + _flag_lines(results["flags"])
+    return {"lines": lines}
+
+
+def _peak_lines(results, heights) -> list[str]:
+    lines = []
+    for model, by_height in results["peaks"].items():
+        cells = [f"h = {key} m: {1e3 * peak['peak_midspan_deflection_m']:.2f} mm, "
+                 f"{peak['peak_midspan_moment_Nm'] / 1e3:.1f} kN m" for key, peak in by_height.items()]
+        lines.append(f"  {model:<22} " + ";  ".join(cells))
+    return lines
+
+
+def _error_lines(results, heights) -> list[str]:
+    lines = []
+    readings = dict.fromkeys(r["reading"] for r in results["errors"])
+    for reading in readings:
+        cells = []
+        for h in heights:
+            rows = [r for r in results["errors"] if r["reading"] == reading and r["height_m"] == h
+                    and r["quantity"] == "peak_midspan_deflection_m"]
+            if rows:
+                cells.append(f"h = {height_key(h)} m: " + ", ".join(f"{r['method_error']:+.1%} ({r['engine']})" for r in rows))
+        lines.append(f"  {reading:<12} " + ";  ".join(cells))
+    return lines
+
+
+def _claim_lines(claims) -> list[str]:
+    lines = []
+    for claim in claims:
+        lines.append(f"  Source's claim at h = {height_key(claim['height_m'])} m: the FEM peak larger by "
+                     f"{claim['claimed_engine_excess']:.2%} ({claim['source']}); {claim['engine']} is larger by "
+                     f"{claim['measured_engine_excess']:.1%}: {claim['verdict'].upper()}")
+    return lines
+
+
+def _limit_lines(limit: dict, engines) -> list[str]:
+    if limit["design_moment_Nm"] is None:
+        return [limit["missing"]]
+    lines = [f"Limit bump heights (Eq. 18) for M_s = {limit['design_moment_Nm'] / 1e3:.1f} kN m "
+             f"({limit['design_moment_source']}):"]
+    for model, found in limit["limits"].items():
+        if found is None:
+            lines.append(f"  {model:<22} FAILED (see the flags)")
+            continue
+        extra = (f"; 1 % of M_s moves it by {100 * found['height_per_percent_m']:.2f} cm"
+                 if found["status"] == "reached" else "")
+        lines.append(f"  {model:<22} {found['text']}{extra}")
+    for reading, ratios in limit["reduction_factor"].items():
+        lines.append(f"  Reduction the engines imply, h_lim(engine) / h_lim({reading}): "
+                     + ", ".join(f"{ratio:.1%} ({engine})" for engine, ratio in ratios.items()))
+    for row in limit["source_reduction"]:
+        safe = "conservative" if row["conservative"] else "NOT conservative"
+        lines.append(f"  The source's reduction factor {row['source_factor']:.0%} ({row['source']}) against "
+                     f"{row['engine']} ({row['ratio']:.1%}): {safe}")
+    lines.append(_recommendation_line(limit["recommended"], engines))
+    return lines
+
+
+def _recommendation_line(recommended, engines) -> str:
+    if recommended is None:
+        return ("Recommended maximum bump height: none; no engine reached the design moment "
+                f"(engines: {', '.join(engines) or 'none run'}).")
+    return (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit "
+            f"({recommended['engine']}; {recommended['engines']} engine(s) within "
+            f"{100 * recommended['engines_spread_m']:.1f} cm of each other; 1 % of M_s moves it by "
+            f"{100 * recommended['height_per_percent_m']:.2f} cm).")
+
+
+def _flag_lines(flags) -> list[str]:
+    if not flags:
+        return ["Flags: none."]
+    kinds = {}
+    for flag in flags:
+        where = f"{flag['model']}" + (f" h = {height_key(flag['height_m'])} m" if flag["height_m"] is not None else "")
+        kinds.setdefault(flag["kind"], []).append(where)
+    lines = [f"Flags ({len(flags)}; details on the tire contact and convergence pages):"]
+    for kind, where in kinds.items():
+        lines.append(f"  {kind.upper()}: " + ", ".join(dict.fromkeys(where)))
+    return lines

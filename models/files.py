@@ -1,0 +1,66 @@
+"""Reading input files: one place for every file error, named before any computation.
+
+Every input file of the suite (parameter sets, slab-bridge descriptions) is TOML in
+UTF-8 and goes through read_toml; a file may name another (based_on, parameters) by a
+path relative to itself or by the name of a set shipped in models/ (resolve_named_file).
+"""
+
+import hashlib
+import tomllib
+from pathlib import Path
+
+from .errors import ParameterError
+
+SHIPPED_DIR = Path(__file__).resolve().parent
+
+
+def shipped_file(name: str) -> Path:
+    """Path of a file shipped in models/ (e.g. "tan2017_section41"), or a ParameterError listing them."""
+    path = SHIPPED_DIR / f"{name.removesuffix('.toml')}.toml"
+    if not path.is_file():
+        shipped = sorted(p.stem for p in SHIPPED_DIR.glob("*.toml"))
+        raise ParameterError(f"no parameter set named {name!r}; shipped (in {SHIPPED_DIR}): {', '.join(shipped)}")
+    return path
+
+
+def read_toml(path, what: str = "parameter file") -> dict:
+    """The TOML document at path; a ParameterError naming the file and what is wrong with it."""
+    path = Path(path)
+    if path.is_dir():
+        raise ParameterError(f"{path}: is a directory; expected a {what} (TOML)")
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: {what} not found") from None
+    except OSError as error:
+        raise ParameterError(f"{path}: cannot read the {what} ({error.strerror})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ParameterError(f"{path}: not UTF-8 text (byte {error.start}); expected a {what} in UTF-8 TOML") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ParameterError(f"{path}: not valid TOML ({error})") from None
+
+
+def resolve_named_file(referring: Path, key: str, value) -> Path:
+    """The file that `key = value` in the file `referring` names: a path relative to it, or a shipped set."""
+    if not isinstance(value, str) or not value.strip():
+        raise ParameterError(f"{referring}: {key} = {value!r}: expected a file name (a path relative to this "
+                             "file, or a shipped set such as \"tan2017_section41\")")
+    relative = (Path(referring).parent / value)
+    if relative.is_file():
+        return relative.resolve()
+    if relative.is_dir():
+        raise ParameterError(f"{referring}: {key} = {value!r} is a directory; expected a parameter file")
+    if "/" not in value and "\\" not in value:
+        try:
+            return shipped_file(value)
+        except ParameterError as error:
+            raise ParameterError(f"{referring}: {key} = {value!r}: not a file next to it; {error}") from None
+    raise ParameterError(f"{referring}: {key} = {value!r}: file not found (paths are relative to {referring})")
+
+
+def sha256_of(path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
