@@ -98,9 +98,20 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
                        0.01 * design_moment_Nm / slope)
 
 
+SLOPE_SPAN = 0.01  # the secant's points lie at least 1 % of h_lim from it (noise-free, yet local)
+
+
 def _secant_slope(moments: dict, height: float) -> float:
-    """dM/dh at `height`: (dM/ds) / (2 s), s = sqrt(h), dM/ds the secant through the two nearest evaluations."""
-    a, b = sorted((h for h in moments if h != height), key=lambda h: abs(h - height))[:2]
+    """dM/dh at `height`: (dM/ds) / (2 s), s = sqrt(h), dM/ds the secant through the nearest evaluation
+    below and above h_lim at least SLOPE_SPAN h_lim away from it (else the two nearest such, or the two nearest)."""
+    far = [h for h in moments if abs(h - height) >= SLOPE_SPAN * height]
+    below, above = [h for h in far if h < height], [h for h in far if h > height]
+    if below and above:
+        a, b = max(below), min(above)
+    else:
+        pool = sorted(far if len(far) >= 2 else moments, key=lambda h: abs(h - height))
+        a = pool[0]
+        b = next(h for h in pool[1:] if math.sqrt(h) != math.sqrt(a))
     per_root = (moments[b] - moments[a]) / (math.sqrt(b) - math.sqrt(a))
     return per_root / (2.0 * math.sqrt(height))
 

@@ -8,16 +8,17 @@ ENGINE_NAMES = ("exudyn", "mujoco")
 
 def engine_settings(name: str, quick: bool = False, **overrides):
     """The settings object of engine `name`; quick settings are coarser (fewer elements
-    or links, larger steps, 1.5 s) for a fast look, and every page made with them says so.
+    or links, steps chosen up to twice the full ones, 1.5 s) for a fast look, and every
+    page made with them says so.
     """
     if name == "exudyn":
         from multibody.exudyn import ExudynSettings
 
-        settings = ExudynSettings(element_count=20, step_s=2e-3, duration_s=1.5) if quick else ExudynSettings()
+        settings = ExudynSettings(element_count=20, max_step_s=2e-3, duration_s=1.5) if quick else ExudynSettings()
     elif name == "mujoco":
         from multibody.mujoco import MujocoSettings
 
-        settings = MujocoSettings(link_count=20, step_s=2e-4, duration_s=1.5) if quick else MujocoSettings()
+        settings = MujocoSettings(link_count=20, max_step_s=2e-4, duration_s=1.5) if quick else MujocoSettings()
     else:
         raise ValueError(f"engine {name!r}: expected one of {ENGINE_NAMES}")
     return dataclasses.replace(settings, **overrides)

@@ -28,17 +28,23 @@ def limit_heights(study) -> dict:
 
 
 def engine_limit_height(study, engine: str, design_Nm: float, top_m: float):
+    """The engine's LimitHeight summary, with the linear-tire flags of the run nearest the limit."""
+    tire_flags = {}
+
     def peak(h):
         response = study.run_engine(engine, study.params, h, purpose="limit-height search")
         if response is None:
             raise EngineError(engine, 0.0, f"failed during the limit-height search at h = {h:.4g} m")
+        tire_flags[h] = response.contact.outside_linear_range()
         return response.peak_midspan_moment_Nm
 
     try:
-        return limit_height(peak, design_Nm, max_height_m=top_m).summary()
+        found = limit_height(peak, design_Nm, max_height_m=top_m)
     except EngineError as error:
         study.failures.append({"engine": engine, "height_m": None, "purpose": "limit-height search", "error": str(error)})
         return None
+    nearest = min(tire_flags, key=lambda h: abs(h - (found.height_m or found.searched_up_to_m)))
+    return found.summary() | {"tire_flags_near_limit": tire_flags[nearest], "tire_flags_at_m": nearest}
 
 
 def reduction_factors(limits: dict, engines, readings) -> dict:
@@ -71,7 +77,8 @@ def recommendation(limits: dict, engines) -> dict | None:
     engine = min(found, key=lambda e: found[e]["height_m"])
     heights = [f["height_m"] for f in found.values()]
     return {"height_m": found[engine]["height_m"], "engine": engine, "engines_spread_m": max(heights) - min(heights),
-            "height_per_percent_m": found[engine]["height_per_percent_m"], "engines": len(found)}
+            "height_per_percent_m": found[engine]["height_per_percent_m"], "engines": len(found),
+            "tire_flags": found[engine].get("tire_flags_near_limit", [])}
 
 
 def moment_curves(study) -> dict:

@@ -22,7 +22,7 @@ ASSUMPTIONS = (  # what the code assumes for every bridge (case-specific assumpt
     ("Sign convention", "Eqs. 6-7", "all displacements down from the static equilibrium; pitch positive rear-down"),
     ("Error base", "-", "a source's 'FEM larger by' has no base: both (method - engine)/engine and "
      "(engine - method)/method are given"),
-    ("Mode count", "Figs. 6-7 of the paper", f"n = {MethodSettings.mode_count} (modal convergence page)"),
+    ("Mode count", "Eq. 3", f"n = {MethodSettings.mode_count} modes (modal convergence page)"),
     ("Design moment", "Eq. 18", "compared with the vehicle-induced moment (static + dynamic), the girder's "
      "self-weight excluded: the girder's design live-load moment"),
     ("Engine beam damping", "Eq. 1", "both engines mass-proportional (Eq. 1's C dy/dt, as the method's eq5_damping "

@@ -13,6 +13,7 @@ import os
 import shlex
 import signal
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -122,8 +123,10 @@ def check_output_folder(out: Path) -> None:
         existing = existing.parent
     if not existing.is_dir():
         raise ParameterError(f"--out {out}: {existing} is a file; expected a folder path")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise ParameterError(f"--out {out}: {existing} is not writable")
+    try:  # a probe folder, removed at once: permissions alone do not tell (root, read-only mounts, /proc)
+        os.rmdir(tempfile.mkdtemp(prefix=".bump_audit.probe.", dir=existing))
+    except OSError as error:
+        raise ParameterError(f"--out {out}: {existing} is not writable ({error.strerror})") from None
 
 
 def prepare(args) -> Job:
@@ -166,7 +169,8 @@ def _design_moment(args, params) -> tuple[float | None, str]:
 
 def meta(job: Job, argv, progress, quick: bool, engines) -> dict:
     return {"case": job.params.name, "citation": job.params.citation, "quick": quick, "engines": list(engines),
-            "study": job.study, "command": shlex.join(["python -m compare.run", *argv]), "tool_version": tool_version(),
+            "study": job.study, "command": " ".join(["python -m compare.run", shlex.join(argv)]).strip(),
+            "tool_version": tool_version(),
             "input_files": [{"path": p, "sha256": h} for p, h in job.files],
             "versions": software_versions(), "git_commit": git_commit(), "date": utc_now(),
             "run_time_s": progress.elapsed_s,
@@ -216,14 +220,22 @@ def _interrupt(signum, _frame):
 
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        return _checked_run(argv)
+    except KeyboardInterrupt:
+        print("interrupted: nothing written", file=sys.stderr)
+        return INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _checked_run(argv) -> int:
     args = parse_args(argv)
     try:
         job = prepare(args)
-    except ParameterError as error:
+    except ValueError as error:  # ParameterError and the models' own checks
         fail(str(error))
-    except ValueError as error:
-        fail(str(error))
-    previous = signal.signal(signal.SIGTERM, _interrupt)
     progress = Progress()
     try:
         with ReportSet(job.out, job.name, announce=progress) as files:
@@ -235,8 +247,6 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"interrupted: nothing written; {job.out / job.name} is as it was", file=sys.stderr)
         return INTERRUPTED
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

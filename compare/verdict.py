@@ -32,7 +32,7 @@ def _peak_lines(results, heights) -> list[str]:
     for model, by_height in results["peaks"].items():
         cells = [f"h = {key} m: {1e3 * peak['peak_midspan_deflection_m']:.2f} mm, "
                  f"{peak['peak_midspan_moment_Nm'] / 1e3:.1f} kN m" for key, peak in by_height.items()]
-        lines.append(f"  {model:<22} " + ";  ".join(cells))
+        lines.append(f"  {model:<22} " + (";  ".join(cells) or "no result (FAILED: see the flags)"))
     return lines
 
 
@@ -51,11 +51,13 @@ def _error_lines(results, heights) -> list[str]:
 
 
 def _claim_lines(claims) -> list[str]:
+    """One line per claimed height: the claim, its source, each engine's measured excess and verdict."""
     lines = []
-    for claim in claims:
-        lines.append(f"  Source's claim at h = {height_key(claim['height_m'])} m: the FEM peak larger by "
-                     f"{claim['claimed_engine_excess']:.2%} ({claim['source']}); {claim['engine']} is larger by "
-                     f"{claim['measured_engine_excess']:.1%}: {claim['verdict'].upper()}")
+    for height in dict.fromkeys(c["height_m"] for c in claims):
+        at = [c for c in claims if c["height_m"] == height]
+        measured = ", ".join(f"{c['engine']} {c['measured_engine_excess']:.1%} ({c['verdict'].upper()})" for c in at)
+        lines.append(f"  The source's claim at h = {height_key(height)} m, the FEM peak larger than the method's by "
+                     f"{at[0]['claimed_engine_excess']:.2%} [{at[0]['source']}]: measured {measured}")
     return lines
 
 
@@ -74,10 +76,12 @@ def _limit_lines(limit: dict, engines) -> list[str]:
     for reading, ratios in limit["reduction_factor"].items():
         lines.append(f"  Reduction the engines imply, h_lim(engine) / h_lim({reading}): "
                      + ", ".join(f"{ratio:.1%} ({engine})" for engine, ratio in ratios.items()))
-    for row in limit["source_reduction"]:
-        safe = "conservative" if row["conservative"] else "NOT conservative"
-        lines.append(f"  The source's reduction factor {row['source_factor']:.0%} ({row['source']}) against "
-                     f"{row['engine']} ({row['ratio']:.1%}): {safe}")
+    if limit["source_reduction"]:
+        rows = limit["source_reduction"]
+        judged = ", ".join(f"{r['engine']} {r['ratio']:.1%} ({'conservative' if r['conservative'] else 'NOT conservative'})"
+                           for r in rows)
+        lines.append(f"  The source's reduction factor {rows[0]['source_factor']:.0%} [{rows[0]['source']}] against the "
+                     f"engines' h_lim / h_lim(method): {judged}")
     lines.append(_recommendation_line(limit["recommended"], engines))
     return lines
 
@@ -86,10 +90,15 @@ def _recommendation_line(recommended, engines) -> str:
     if recommended is None:
         return ("Recommended maximum bump height: none; no engine reached the design moment "
                 f"(engines: {', '.join(engines) or 'none run'}).")
-    return (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit "
+    line = (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit "
             f"({recommended['engine']}; {recommended['engines']} engine(s) within "
             f"{100 * recommended['engines_spread_m']:.1f} cm of each other; 1 % of M_s moves it by "
             f"{100 * recommended['height_per_percent_m']:.2f} cm).")
+    if recommended["tire_flags"]:
+        line += (" There the linear tire is outside its range (" + "; ".join(recommended["tire_flags"])
+                 + "): the limit is beyond what the models can vouch for; test below the heights at which the "
+                 "tire flags are clear.")
+    return line
 
 
 def _flag_lines(flags) -> list[str]:

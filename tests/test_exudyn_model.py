@@ -165,6 +165,19 @@ def test_solver_failure_names_engine_and_time():
         _solve_dynamic(StalledSystem(), None, ExudynSettings())
 
 
+class InterruptedSystem(StalledSystem):
+    """Exudyn's error when a signal handler raised KeyboardInterrupt inside a Python user function."""
+
+    def SolveDynamic(self, simulation):
+        raise RuntimeError("Error in Python USER FUNCTION 'springForceUserFunction':\nKeyboardInterrupt: signal 15")
+
+
+def test_an_interrupt_inside_a_user_function_stays_an_interrupt():
+    """Not an engine failure: the run must stop (and leave the old report set), not carry on."""
+    with pytest.raises(KeyboardInterrupt):
+        _solve_dynamic(InterruptedSystem(), None, ExudynSettings())
+
+
 def test_cli_json_summary():
     done = subprocess.run([sys.executable, "-m", "multibody.exudyn", "--height", "0.2", "--duration", "0.8", "--json"],
                           capture_output=True, text=True)

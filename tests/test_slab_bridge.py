@@ -84,7 +84,7 @@ def test_method_limit_height_reaches_design_and_falls_with_phi(slab_params):
 
 @pytest.mark.parametrize("engine", ["exudyn", "mujoco"])
 def test_engine_limit_height_reaches_design_and_falls_with_phi(slab_params, engine):
-    design = slab_params.bridge.design_moment_Nm
+    design = 1.2e6  # below the file's 1580.8 kN m: limits of 0.2-0.4 m, a shorter search
     results = [engine_case(engine, True, with_phi(slab_params, phi), design) for phi in (0.22, 0.30)]
     for result in results:
         assert "error" not in result, result

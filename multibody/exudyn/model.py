@@ -50,11 +50,12 @@ def contact_period_s(params) -> float:
 class ExudynSettings:
     """Numerical settings of the Exudyn model (see the convergence test for the defaults).
 
-    step_s None: chosen per parameter set by step_for (the contact period / 60, at most 1 ms).
+    step_s None: chosen per parameter set by step_for (the contact period / 60, at most max_step_s).
     """
 
     element_count: int = 40
     step_s: float | None = None
+    max_step_s: float = MAX_STEP_S
     duration_s: float = 2.0
     output_step_s: float | None = None  # None: every time step
     beam_damping: str = "mass_proportional"
@@ -67,6 +68,7 @@ class ExudynSettings:
         if self.element_count < 4:
             raise ValueError(f"element_count = {self.element_count}: expected at least 4 elements")
         check_positive("duration_s", self.duration_s)
+        check_positive("max_step_s", self.max_step_s)
         if self.step_s is not None:
             check_positive("step_s", self.step_s)
             if self.step_s > self.duration_s:
@@ -94,7 +96,7 @@ class ExudynSettings:
     def step_for(self, params) -> float:
         """The time step for this parameter set [s]: the given one if it resolves the contact, else an error.
 
-        Automatic: duration / ceil(duration / min(MAX_STEP_S, period / STEPS_PER_CONTACT_PERIOD)).
+        Automatic: duration / ceil(duration / min(max_step_s, period / STEPS_PER_CONTACT_PERIOD)).
         """
         period = contact_period_s(params)
         if self.step_s is not None and self.step_s > period / MIN_STEPS_PER_CONTACT_PERIOD:
@@ -103,7 +105,7 @@ class ExudynSettings:
                 f"{period:.4g} s, expected step_s <= period / {MIN_STEPS_PER_CONTACT_PERIOD} = "
                 f"{period / MIN_STEPS_PER_CONTACT_PERIOD:.3g} s (or leave the step to the model)"
             )
-        largest = min(MAX_STEP_S, period / STEPS_PER_CONTACT_PERIOD)
+        largest = min(self.max_step_s, period / STEPS_PER_CONTACT_PERIOD)
         step = self.step_s or self.duration_s / math.ceil(self.duration_s / largest - 1e-9)
         if self.output_step_s is not None and self.output_step_s < step * (1 - 1e-9):
             raise ValueError(f"output_step_s = {self.output_step_s} s: expected at least the time step {step:.4g} s")
@@ -235,11 +237,22 @@ def _simulation_settings(settings: ExudynSettings, step_s: float):
     return simulation
 
 
+def _engine_error(time_s: float, what: str, error: Exception) -> Exception:
+    """An EngineError; but an interrupt (a signal) that arrived inside a user function stays an interrupt.
+
+    Exudyn wraps an exception raised in a Python user function into its own error, whose
+    text names the original type.
+    """
+    if "KeyboardInterrupt" in str(error):
+        return KeyboardInterrupt(str(error).splitlines()[0])
+    return EngineError(ENGINE, time_s, f"{what}: {error}")
+
+
 def _solve_static(mbs, simulation) -> None:
     try:
         converged = mbs.SolveStatic(simulation, updateInitialValues=True)
     except Exception as error:  # Exudyn raises its own types from C++
-        raise EngineError(ENGINE, 0.0, f"static solve failed: {error}") from error
+        raise _engine_error(0.0, "static solve failed", error) from error
     if not converged:
         raise EngineError(ENGINE, 0.0, "static solve did not converge")
 
@@ -248,7 +261,7 @@ def _solve_dynamic(mbs, simulation, settings: ExudynSettings) -> None:
     try:
         finished = mbs.SolveDynamic(simulation)
     except Exception as error:
-        raise EngineError(ENGINE, mbs.systemData.GetTime(), f"dynamic solve failed: {error}") from error
+        raise _engine_error(mbs.systemData.GetTime(), "dynamic solve failed", error) from error
     reached = mbs.systemData.GetTime()
     if not finished or reached < settings.duration_s * (1 - 1e-9):
         raise EngineError(ENGINE, reached, f"dynamic solve stopped before t = {settings.duration_s} s")

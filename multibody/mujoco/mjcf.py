@@ -140,7 +140,7 @@ def vehicle_mjcf(params) -> str:
     rear, front = params.rear_axle_x_m, params.front_axle_x_m
     radius = WHEEL_HEIGHT_M
     return f"""
-    <!-- vehicle (Sec. 4.1 / the parameter file): masses m_t1, m_t2, m_b, pitch inertia I_b -->
+    <!-- vehicle (the parameter file): masses m_t1, m_t2, m_b, pitch inertia I_b -->
     <body name="front_wheel" pos="{_n(front)} 0 {WHEEL_HEIGHT_M}">
       <joint name="front_wheel_z" type="slide" axis="0 0 1"/>
       <inertial pos="0 0 0" mass="{_n(v.front_wheel_mass_kg)}" diaginertia="1 1 1"/>

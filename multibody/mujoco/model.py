@@ -32,7 +32,7 @@ FD_STEP = 1e-7                # finite-difference step of the static Jacobian [m
 PROBE_PENETRATION_M = 1e-2
 PROBE_RATE_M_S = 1.0
 PROBE_LIFT_M = 0.2            # the other wheel is held this far above the deck while one tire is probed
-FIRST_STEP_S = 1e-4           # the automatic step starts here (or just below, to divide the output step)
+FIRST_STEP_S = 1e-4           # the automatic step starts at max_step_s (default this), or just below
 MIN_STEP_S = 1e-7             # the automatic step gives up below this
 STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
 GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
@@ -42,13 +42,14 @@ GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire g
 class MujocoSettings:
     """Numerical settings of the MuJoCo model (see the convergence test for the defaults).
 
-    step_s None: the largest output_step_s / (n 2^k) <= FIRST_STEP_S whose one-step
+    step_s None: the largest output_step_s / (n 2^k) <= max_step_s whose one-step
     transition is stable (spectral radius <= 1 + STABILITY_TOLERANCE); a given step that
     is not stable is refused with an EngineError.
     """
 
     link_count: int = 30
     step_s: float | None = None
+    max_step_s: float = FIRST_STEP_S
     duration_s: float = 2.0
     output_step_s: float = 1e-3
     beam_damping: str = "mass_proportional"
@@ -58,7 +59,7 @@ class MujocoSettings:
         check_positive("link_count", self.link_count, integer=True)
         if self.link_count < 6:
             raise ValueError(f"link_count = {self.link_count}: expected at least 6 links (a chain of fewer cannot bend like the beam)")
-        for name in ("duration_s", "output_step_s"):
+        for name in ("duration_s", "output_step_s", "max_step_s"):
             check_positive(name, getattr(self, name))
         if self.output_step_s > self.duration_s:
             raise ValueError(f"output_step_s = {self.output_step_s} s: expected at most duration_s = {self.duration_s} s")
@@ -79,7 +80,7 @@ class MujocoSettings:
     @property
     def first_step_s(self) -> float:
         """The given step, or the first automatic candidate (divides the output step)."""
-        return self.step_s or self.output_step_s / math.ceil(self.output_step_s / FIRST_STEP_S - 1e-9)
+        return self.step_s or self.output_step_s / math.ceil(self.output_step_s / self.max_step_s - 1e-9)
 
     @property
     def output_count(self) -> int:

@@ -1,0 +1,234 @@
+"""The report is about the user's bridge; its inputs are checked first; its outputs cannot lie."""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pypdf
+import pytest
+
+USER = "tests/cases/user_girder_25m.toml"
+PAPER_MARKERS = (r"9\.02", r"9\.12", r"90 %", r"Sec\. 4\.1", r"Section 4\.1", r"\bTan\b", r"Figs?\. \d", r"kept as printed",
+                 r"A = 1 m\^2", r"2500 kg/m", r"4\.08 Hz", r"Mulcahy", r"Vibroengineering", r"0\.2 against")
+RUN = [sys.executable, "-m", "compare.run"]
+UMASK = 0o027
+SIGNAL_EXIT_S = 2.0  # the issue's bound: a signalled run ends, workers included, within 2 s
+
+
+def run(*args, umask=None, **kwargs):
+    preexec = (lambda: os.umask(umask)) if umask is not None else None
+    return subprocess.run([*RUN, *args], capture_output=True, text=True, timeout=600, preexec_fn=preexec, **kwargs)
+
+
+def pdf_pages(path) -> list[str]:
+    return [" ".join((page.extract_text() or "").split()) for page in pypdf.PdfReader(path).pages]
+
+
+def squeeze(text: str) -> str:
+    return " ".join(text.split())
+
+
+@pytest.fixture(scope="module")
+def user_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("user")
+    done = run("--quick", "--params", USER, "--design-moment", "0.95e6", "--out", str(out), umask=UMASK)
+    return out / "bump_audit", done
+
+
+def test_a_report_on_the_users_bridge_holds_nothing_of_the_paper(user_report):
+    folder, done = user_report
+    assert done.returncode == 0, done.stderr
+    text = (folder / "bump_audit.json").read_text() + " ".join(pdf_pages(folder / "bump_audit.pdf"))
+    for marker in PAPER_MARKERS:
+        assert not re.search(marker, text), marker
+    data = json.loads((folder / "bump_audit.json").read_text())
+    assert data["claims"] == [] and data["reference"]["reduction_factor"] is None
+    assert data["meta"]["input_files"][0]["path"].endswith("user_girder_25m.toml")
+
+
+def test_page_one_is_the_verdict_of_the_json(user_report):
+    """Every line of page 1 is the JSON's verdict line; its numbers are the JSON's peaks and limits."""
+    folder, _ = user_report
+    data = json.loads((folder / "bump_audit.json").read_text())
+    page = pdf_pages(folder / "bump_audit.pdf")[0]
+    for line in data["verdict"]["lines"]:
+        assert squeeze(line) in page, line
+    for model, by_height in data["peaks"].items():
+        for key, peak in by_height.items():
+            assert f"h = {key} m: {1e3 * peak['peak_midspan_deflection_m']:.2f} mm" in page, (model, key)
+    for model, found in data["limit"]["limits"].items():
+        assert squeeze(f"{model} {found['text']}") in page
+    recommended = data["limit"]["recommended"]
+    assert f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm" in page
+
+
+def test_file_modes_follow_the_umask(user_report):
+    folder, _ = user_report
+    assert folder.stat().st_mode & 0o777 == 0o777 & ~UMASK
+    for path in folder.iterdir():
+        assert path.stat().st_mode & 0o777 == 0o666 & ~UMASK, path
+
+
+def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
+    done = run("--quick", "--engines", "exudyn", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
+               "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
+    for model, found in data["limit"]["limits"].items():
+        assert found["status"] == "not reached" and found["searched_up_to_m"] == pytest.approx(0.3), model
+    assert data["limit"]["recommended"] is None
+    page = pdf_pages(tmp_path / "bump_audit" / "bump_audit.pdf")[0]
+    assert "exudyn not reached up to h = 0.3 m" in page
+
+
+def write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def based(tmp_path, extra):
+    return write(tmp_path, "case.toml", f'[case]\nbased_on = "tan2017_section41"\n{extra}')
+
+
+INPUT_ERRORS = {
+    "out is a file": (lambda t: ["--out", write(t, "taken", "x")], "is a file; expected a folder"),
+    "out under a file": (lambda t: ["--out", write(t, "taken", "x") + "/sub"], "is a file; expected a folder path"),
+    "out not writable": (lambda t: ["--out", "/proc/bump_audit"], "not writable"),
+    "params a directory": (lambda t: ["--params", str(t)], "is a directory"),
+    "params not UTF-8": (lambda t: ["--params", _binary(t)], "not UTF-8"),
+    "params unreadable": (lambda t: ["--params", "/proc/self/mem"], "cannot read"),
+    "based_on not text": (lambda t: ["--params", write(t, "c.toml", "[case]\nbased_on = 5\n")], "case.based_on = 5"),
+    "based_on a directory": (lambda t: ["--params", write(t, "c.toml", '[case]\nbased_on = "."\n')], "is a directory"),
+    "case not a table": (lambda t: ["--params", write(t, "c.toml", 'case = "text"\n')], "case = 'text'"),
+    "heights with slab-bridge": (lambda t: ["--study", "slab-bridge", "--heights", "0.2"], "--heights does not apply"),
+    "slabs with validation": (lambda t: ["--slabs", "models/tan2017_section5_slabs.toml"], "--slabs does not apply"),
+    "no engines": (lambda t: ["--engines", ""], "expected engine names"),
+    "engine twice": (lambda t: ["--engines", "exudyn,exudyn"], "given twice"),
+    "height twice": (lambda t: ["--heights", "0.2,0.2"], "given twice"),
+    "height at the axle spacing": (lambda t: ["--heights", "4.27"], "vehicle.axle_spacing_m"),
+    "bad reading": (lambda t: ["--reading", "paper,eq16_impact=bouncy"], "eq16_impact = 'bouncy'"),
+    "negative design moment": (lambda t: ["--design-moment", "-1"], "--design-moment -1.0"),
+    "slab width text": (lambda t: ["--study", "slab-bridge", "--slabs", _slabs(t, 'width_m = { value = 1.25', 'width_m = { value = "wide"')],
+                        "slabs.width_m = 'wide' is not a number"),
+    "slab parameters missing": (lambda t: ["--study", "slab-bridge", "--slabs", _slabs(t, 'parameters = "tan2017_section5.toml"', "")],
+                                "case.parameters = None"),
+}
+
+
+def _binary(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes("[case]\nname = 'Br\u00fccke'\n".encode("latin-1"))
+    return str(path)
+
+
+def _slabs(tmp_path, old, new):
+    text = Path("models/tan2017_section5_slabs.toml").read_text()
+    assert old in text
+    text = text.replace(old, new).replace('parameters = "tan2017_section5.toml"',
+                                          'parameters = "tan2017_section5"') if new else text.replace(old, new)
+    return write(tmp_path, "slabs.toml", text)
+
+
+@pytest.mark.parametrize("case", INPUT_ERRORS, ids=list(INPUT_ERRORS))
+def test_input_error_is_exit_2_with_a_named_message_and_nothing_written(tmp_path, case):
+    make_args, message = INPUT_ERRORS[case]
+    args = make_args(tmp_path)
+    out = ["--out", str(tmp_path / "out")] if "--out" not in args else []
+    before = sorted(p.name for p in tmp_path.iterdir())
+    done = run(*args, *out, "--quick")
+    assert done.returncode == 2, (case, done.returncode, done.stderr[-500:])
+    assert message in done.stderr, (case, done.stderr[-500:])
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written, no output folder made
+
+
+def test_benchmark_refuses_zero_repeats():
+    done = subprocess.run([sys.executable, "-m", "compare.benchmark", "--repeats", "0"], capture_output=True, text=True)
+    assert done.returncode == 2 and "--repeats 0" in done.stderr
+
+
+def test_a_shipped_set_can_be_a_base_by_name(tmp_path):
+    from models import load_parameters
+
+    params = load_parameters(based(tmp_path, "[bridge]\ndamping_ratio = 0.03\n"))
+    assert params.bridge.damping_ratio == 0.03 and params.bridge.span_m == 20.0
+    assert params.reference.peak_deflection_engine_excess == ()  # the base's claims are not inherited
+
+
+def manifest_is_whole(folder: Path) -> dict:
+    """The set's manifest lists exactly its other files, with their SHA-256."""
+    import hashlib
+
+    manifest = json.loads((folder / "manifest.json").read_text())["files"]
+    assert set(manifest) == {p.name for p in folder.iterdir()} - {"manifest.json"}
+    for name, entry in manifest.items():
+        assert hashlib.sha256((folder / name).read_bytes()).hexdigest() == entry["sha256"], name
+    return manifest
+
+
+FAST = ["--quick", "--engines", "exudyn", "--heights", "0.2"]
+
+
+def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
+    first = run(*FAST, "--out", str(tmp_path))
+    assert first.returncode == 0, first.stderr
+    old = manifest_is_whole(tmp_path / "bump_audit")
+    outcomes = set()
+    for delay in (0.5, 2.0, 4.0):
+        process = subprocess.Popen([*RUN, *FAST, "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        sent = time.perf_counter()
+        process.send_signal(signal.SIGTERM)
+        code = process.wait(timeout=30)
+        assert time.perf_counter() - sent < SIGNAL_EXIT_S or code == 0
+        current = manifest_is_whole(tmp_path / "bump_audit")
+        outcomes.add("old" if current == old else "new")
+        # 130: interrupted by the handler; -15: killed before Python had started main (nothing begun)
+        assert code in (0, 130, -signal.SIGTERM), process.stderr.read()
+        assert (current == old) == (code != 0)
+        assert [p.name for p in tmp_path.iterdir()] == ["bump_audit"]  # no staging or stale folders
+    assert "old" in outcomes  # at least one signal arrived mid-run
+
+
+def test_a_second_run_into_the_same_folder_waits(tmp_path):
+    first = subprocess.Popen([*RUN, *FAST, "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
+    time.sleep(0.5)
+    second = subprocess.Popen([*RUN, *FAST, "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
+    codes = first.wait(timeout=120), second.wait(timeout=120)
+    assert codes == (0, 0)
+    assert "waiting: another run is writing into" in second.stderr.read()
+    manifest_is_whole(tmp_path / "bump_audit")
+    assert [p.name for p in tmp_path.iterdir()] == ["bump_audit"]
+
+
+def children_of(pid: int) -> list[int]:
+    found = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        found += [int(c) for c in (task / "children").read_text().split()]
+    return found
+
+
+def test_sigterm_ends_the_slab_study_workers(tmp_path):
+    process = subprocess.Popen([*RUN, "--study", "slab-bridge", "--quick", "--out", str(tmp_path)],
+                               stderr=subprocess.PIPE, text=True)
+    for line in process.stderr:
+        if "engine limit-height searches" in line:
+            break
+    deadline = time.perf_counter() + 20
+    while len(children_of(process.pid)) < 2 and time.perf_counter() < deadline:
+        time.sleep(0.1)
+    workers = children_of(process.pid)
+    assert workers, "no worker processes started"
+    time.sleep(1.0)
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=SIGNAL_EXIT_S) == 130
+    time.sleep(0.2)
+    alive = [pid for pid in workers if Path(f"/proc/{pid}").exists()
+             and "Z" not in Path(f"/proc/{pid}/stat").read_text().split()[2]]
+    assert alive == []
+    assert [p.name for p in tmp_path.iterdir()] == []  # nothing written
