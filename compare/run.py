@@ -21,6 +21,7 @@ from analytic import PRESETS, reading as build_reading
 from models.cli import (
     DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, fail, parameters_from_args,
 )
+from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
 from models.slab_file import load_slab_bridge
 
@@ -38,7 +39,7 @@ UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m")
 REPORT_NAME = "bump_audit"
 STUDIES = ("validation", "slab-bridge")
 DEFAULT_SLABS = Path(__file__).resolve().parent.parent / "models" / "tan2017_section5_slabs.toml"
-STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs"}}
+STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs", "phi_definitions"}}
 INTERRUPTED = 130
 
 
@@ -52,6 +53,9 @@ def parse_args(argv):
                         "heights of a hinge-jointed slab bridge's load cases (from --slabs)")
     parser.add_argument("--slabs", type=Path, default=None, metavar="FILE",
                         help="slab-bridge description for --study slab-bridge (default: the paper's Sec. 5 bridge)")
+    parser.add_argument("--phi-definition", action="append", dest="phi_definitions", default=None,
+                        choices=tuple(PHI_DEFINITIONS), help="a phi definition for --study slab-bridge, repeatable "
+                        "(default: every one; models/distribution.py)")
     parser.add_argument("--heights", type=_heights, default=None, metavar="H1,H2",
                         help="bump heights [m] (default: the parameter file's test.bump_heights_m)")
     parser.add_argument("--engines", type=_engines, default=ENGINE_NAMES, metavar="E1,E2",
@@ -131,7 +135,8 @@ def check_output_folder(out: Path) -> None:
 
 def prepare(args) -> Job:
     """Every input checked, in order, before any computation; a ParameterError names the first bad one."""
-    given = {name for name in ("heights", "readings", "max_height", "slabs") if getattr(args, name) is not None}
+    given = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions")
+             if getattr(args, name) is not None}
     ignored = sorted(given - STUDY_OPTIONS[args.study])
     if ignored:
         raise ParameterError(f"--{ignored[0].replace('_', '-')} does not apply to --study {args.study}")
@@ -156,7 +161,8 @@ def _prepare_slab_bridge(args) -> Job:
     args.params = args.params or bridge.parameter_file
     params = parameters_from_args(args, exit_on_error=False)
     design, source = _design_moment(args, params)
-    inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source).check()
+    definitions = tuple(args.phi_definitions or PHI_DEFINITIONS)
+    inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions).check()
     return Job("slab-bridge", params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
 
 
@@ -196,6 +202,7 @@ def run_slab_bridge(job: Job, files: ReportSet, argv, progress) -> int:
     slab = run_slab_study(job.inputs, progress)
     data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.engines) | {
                 "readings": list(METHOD_READINGS), "heights_m": []},
+            "limit_heights_m": slab["limit_heights_m"], "phi": slab["phi"],
             "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
             "flags": [], "verdict": {"lines": slab["verdict"]}}
     progress("writing the report")
@@ -237,16 +244,19 @@ def _checked_run(argv) -> int:
     except ValueError as error:  # ParameterError and the models' own checks
         fail(str(error))
     progress = Progress()
+    report = ReportSet(job.out, job.name, announce=progress)
+    code = None
     try:
-        with ReportSet(job.out, job.name, announce=progress) as files:
+        with report as files:
             runner = run_validation if job.study == "validation" else run_slab_bridge
             code = runner(job, files, argv, progress)
             files.commit()
-        progress(f"wrote {job.out / job.name}/ (PDF, JSON, CSV, manifest)")
-        return code
     except KeyboardInterrupt:
-        print(f"interrupted: nothing written; {job.out / job.name} is as it was", file=sys.stderr)
-        return INTERRUPTED
+        if not report.committed:
+            print(f"interrupted: nothing written; {job.out / job.name} is as it was", file=sys.stderr)
+            return INTERRUPTED
+    progress(f"wrote {job.out / job.name}/ (PDF, JSON, CSV, manifest)")
+    return code
 
 
 if __name__ == "__main__":

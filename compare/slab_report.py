@@ -82,7 +82,10 @@ def limit_heights_page(figure, data, _histories):
              title="Limit height against phi" + (f" (source: {note})" if note else "") + "; dotted: linear fits")
     axes.legend(fontsize=TEXT_PT)
     axes.grid(alpha=0.3)
-    text_block(figure, data["verdict"]["lines"], x=0.6, y=0.88, width=62)
+    lines = [f"{c['name']}: phi {c['phi']:.4f}" + (f", the source {100 * c['paper_limit_height_m']:.0f} cm"
+                                                     if c["paper_limit_height_m"] is not None else "")
+             for c in slab["cases"]]
+    text_block(figure, [f"phi definition: {slab['primary_definition']}", *lines], x=0.6, y=0.88, width=62)
 
 
 def histories_page(figure, data, _histories):
@@ -102,10 +105,100 @@ def histories_page(figure, data, _histories):
         axes.grid(alpha=0.3)
 
 
+def definitions_page(figure, data, _histories):
+    slab = data["slab_bridge"]
+    names = [c["name"] for c in slab["cases"]]
+    source = [c["paper_limit_height_m"] for c in slab["cases"]]
+    axes = figure.add_axes([0.07, 0.09, 0.42, 0.62])
+    number = 0
+    for definition, by_model in slab["limit_heights_m"].items():
+        for model, heights in by_model.items():
+            values = [np.nan if h is None else 100 * h for h in heights]
+            axes.plot(names, values, marker=MARKERS[number % len(MARKERS)], label=f"{definition}: {model}",
+                      lw=0.8, **model_style(number))
+            number += 1
+    if any(h is not None for h in source):
+        axes.plot(names, [np.nan if h is None else 100 * h for h in source], "k*", ms=12, ls="none",
+                  label="the source's limit heights")
+    axes.set(ylabel="limit bump height [cm]", title="Limit heights by phi definition and model")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=TEXT_PT - 1 if number > 12 else TEXT_PT, ncol=1, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    lines = ["phi definitions (the same hinged-slab influence matrix):"]
+    lines += [f"  {name}: {text}" for name, text in slab["phi_definitions"].items()]
+    lines += ["", "phi of the cases: " + "; ".join(f"{d} " + ", ".join(f"{p:.4f}" for p in values)
+                                                 for d, values in slab["phi"].items())]
+    text_block(figure, lines, y=0.94)
+
+
+def section_search_page(figure, data, _histories):
+    found = data["slab_bridge"]["section_search"]
+    if not found:
+        text_block(figure, ["No section search: the slab file has no [section_search] table or no case with the "
+                            "source's phi."], y=0.94)
+        return
+    slab = data["slab_bridge"]
+    names = [c["name"] for c in slab["cases"]]
+    axes = figure.add_axes([0.07, 0.09, 0.45, 0.55])
+    source = [c["paper_limit_height_m"] for c in slab["cases"]]
+    axes.plot(names, [np.nan if h is None else 100 * h for h in source], "k*", ms=14, ls="none",
+              label="the source's limit heights")
+    for number, (definition, result) in enumerate(found["definitions"].items()):
+        best = result["best"]
+        if best is not None:
+            axes.plot(names, [100 * h for h in best["limit_heights_m"]], marker=MARKERS[number], lw=1,
+                      label=f"{definition}: best section (paper reading)", **model_style(number))
+    axes.set(ylabel="limit bump height [cm]",
+             title=f"Sections with phi({found['target_case']}) = {found['target_phi']}: best per definition")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=TEXT_PT)
+    text_block(figure, _search_detail(found), y=0.94)
+
+
+def _search_detail(found) -> list[str]:
+    lines = [f"{found['sections_scanned']} sections scanned; a match: |phi({found['target_case']}) - "
+             f"{found['target_phi']}| <= {found['tolerance']}."]
+    for definition, result in found["definitions"].items():
+        top = sorted((r for r in result["matching"] if r["rms_to_source_m"] is not None),
+                     key=lambda r: r["rms_to_source_m"])[:3]
+        lines.append(f"{definition}: {result['matches']} matching sections" + ("; the three closest to the source:"
+                                                                             if top else
+                                                                             f"; closest phi {result['closest_phi']['gap']:.4f} away"))
+        for row in top:
+            s = row["section"]
+            lines.append(f"   {s['width_m']:.3f} x {s['depth_m']:.3f} m, webs {100 * s['web_m']:.1f} cm, flanges "
+                         f"{100 * s['flange_m']:.1f} cm (I = {s['I_m4']:.4f} m^4): limit heights "
+                         + ", ".join(f"{100 * h:.1f}" for h in row["limit_heights_m"])
+                         + f" cm, RMS {100 * row['rms_to_source_m']:.1f} cm")
+    return lines
+
+
+def eq19_page(figure, data, _histories):
+    slab = data["slab_bridge"]
+    audit = slab["eq19"]
+    if audit is None:
+        text_block(figure, ["The slab file carries no Eq. 19 ([reference] eq19): nothing to audit."], y=0.94)
+        return
+    names = [c["name"] for c in slab["cases"]]
+    lines = [line for line in slab["verdict"] if line.startswith(("Eq. 19", "  with the source", "  ("))]
+    lines += ["", "h_lim x phi per case [cm] (a constant would make Eq. 19 exact):"]
+    if any(v is not None for v in audit["source_h_times_phi_m"]):
+        lines.append("  the source: " + ", ".join("-" if v is None else f"{100 * v:.2f}" for v in audit["source_h_times_phi_m"]))
+    for definition, by_model in audit["h_times_phi_m"].items():
+        for model, values in by_model.items():
+            lines.append(f"  {definition}, {model}: " + ", ".join("-" if v is None else f"{100 * v:.2f}" for v in values))
+    lines += ["", "Eq. 19's prediction against each case's limit height [cm]:"]
+    for definition, predictions in audit["predictions_m"].items():
+        lines.append(f"  {definition}: Eq. 19 " + ", ".join(f"{n} {100 * p:.1f}" for n, p in zip(names, predictions)))
+    text_block(figure, lines, y=0.94)
+
+
 SLAB_PAGES = (
     ("Verdict: slab bridge", verdict_page), ("Cover: where this report came from", cover),
     ("Parameters", parameters_page), ("Transverse distribution coefficients", coefficients_page),
     ("Peak mid-span moment against bump height", moment_curves_page),
     ("Limit bump height against phi", limit_heights_page),
+    ("The phi definitions: limit heights by each", definitions_page),
+    ("Which section and definition reproduce the source's phi", section_search_page),
+    ("Eq. 19 audited", eq19_page),
     ("Mid-span deflection at the limit height", histories_page),
 )

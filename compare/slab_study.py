@@ -1,9 +1,11 @@
-"""The slab-bridge study: limit bump heights of each load case by every model, and the source's Eq. 19.
+"""The slab-bridge study: limit bump heights of each load case by every model, under every phi definition.
 
 For each case the girder is one slab carrying phi of the truck (phi by the hinged-slab
-method, models/slab_bridge.py); the limit height solves Eq. 18 against the design
-moment with each model. Engine searches run in worker processes, one per (engine,
-case); an interrupt terminates them at once.
+method and a named definition, models/distribution.py); the limit height solves Eq. 18
+against the design moment with each model. Engine searches run in worker processes,
+one per (engine, phi): definitions that give a case the same phi share it; an interrupt
+terminates them at once. Where the slab file carries them: the source's Eq. 19 audited,
+and the section search (compare/section_search.py).
 """
 
 import dataclasses
@@ -15,9 +17,11 @@ import numpy as np
 from analytic import AnalyticModel, practical_limit_height_m
 from analytic.limit import limit_height
 from analytic.readings import DEFAULT_READING
+from models.distribution import PHI_DEFINITIONS
 from models.slab_bridge import influence_matrix
 
 from .engines import check_engine_inputs, engine_runner
+from .section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
 METHOD_CURVE_HEIGHTS_M = tuple(np.round(np.arange(0.0, 0.51, 0.05), 3))
@@ -34,15 +38,20 @@ class SlabInputs:
     quick: bool = False
     design_moment_Nm: float | None = None
     design_moment_source: str = ""
+    phi_definitions: tuple[str, ...] = tuple(PHI_DEFINITIONS)
 
     def check(self) -> "SlabInputs":
         if self.design_moment_Nm is None:
             raise ValueError("the slab-bridge study needs a design moment: bridge.design_moment_Nm in the parameter "
                              "file or --design-moment (N m)")
-        phis = self.bridge.coefficients(self.params)
-        for name in self.engines:
-            for phi in phis.values():
-                check_engine_inputs(name, with_phi(self.params, phi), self.quick)
+        unknown = [d for d in self.phi_definitions if d not in PHI_DEFINITIONS]
+        if unknown or not self.phi_definitions or len(set(self.phi_definitions)) != len(self.phi_definitions):
+            raise ValueError(f"--phi-definition {list(self.phi_definitions)}: expected distinct names of "
+                             f"{', '.join(PHI_DEFINITIONS)}")
+        for definition in self.phi_definitions:
+            for phi in self.bridge.coefficients(self.params, definition).values():
+                for name in self.engines:
+                    check_engine_inputs(name, with_phi(self.params, phi), self.quick)
         return self
 
 
@@ -93,82 +102,159 @@ def _case_result(found, curve, at_limit) -> dict:
 
 
 def run_slab_study(inputs: SlabInputs, progress) -> dict:
-    """Every case by every model; the source's Eq. 19 where the slab file carries it."""
+    """Every case by every model under every phi definition; Eq. 19 and the section search where given."""
     params, bridge, design = inputs.params, inputs.bridge, inputs.design_moment_Nm
-    phis = bridge.coefficients(params)
-    cases = {case.name: with_phi(params, phis[case.name]) for case in bridge.cases}
-    results = {name: {f"analytic[{r}]": method_case(p, design, r) for r in METHOD_READINGS} for name, p in cases.items()}
-    progress(f"slab bridge: engine limit-height searches ({len(inputs.engines)} engines x {len(cases)} cases, "
-             f"{WORKERS} processes)")
-    jobs = [(e, name) for e in inputs.engines for name in cases]
+    phis = {d: bridge.coefficients(params, d) for d in inputs.phi_definitions}
+    unique = sorted({phi for by_case in phis.values() for phi in by_case.values()})
+    method = {phi: {f"analytic[{r}]": method_case(with_phi(params, phi), design, r) for r in METHOD_READINGS}
+              for phi in unique}
+    engine = run_engine_cases(inputs, unique, progress)
+    results = {d: {case: method[phi] | engine[phi] for case, phi in by_case.items()} for d, by_case in phis.items()}
+    progress("slab bridge: section search")
+    found = section_search(params, bridge, design, inputs.phi_definitions)
+    return summarise(inputs, phis, results, found)
+
+
+def run_engine_cases(inputs: SlabInputs, phis, progress) -> dict:
+    """{phi: {engine: case result}}: one worker task per (engine, phi)."""
+    jobs = [(e, phi) for e in inputs.engines for phi in phis]
+    progress(f"slab bridge: engine limit-height searches ({len(jobs)}: {len(inputs.engines)} engines x {len(phis)} "
+             f"distinct phi, {WORKERS} processes)")
+    results = {phi: {} for phi in phis}
     pool = multiprocessing.get_context("spawn").Pool(WORKERS)
     try:
-        pending = {job: pool.apply_async(engine_case, (job[0], inputs.quick, cases[job[1]], design)) for job in jobs}
-        for (engine, name), result in pending.items():
+        pending = {job: pool.apply_async(engine_case, (job[0], inputs.quick, with_phi(inputs.params, job[1]),
+                                                       inputs.design_moment_Nm)) for job in jobs}
+        for (engine, phi), result in pending.items():
             try:
-                results[name][engine] = result.get()
+                results[phi][engine] = result.get()
             except Exception as error:  # a worker that died is a failed engine run
-                results[name][engine] = {"error": f"{engine}: worker process failed: {error}"}
-            progress(f"slab bridge: {engine} {name} done")
+                results[phi][engine] = {"error": f"{engine}: worker process failed: {error}"}
+            progress(f"slab bridge: {engine} phi = {phi:.4f} done")
         pool.close()
     finally:
         pool.terminate()  # an interrupt ends every worker at once
         pool.join()
-    return summarise(inputs, phis, results)
+    return results
 
 
-def summarise(inputs: SlabInputs, phis, results) -> dict:
+def summarise(inputs: SlabInputs, phis: dict, results: dict, found: dict) -> dict:
+    """The study's data: `results[case][model]` of the primary (first) definition, and for every definition
+    `results_by_definition`, `phi` and `limit_heights_m` (lists in the order of the cases, None where not reached)."""
     params, bridge, design = inputs.params, inputs.bridge, inputs.design_moment_Nm
-    models = list(next(iter(results.values())))
-    points = {m: [(phis[c], results[c][m].get("limit_height_m")) for c in results] for m in models}
-    coefficient = bridge.eq19_coefficient_m
-    eq19 = {c.name: practical_limit_height_m(phis[c.name], coefficient) if coefficient else None for c in bridge.cases}
-    safety = {}
-    for case in bridge.cases:
-        for model in models:
-            limit = results[case.name][model].get("limit_height_m")
-            if eq19[case.name] is not None and limit is not None:
-                safety[f"{case.name}, {model}"] = bool(eq19[case.name] <= limit)
-    failures = [{"engine": m, "purpose": f"slab bridge {c}", "error": r["error"]}
-                for c, by_model in results.items() for m, r in by_model.items() if "error" in r]
+    primary = inputs.phi_definitions[0]
+    names = [c.name for c in bridge.cases]
+    models = list(results[primary][names[0]])
+    limit_heights = {d: {m: [results[d][c][m].get("limit_height_m") for c in names] for m in models} for d in results}
+    eq19 = bridge.eq19
+    audit = eq19_audit(bridge, phis, limit_heights) if eq19 else None
     summary = {
         "design_moment_Nm": design, "design_moment_source": inputs.design_moment_source,
+        "phi_definitions": {d: PHI_DEFINITIONS[d] for d in inputs.phi_definitions}, "primary_definition": primary,
+        "phi": {d: [phis[d][c] for c in names] for d in phis},
+        "limit_heights_m": limit_heights,
         "gamma": bridge.gamma(params),
         "influence_matrix": influence_matrix(bridge.slab_count, bridge.gamma(params)),
         "slab": dataclasses.asdict(bridge.slab) | {"I_m4": bridge.slab.second_moment_of_area_m4,
                                                   "I_T_m4": bridge.slab.torsion_constant_m4, "A_m2": bridge.slab.area_m2},
-        "cases": [{"name": c.name, "slab": c.slab, "vehicle_centre_y_m": c.placement.centre_y_m,
-                   "phi": phis[c.name], "paper_phi": c.paper_distribution_coefficient,
-                   "paper_limit_height_m": c.paper_limit_height_m, "eq19_height_m": eq19[c.name]} for c in bridge.cases],
-        "eq19_coefficient_m": coefficient, "figures": dict(bridge.figures),
-        "results": results,
-        "fits": {m: _fit(p) for m, p in points.items()},
-        "eq19_safe": safety,
+        "cases": [{"name": c.name, "slab": c.slab, "vehicle_centre_y_m": bridge.placement(c).centre_y_m,
+                   "phi": phis[primary][c.name], "paper_phi": c.paper_distribution_coefficient,
+                   "paper_limit_height_m": c.paper_limit_height_m,
+                   "eq19_height_m": audit["predictions_m"][primary][i] if audit else None}
+                  for i, c in enumerate(bridge.cases)],
+        "results": results[primary], "results_by_definition": results,
+        "eq19": audit, "eq19_coefficient_m": eq19.printed_coefficient_m if eq19 else None,
+        "eq19_safe": audit["safe"][primary] if audit else {},
+        "section_search": found,
+        "figures": dict(bridge.figures),
+        "fits": {m: _fit(list(zip([phis[primary][c] for c in names], limit_heights[primary][m]))) for m in models},
         "sensitivity": method_sensitivity(params, design),
-        "failures": failures,
+        "failures": [{"engine": m, "purpose": f"slab bridge {d}, {c}", "error": r["error"]}
+                     for d, by_case in results.items() for c, by_model in by_case.items()
+                     for m, r in by_model.items() if "error" in r],
     }
     summary["verdict"] = slab_verdict(summary)
     return summary
 
 
+def eq19_audit(bridge, phis: dict, limit_heights: dict) -> dict:
+    """Eq. 19 against the models: its printed coefficient and what its own numbers give, h phi per case,
+    and its prediction against each case's limit height, per phi definition and model."""
+    eq19 = bridge.eq19
+    target = next((c for c in bridge.cases if c.paper_distribution_coefficient is not None), None)
+    from_own_limit = None
+    if target is not None and target.paper_limit_height_m is not None and eq19.reduction is not None:
+        from_own_limit = target.paper_limit_height_m * target.paper_distribution_coefficient * eq19.reduction
+    names = [c.name for c in bridge.cases]
+    predictions = {d: [practical_limit_height_m(phis[d][c], eq19.printed_coefficient_m) for c in names] for d in phis}
+    h_phi = {d: {m: [None if h is None else h * phis[d][c] for h, c in zip(heights, names)]
+                 for m, heights in by_model.items()} for d, by_model in limit_heights.items()}
+    source_h_phi = [None if c.paper_limit_height_m is None or c.paper_distribution_coefficient is None
+                    else c.paper_limit_height_m * c.paper_distribution_coefficient for c in bridge.cases]
+    safe = {d: {f"{c}, {m}": bool(p <= h) for m, heights in by_model.items()
+                for c, p, h in zip(names, predictions[d], heights) if h is not None}
+            for d, by_model in limit_heights.items()}
+    return {"printed_coefficient_m": eq19.printed_coefficient_m, "rebuilt_coefficient_m": eq19.rebuilt_coefficient_m,
+            "base_height_m": eq19.base_height_m, "coefficient_from_source_case_limit_m": from_own_limit,
+            "source_case": target.name if target else None, "source": eq19.source,
+            "predictions_m": predictions, "h_times_phi_m": h_phi, "source_h_times_phi_m": source_h_phi, "safe": safe}
+
+
 def slab_verdict(summary: dict) -> list[str]:
-    """Page 1 lines: each case's phi and limit heights by every model, and Eq. 19 where the input has it."""
+    """Page 1 lines: per phi definition each case's phi and limit heights by every model; the section
+    search; Eq. 19 audited, where the input carries the source's values."""
     lines = [f"Limit bump heights for M_s = {summary['design_moment_Nm'] / 1e3:.1f} kN m "
-             f"({summary['design_moment_source']}):"]
-    for case in summary["cases"]:
-        cells = [f"{model}: {result['limit']['text'] if 'limit' in result else 'FAILED'}"
-                 for model, result in summary["results"][case["name"]].items()]
-        lines.append(f"  {case['name']} (slab {case['slab']}, phi = {case['phi']:.3f}): " + "; ".join(cells))
-        if case["paper_limit_height_m"] is not None:
-            lines.append(f"    the source gives {100 * case['paper_limit_height_m']:.0f} cm")
-        if case["eq19_height_m"] is not None:
-            lines.append(f"    the source's Eq. 19 gives {100 * case['eq19_height_m']:.1f} cm")
-    unsafe = [key for key, safe in summary["eq19_safe"].items() if not safe]
-    if summary["eq19_coefficient_m"] is not None:
-        lines.append("Eq. 19 is " + ("safe against every model's limit height." if not unsafe
-                                     else "NOT safe for: " + "; ".join(unsafe)))
+             f"({summary['design_moment_source']}), by phi definition:"]
+    source = [c["paper_limit_height_m"] for c in summary["cases"]]
+    for definition, by_model in summary["limit_heights_m"].items():
+        phis = ", ".join(f"{p:.4f}" for p in summary["phi"][definition])
+        lines.append(f"  {definition} (phi = {phis}):")
+        for model, heights in by_model.items():
+            lines.append(f"    {model:<22} " + ", ".join("not reached" if h is None else f"{100 * h:.1f} cm" for h in heights))
+    if any(h is not None for h in source):
+        lines.append("  the source's limit heights: " + ", ".join("-" if h is None else f"{100 * h:.0f} cm" for h in source))
+    lines += _search_lines(summary["section_search"]) + _eq19_lines(summary)
     for failure in summary["failures"]:
         lines.append(f"FAILED: {failure['error']}")
+    return lines
+
+
+def _search_lines(found: dict) -> list[str]:
+    if not found:
+        return []
+    lines = [f"Section search ({found['sections_scanned']} hollow slabs): sections giving phi({found['target_case']}) = "
+             f"{found['target_phi']} within {found['tolerance']}, and the paper reading's limit heights with them:"]
+    for definition, result in found["definitions"].items():
+        best = result["best"]
+        if best is None:
+            closest = result["closest_phi"]
+            lines.append(f"  {definition}: none (closest phi {closest['phi'][-1]:.4f}, "
+                         f"{closest['gap']:.4f} away)")
+            continue
+        s = best["section"]
+        lines.append(f"  {definition}: {result['matches']} sections; best {s['width_m']:.3f} x {s['depth_m']:.3f} m, "
+                     f"webs {100 * s['web_m']:.1f} cm, flanges {100 * s['flange_m']:.1f} cm: phi "
+                     + ", ".join(f"{p:.4f}" for p in best["phi"]) + "; limit heights "
+                     + ", ".join(f"{100 * h:.1f} cm" for h in best["limit_heights_m"])
+                     + f" (RMS {100 * best['rms_to_source_m']:.1f} cm from the source's)")
+    return lines
+
+
+def _eq19_lines(summary: dict) -> list[str]:
+    audit = summary["eq19"]
+    if audit is None:
+        return []
+    lines = [f"Eq. 19 [{audit['source']}]: h_p = {100 * audit['printed_coefficient_m']:.2f} cm / phi"]
+    if audit["rebuilt_coefficient_m"] is not None:
+        lines[-1] += f" (its own numbers give {100 * audit['rebuilt_coefficient_m']:.3f} cm)"
+    if audit["coefficient_from_source_case_limit_m"] is not None:
+        lines.append(f"  with the source's own {audit['source_case']} limit instead of the base "
+                     f"{100 * audit['base_height_m']:.0f} cm the coefficient would be "
+                     f"{100 * audit['coefficient_from_source_case_limit_m']:.2f} cm")
+    primary = summary["primary_definition"]
+    unsafe = [key for key, safe in audit["safe"][primary].items() if not safe]
+    lines.append(f"  ({primary}) Eq. 19 is " + ("safe against every model's limit height." if not unsafe
+                                               else "NOT safe for: " + "; ".join(unsafe)))
     return lines
 
 

@@ -11,10 +11,8 @@ response a half sine, and compatibility of the edge deflections at hinge j gives
 (derived in this file's docstring terms: a slab under a unit half-sine load deflects
 w = l^4 / (pi^4 E I); an edge load twists it so that the same edge moves
 tau = (b/2)^2 l^2 / (pi^2 G I_T); gamma = tau / w). Slab k carries the share
-eta_ik = delta_ik + g_{k-1} - g_k of the unit load on slab i. A vehicle's coefficient
-for slab k is phi_k = (1/2) sum over its two wheel lines of eta_k(y), the influence
-line of slab k interpolated linearly between slab centres and held constant from the
-outer centres to the deck edges.
+eta_ik = delta_ik + g_{k-1} - g_k of the unit load on slab i. The coefficient of a slab
+for a vehicle follows from eta by one of the named definitions of models/distribution.py.
 """
 
 import math
@@ -22,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .distribution import DEFAULT_PHI_DEFINITION, coefficient, wheel_lines_coefficient
 from .errors import ParameterError
 
 
@@ -118,7 +117,7 @@ class VehiclePlacement:
 
 
 def distribution_coefficient(eta: np.ndarray, slab_width_m: float, slab: int, placement: VehiclePlacement) -> float:
-    """phi of slab `slab` (1-based) for the vehicle: half the sum of its two wheel lines' ordinates."""
+    """phi of slab `slab` (1-based), wheel_lines definition, after checking the slab and the wheels on the deck."""
     count = eta.shape[0]
     if not isinstance(slab, int) or not 1 <= slab <= count:
         raise SlabBridgeError(f"slab = {slab!r}: expected a slab index from 1 to {count}")
@@ -129,9 +128,7 @@ def distribution_coefficient(eta: np.ndarray, slab_width_m: float, slab: int, pl
         if not 0 <= y <= deck:
             raise SlabBridgeError(f"wheel line at y = {y} m: expected on the deck [0, {deck}] m "
                                   f"(vehicle centre y = {placement.centre_y_m} m, width {placement.width_m} m)")
-    centres = (np.arange(count) + 0.5) * slab_width_m
-    influence = eta[:, slab - 1]  # eta[i, k]: load on slab i, share of slab k
-    return 0.5 * sum(float(np.interp(y, centres, influence)) for y in placement.wheel_lines_y_m)
+    return wheel_lines_coefficient(eta, slab_width_m, slab, placement.centre_y_m, placement.width_m)
 
 
 def check_given_coefficients(coefficients) -> np.ndarray:
@@ -147,24 +144,70 @@ def check_given_coefficients(coefficients) -> np.ndarray:
     return values
 
 
+PLACEMENTS = {
+    "vehicle_centre_y_m": "the vehicle's centre line at y from the deck edge at slab 1 [m]",
+    "vehicle_centred_over_slab": "the vehicle centred over slab k: y = (k - 1/2) b",
+    "outer_wheel_line_from_edge_m": "the wheel line nearer slab 1 at this distance from the deck edge [m]",
+}
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where a load case puts the vehicle, as a rule (so that it follows the slab width in a section search)."""
+
+    kind: str
+    value: float
+
+    def centre_y_m(self, slab_width_m: float, track_m: float) -> float:
+        if self.kind == "vehicle_centre_y_m":
+            return self.value
+        if self.kind == "vehicle_centred_over_slab":
+            return (self.value - 0.5) * slab_width_m
+        return self.value + track_m / 2.0
+
+
 @dataclass(frozen=True)
 class LoadCase:
     name: str
     slab: int
-    placement: VehiclePlacement
+    placement: Placement
     paper_limit_height_m: float | None = None
     paper_distribution_coefficient: float | None = None
     given_coefficients: tuple[float, ...] | None = None  # per slab, instead of the hinged-slab method
 
 
 @dataclass(frozen=True)
-class SlabBridge:
-    """The slabs, their material, and the vehicle positions of the cases.
+class Eq19:
+    """The source's practical rule h_p = coefficient / phi, with the numbers it is built from (where given)."""
 
-    eq19_coefficient_m: the source's practical rule h_p = coefficient / phi (the paper's
-    Eq. 19, 0.058 m), or None when the file carries none; figures: the source's figure
-    names for the report's pages.
-    """
+    printed_coefficient_m: float
+    base_height_m: float | None = None
+    base_phi: float | None = None
+    reduction: float | None = None
+    source: str = ""
+
+    @property
+    def rebuilt_coefficient_m(self) -> float | None:
+        """base height x base phi x reduction (the paper: 0.30 x 0.215 x 0.9 = 0.05805 m), or None."""
+        if None in (self.base_height_m, self.base_phi, self.reduction):
+            return None
+        return self.base_height_m * self.base_phi * self.reduction
+
+
+@dataclass(frozen=True)
+class SectionSearch:
+    """Ranges [m] of the hollow-slab sections to scan, and the points per range."""
+
+    width_m: tuple[float, float]
+    depth_m: tuple[float, float]
+    wall_m: tuple[float, float]
+    points: int
+    phi_tolerance: float  # |phi - the source's| within which a section reproduces the source's phi
+
+
+@dataclass(frozen=True)
+class SlabBridge:
+    """The slabs, their material, the vehicle, and the cases; the source's Eq. 19 and a section search if given."""
 
     name: str
     parameter_file: str
@@ -173,18 +216,36 @@ class SlabBridge:
     poisson_ratio: float
     cases: tuple[LoadCase, ...]
     sources: dict
-    eq19_coefficient_m: float | None = None
+    vehicle_track_m: float
+    edge_clearance_m: float | None = None
+    phi_definition: str = DEFAULT_PHI_DEFINITION
+    eq19: Eq19 | None = None
+    section_search: SectionSearch | None = None
     figures: tuple[tuple[str, str], ...] = ()
     files: tuple[tuple[str, str], ...] = ()
 
-    def gamma(self, params) -> float:
+    def gamma(self, params, slab: HollowSlab | None = None) -> float:
         b = params.bridge
         shear = b.youngs_modulus_Pa / (2.0 * (1.0 + self.poisson_ratio))
-        return stiffness_parameter(self.slab, b.span_m, b.youngs_modulus_Pa, shear)
+        return stiffness_parameter(slab or self.slab, b.span_m, b.youngs_modulus_Pa, shear)
 
-    def coefficients(self, params) -> dict[str, float]:
-        """{case name: phi of its slab}: given per slab, or by the hinged-slab method."""
-        eta = influence_matrix(self.slab_count, self.gamma(params))
-        return {case.name: (case.given_coefficients[case.slab - 1] if case.given_coefficients
-                            else distribution_coefficient(eta, self.slab.width_m, case.slab, case.placement))
-                for case in self.cases}
+    def placement(self, case: LoadCase, slab: HollowSlab | None = None) -> VehiclePlacement:
+        width = (slab or self.slab).width_m
+        return VehiclePlacement(case.placement.centre_y_m(width, self.vehicle_track_m), self.vehicle_track_m)
+
+    def coefficients(self, params, definition: str | None = None, slab: HollowSlab | None = None) -> dict[str, float]:
+        """{case name: phi of its slab} under a phi definition (default the file's): given per slab, or by
+        the hinged-slab method for the file's section (or `slab`, in a section search)."""
+        definition = definition or self.phi_definition
+        section = slab or self.slab
+        eta = influence_matrix(self.slab_count, self.gamma(params, section))
+        result = {}
+        for case in self.cases:
+            if case.given_coefficients:
+                result[case.name] = case.given_coefficients[case.slab - 1]
+                continue
+            placement = self.placement(case, section)
+            distribution_coefficient(eta, section.width_m, case.slab, placement)  # the wheels on the deck
+            result[case.name] = coefficient(definition, eta, section.width_m, case.slab, placement.centre_y_m,
+                                            self.vehicle_track_m, self.edge_clearance_m or 0.0)
+        return result

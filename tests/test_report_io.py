@@ -185,7 +185,8 @@ def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
         sent = time.perf_counter()
         process.send_signal(signal.SIGTERM)
         code = process.wait(timeout=30)
-        assert time.perf_counter() - sent < SIGNAL_EXIT_S or code == 0
+        took = time.perf_counter() - sent
+        assert took < SIGNAL_EXIT_S or code == 0, (delay, code, took)
         current = manifest_is_whole(tmp_path / "bump_audit")
         outcomes.add("old" if current == old else "new")
         # 130: interrupted by the handler; -15: killed before Python had started main (nothing begun)

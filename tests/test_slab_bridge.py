@@ -67,7 +67,7 @@ def test_case_coefficients_decrease_towards_the_centre(bridge, slab_params):
     phis = bridge.coefficients(slab_params)
     assert phis["case 1"] > phis["case 2"] > phis["case 3"]
     total = sum(distribution_coefficient(influence_matrix(5, bridge.gamma(slab_params)), bridge.slab.width_m, k,
-                                         bridge.cases[2].placement) for k in range(1, 6))
+                                         bridge.placement(bridge.cases[2])) for k in range(1, 6))
     assert total == pytest.approx(1.0, abs=1e-9)
 
 
@@ -117,21 +117,31 @@ def test_bad_slab_file_names_file_and_key(tmp_path):
     path.write_text(text)
     with pytest.raises(SlabBridgeError, match="slab index from 1 to 5"):
         load_slab_bridge(path)
-    path.write_text(SLABS.read_text().replace("depth_m = {", "depht_m = {", 1))
+    path.write_text(SLABS.read_text().replace("depth_m = { value = 0.95", "depht_m = { value = 0.95", 1))
     with pytest.raises(SlabBridgeError, match=r"unknown key slabs.depht_m"):
         load_slab_bridge(path)
 
 
 def test_slab_study_report_quick(tmp_path):
-    code = run_module.main(["--study", "slab-bridge", "--quick", "--engines", "exudyn", "--out", str(tmp_path)])
+    code = run_module.main(["--study", "slab-bridge", "--quick", "--engines", "exudyn", "--phi-definition", "wheel_lines",
+                            "--out", str(tmp_path)])
     assert code == 0
     folder = tmp_path / "bump_audit_slab_bridge"
     data = json.loads((folder / "bump_audit_slab_bridge.json").read_text())
+    # the issue's top-level keys: limit heights per definition, model and case; phi per definition and case
+    assert list(data["limit_heights_m"]) == ["wheel_lines"] and list(data["phi"]) == ["wheel_lines"]
+    assert set(data["limit_heights_m"]["wheel_lines"]) == {"analytic[paper]", "analytic[consistent]",
+                                                           "analytic[mechanics]", "exudyn"}
+    phis = data["phi"]["wheel_lines"]
+    assert phis == pytest.approx([c["phi"] for c in data["slab_bridge"]["cases"]])
+    found = data["slab_bridge"]["section_search"]["definitions"]["wheel_lines"]
+    assert found["matches"] == len(found["matching"])
     slab = data["slab_bridge"]
     assert [c["name"] for c in slab["cases"]] == ["case 1", "case 2", "case 3"]
-    for case in slab["cases"]:
+    for index, case in enumerate(slab["cases"]):
         for model, result in slab["results"][case["name"]].items():
             assert result["moment_at_limit_Nm"] == pytest.approx(slab["design_moment_Nm"], rel=5e-3), model
+            assert data["limit_heights_m"]["wheel_lines"][model][index] == result["limit_height_m"]
             # Eq. 19 (the slab file's coefficient) is judged against each model's limit height
             safe = case["eq19_height_m"] <= result["limit_height_m"]
             assert slab["eq19_safe"][f"{case['name']}, {model}"] is safe
@@ -141,11 +151,11 @@ def test_slab_study_report_quick(tmp_path):
 
 
 def test_coefficients_given_per_slab_are_used_and_checked(tmp_path, slab_params):
-    given = 'distribution_coefficients = [0.1, 0.2, 0.4, 0.2, 0.1]\nvehicle_centre_y_m = { value = 3.125'
+    anchor = "vehicle_centred_over_slab = { value = 3"
+    given = f'distribution_coefficients = [0.1, 0.2, 0.4, 0.2, 0.1]\n{anchor}'
     path = tmp_path / "slabs.toml"
-    path.write_text(SLABS.read_text().replace("vehicle_centre_y_m = { value = 3.125", given))
+    path.write_text(SLABS.read_text().replace(anchor, given))
     assert load_slab_bridge(path).coefficients(slab_params)["case 3"] == 0.4
-    path.write_text(SLABS.read_text().replace("vehicle_centre_y_m = { value = 3.125",
-                                              given.replace("0.4", "0.5")))
+    path.write_text(SLABS.read_text().replace(anchor, given.replace("0.4", "0.5")))
     with pytest.raises(SlabBridgeError, match=r"cases\[2\].distribution_coefficients.*sum to 1.1"):
         load_slab_bridge(path)
