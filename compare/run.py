@@ -55,7 +55,7 @@ def parse_args(argv):
                         help="slab-bridge description for --study slab-bridge (default: the paper's Sec. 5 bridge)")
     parser.add_argument("--phi-definition", action="append", dest="phi_definitions", default=None,
                         choices=tuple(PHI_DEFINITIONS), help="a phi definition for --study slab-bridge, repeatable "
-                        "(default: every one; models/distribution.py)")
+                        "(default: the slab file's slabs.phi_definition, else every one; models/distribution.py)")
     parser.add_argument("--heights", type=_heights, default=None, metavar="H1,H2",
                         help="bump heights [m] (default: the parameter file's test.bump_heights_m)")
     parser.add_argument("--engines", type=_engines, default=ENGINE_NAMES, metavar="E1,E2",
@@ -161,7 +161,7 @@ def _prepare_slab_bridge(args) -> Job:
     args.params = args.params or bridge.parameter_file
     params = parameters_from_args(args, exit_on_error=False)
     design, source = _design_moment(args, params)
-    definitions = tuple(args.phi_definitions or PHI_DEFINITIONS)
+    definitions = tuple(args.phi_definitions or ([bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
     inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions).check()
     return Job("slab-bridge", params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
 

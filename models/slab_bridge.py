@@ -218,7 +218,7 @@ class SlabBridge:
     sources: dict
     vehicle_track_m: float
     edge_clearance_m: float | None = None
-    phi_definition: str = DEFAULT_PHI_DEFINITION
+    phi_definition: str | None = None  # the file's choice; None: the study runs every definition
     eq19: Eq19 | None = None
     section_search: SectionSearch | None = None
     figures: tuple[tuple[str, str], ...] = ()
@@ -236,7 +236,7 @@ class SlabBridge:
     def coefficients(self, params, definition: str | None = None, slab: HollowSlab | None = None) -> dict[str, float]:
         """{case name: phi of its slab} under a phi definition (default the file's): given per slab, or by
         the hinged-slab method for the file's section (or `slab`, in a section search)."""
-        definition = definition or self.phi_definition
+        definition = definition or self.phi_definition or DEFAULT_PHI_DEFINITION
         section = slab or self.slab
         eta = influence_matrix(self.slab_count, self.gamma(params, section))
         result = {}

@@ -91,8 +91,8 @@ def load_slab_bridge(path) -> SlabBridge:
     if poisson >= 0.5:
         raise SlabBridgeError(f"{path}: slabs.poisson_ratio = {poisson!r}: expected a number in [0, 0.5)")
     slab = HollowSlab(*(reader.number(slabs, key, "slabs", kind) for key, kind in SLAB_KEYS.items()))
-    definition = reader.text(slabs, "phi_definition", "slabs") if "phi_definition" in slabs else "wheel_lines"
-    if definition not in PHI_DEFINITIONS:
+    definition = reader.text(slabs, "phi_definition", "slabs") if "phi_definition" in slabs else None
+    if definition is not None and definition not in PHI_DEFINITIONS:
         raise SlabBridgeError(f"{path}: slabs.phi_definition = {definition!r}: expected one of {', '.join(PHI_DEFINITIONS)}")
     vehicle = document.get("vehicle", {})
     reader.known(vehicle, ("width_m", "edge_clearance_m"), "vehicle")
