@@ -15,11 +15,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from models.contact import ContactEvents, TireEvents, negative_intervals
+from models.sensors import check_stations, sensor_columns
 from models.parameters import ParameterSet
 from models.response import Response
 
 from .limit import limit_height
-from .outputs import OUTPUT_NAMES, AffineRows, monitor_rows, section_rows, stack
+from .outputs import OUTPUT_NAMES, AffineRows, acceleration_rows, monitor_rows, section_rows, stack
 from .peaks import refined_maximum
 from .phases import TIRES, contact_status, integrate
 from .readings import DEFAULT_READING, Reading, reading as build_reading
@@ -41,6 +42,7 @@ class MethodSettings:
     output_step_s: float = 5e-4
     solver: str = "exact"
     rk4_step_s: float = 1e-4
+    acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
 
     def __post_init__(self):
         if not isinstance(self.mode_count, int) or self.mode_count < 1:
@@ -78,6 +80,7 @@ class AnalyticModel:
         self.midspan_m = params.bridge.span_m / 2.0
         self._solvers, self._rows = {}, {}
         self.switching, self.max_changes = self._switching()
+        check_stations(params, settings.acceleration_stations_m)
         if settings.solver == "rk4":
             if self.switching:
                 raise ValueError(f"solver = 'rk4' integrates the paper's attached stage III only; reading "
@@ -104,7 +107,10 @@ class AnalyticModel:
         """
         key = (x_m, in_contact, tuple(names), monitored)
         if key not in self._rows:
-            rows = section_rows(self.params, self.system, x_m, in_contact, self.reading.eq17_moment).select(names)
+            if tuple(names) == ("acceleration",):
+                rows = acceleration_rows(self.params, self.system, x_m, self.system.configuration(in_contact))
+            else:
+                rows = section_rows(self.params, self.system, x_m, in_contact, self.reading.eq17_moment).select(names)
             self._rows[key] = stack(self.monitors, rows) if monitored else rows
         return self._rows[key]
 
@@ -156,6 +162,7 @@ class AnalyticModel:
         peaks = [self._peak(solution, name, histories[f"midspan_{name}_{unit}"])
                  for name, unit in (("deflection", "m"), ("moment", "Nm"))]
         _, in_contact, stages = self.initial_conditions(height_m)
+        accelerations = {x: self._station_samples(solution, height_m, x) for x in self.settings.acceleration_stations_m}
         return Response(
             model=f"analytic[{self.reading.name}]",
             height_m=float(height_m),
@@ -165,7 +172,14 @@ class AnalyticModel:
             peak_midspan_deflection_m=peaks[0],
             peak_midspan_moment_Nm=peaks[1],
             settings=self._settings_summary(solution, stages),
+            sensors=sensor_columns(self.params, histories["midspan_moment_Nm"], accelerations),
         )
+
+    def _station_samples(self, solution, height_m: float, x_m: float) -> np.ndarray:
+        """The acceleration at x on the grid, from the same phases (or by RK4)."""
+        if solution is None:
+            return self._samples(height_m, x_m, ("acceleration",))[1][0]
+        return self.outputs_at(solution, x_m, ("acceleration",), self.settings.times_s)[0]
 
     def peak_midspan_moment_Nm(self, height_m: float) -> float:
         """Peak total sagging moment at mid-span for height h: the quantity of Eq. 18."""

@@ -79,6 +79,15 @@ def section_rows(params, system: CoupledSystem, x_m: float, in_contact: tuple[bo
     return AffineRows(OUTPUT_NAMES, np.vstack([rows[k] for k in OUTPUT_NAMES]), np.array([offsets[k] for k in OUTPUT_NAMES]))
 
 
+def acceleration_rows(params, system: CoupledSystem, x_m: float, configuration) -> AffineRows:
+    """The girder's vertical acceleration at x [m/s^2], down positive: sum_n phi_n(x) q_n'', q'' from
+    x' = A x + f of the configuration (the modes above the n-th are not in it: a sensor's band)."""
+    n = system.size
+    shape = _girder_row(n, mode_shapes(x_m, params.bridge.span_m, system.mode_count))
+    rows = shape @ configuration.state_matrix[n:]
+    return AffineRows(("acceleration",), rows[None, :], np.array([shape @ configuration.forcing[n:]]))
+
+
 def monitor_rows(system: CoupledSystem) -> AffineRows:
     """Tire compressions and linear forces W + k b.u + c b.u' (the same in every configuration).
 

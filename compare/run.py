@@ -25,21 +25,27 @@ from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
 from models.slab_file import load_slab_bridge
 
-from .engines import ENGINE_NAMES
+from .engines import ENGINE_NAMES, check_engine_inputs
 from .output import ReportSet, write_csv, write_json
 from .provenance import git_commit, software_versions, tool_version, utc_now
 from .report import write_report
 from .slab_report import SLAB_PAGES
 from .validation_pages import VALIDATION_PAGES
 from .slab_study import METHOD_READINGS, SlabInputs, run_slab_study
+from .sensing import SENSORS, SensorModel
 from .study import Progress, StudyInputs, run_study
+from .test_plan import PlanInputs
+from .test_plan_pages import PLAN_PAGES
+from .test_plan_study import run_plan_study
 
 UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_N_m", "N/m"),
                  ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"))
 REPORT_NAME = "bump_audit"
-STUDIES = ("validation", "slab-bridge")
+STUDIES = ("validation", "slab-bridge", "test-plan")
 DEFAULT_SLABS = Path(__file__).resolve().parent.parent / "models" / "tan2017_section5_slabs.toml"
-STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs", "phi_definitions"}}
+PLAN_OPTIONS = {"sensor", "noise_density", "sampling_rate", "record_length", "margin"}
+STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs", "phi_definitions"},
+                 "test-plan": PLAN_OPTIONS}
 INTERRUPTED = 130
 
 
@@ -68,6 +74,16 @@ def parse_args(argv):
                         "bridge.design_moment_Nm); without one no limit height is computed")
     parser.add_argument("--max-height", type=float, default=None, metavar="H",
                         help="upper end of the limit-height search [m] (default: just below the axle spacing)")
+    plan = parser.add_argument_group("--study test-plan")
+    plan.add_argument("--sensor", choices=tuple(SENSORS), default=None,
+                      help="accelerometer type for its typical noise density (default piezoelectric; compare/sensing.py)")
+    plan.add_argument("--noise-density", type=float, default=None, metavar="D",
+                      help="accelerometer noise density [(m/s^2)/sqrt(Hz)] (overrides --sensor)")
+    plan.add_argument("--sampling-rate", type=float, default=None, metavar="FS", help="sampling rate [Hz] (default 200)")
+    plan.add_argument("--record-length", type=float, default=None, metavar="T",
+                      help="free-decay record after the landing [s] (default 10)")
+    plan.add_argument("--margin", type=float, default=None, metavar="M",
+                      help="the window's top is h_lim x M (default 1: no margin; choose your own)")
     parser.add_argument("--out", type=Path, default=Path("reports"),
                         help=f"output folder (default: reports/); the report goes to OUT/{REPORT_NAME}/")
     parser.add_argument("--quick", action="store_true", help="coarse engine settings for a fast look (marked on every page)")
@@ -135,7 +151,7 @@ def check_output_folder(out: Path) -> None:
 
 def prepare(args) -> Job:
     """Every input checked, in order, before any computation; a ParameterError names the first bad one."""
-    given = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions")
+    given = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions", *PLAN_OPTIONS)
              if getattr(args, name) is not None}
     ignored = sorted(given - STUDY_OPTIONS[args.study])
     if ignored:
@@ -145,6 +161,8 @@ def prepare(args) -> Job:
         raise ParameterError(f"--design-moment {args.design_moment}: expected a finite moment > 0 N m")
     if args.study == "slab-bridge":
         return _prepare_slab_bridge(args)
+    if args.study == "test-plan":
+        return _prepare_test_plan(args)
     args.params = args.params or DEFAULT_PARAMETER_SET
     params = parameters_from_args(args, exit_on_error=False)
     readings = tuple(args.readings or PRESETS)
@@ -164,6 +182,37 @@ def _prepare_slab_bridge(args) -> Job:
     definitions = tuple(args.phi_definitions or ([bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
     inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions).check()
     return Job("slab-bridge", params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
+
+
+def _prepare_test_plan(args) -> Job:
+    args.params = args.params or DEFAULT_PARAMETER_SET
+    params = parameters_from_args(args, exit_on_error=False)
+    design, source = _design_moment(args, params)
+    density = args.noise_density if args.noise_density is not None else SENSORS[args.sensor or "piezoelectric"]
+    sensor = SensorModel(density, args.sampling_rate or SensorModel.sampling_rate_Hz,
+                         args.record_length or SensorModel.record_length_s)
+    margin = 1.0 if args.margin is None else args.margin
+    if not 0 < margin <= 1:
+        raise ParameterError(f"--margin {margin}: expected a number in (0, 1]")
+    check_engine_inputs(args.engines[0], params, args.quick)
+    inputs = PlanInputs(params, sensor, engine=args.engines[0], design_moment_Nm=design, design_moment_source=source,
+                        margin=margin, quick=args.quick)
+    return Job("test-plan", params, inputs, args.out, f"{REPORT_NAME}_test_plan", params.files)
+
+
+def run_test_plan_job(job: Job, files: ReportSet, argv, progress) -> int:
+    plan = run_plan_study(job.inputs, progress)
+    data = {"meta": meta(job, argv, progress, job.inputs.quick, (job.inputs.engine,)) | {"readings": ["mechanics"],
+                                                                                         "heights_m": []},
+            **{key: plan[key] for key in ("identified_frequency_Hz", "identified_damping_ratio", "coupled_frequencies_Hz",
+                                          "bare_bridge_frequencies_Hz", "bump_height_window_m")},
+            "parameters": parameter_rows(job.params), "test_plan": plan, "failures": [], "flags": [],
+            "verdict": plan["verdict"]}
+    progress("writing the report")
+    write_report(files.path(f"{job.name}.pdf"), data, {}, pages=PLAN_PAGES)
+    data["meta"]["run_time_s"] = progress.elapsed_s
+    write_json(files.path(f"{job.name}.json"), data)
+    return 0
 
 
 def _design_moment(args, params) -> tuple[float | None, str]:
@@ -248,7 +297,7 @@ def _checked_run(argv) -> int:
     code = None
     try:
         with report as files:
-            runner = run_validation if job.study == "validation" else run_slab_bridge
+            runner = {"validation": run_validation, "slab-bridge": run_slab_bridge, "test-plan": run_test_plan_job}[job.study]
             code = runner(job, files, argv, progress)
             files.commit()
     except KeyboardInterrupt:

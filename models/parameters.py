@@ -25,6 +25,7 @@ class Bridge:
     damping_ratio: float
     distribution_coefficient: float
     design_moment_Nm: float | None = None
+    bottom_fibre_distance_m: float | None = None
 
     @property
     def bending_stiffness_Nm2(self) -> float:

@@ -41,6 +41,7 @@ class Response:
     peak_midspan_deflection_m: float
     peak_midspan_moment_Nm: float
     settings: dict = field(default_factory=dict)
+    sensors: dict = field(default_factory=dict)  # {column: samples}: models/sensors.py
 
     def __post_init__(self):
         """Every history as long as time_s; every number finite (a NaN is a failure, never a result)."""
@@ -51,10 +52,13 @@ class Response:
         for name in ("time_s", *HISTORIES, "peak_midspan_deflection_m", "peak_midspan_moment_Nm"):
             if not np.all(np.isfinite(getattr(self, name))):
                 raise ValueError(f"{self.model}: Response.{name} is not finite at h = {self.height_m} m")
+        for name, samples in self.sensors.items():
+            if len(samples) != length or not np.all(np.isfinite(samples)):
+                raise ValueError(f"{self.model}: sensor {name} has {len(samples)} samples (time_s {length}) or is not finite")
 
     def histories(self) -> dict[str, np.ndarray]:
         """{column name with unit: samples}, time first (the CSV columns)."""
-        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}}
+        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}, **self.sensors}
 
     def summary(self) -> dict:
         """The JSON summary every model's command line prints."""

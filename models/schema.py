@@ -51,6 +51,8 @@ KEYS = (
         "phi: share of the axle loads carried by the girder"),
     Key("bridge", "design_moment_Nm", POSITIVE,
         "design bending moment at mid-span (Eq. 18)", optional=True),
+    Key("bridge", "bottom_fibre_distance_m", POSITIVE,
+        "distance from the neutral axis to the bottom fibre (for the mid-span strain sensor)", optional=True),
     Key("vehicle", "front_wheel_mass_kg", POSITIVE, "m_t1"),
     Key("vehicle", "rear_wheel_mass_kg", POSITIVE, "m_t2"),
     Key("vehicle", "body_mass_kg", POSITIVE, "m_b"),

@@ -71,14 +71,15 @@ def stations_with_nodes_at(span_m: float, element_count: int, required_x_m) -> n
 
 
 def engine_response(engine: str, params, height_m: float, histories: dict, settings: dict,
-                    model: str | None = None, attached=()) -> Response:
+                    model: str | None = None, attached=(), sensors=None) -> Response:
     """A Response from sampled histories {"time_s": .., and each of HISTORIES}; peaks are the samples' maxima.
 
     attached: tires that cannot separate (a two-sided front tire). A non-finite sample
     is an EngineError, never a number.
     """
     columns = {name: np.asarray(histories[name], float) for name in ("time_s", *HISTORIES)}
-    for name, values in columns.items():
+    sensors = sensors or {}
+    for name, values in (columns | sensors).items():
         if not np.all(np.isfinite(values)):
             first = int(np.flatnonzero(~np.isfinite(values))[0])
             raise EngineError(engine, float(columns["time_s"][first]) if name != "time_s" else 0.0,
@@ -97,6 +98,7 @@ def engine_response(engine: str, params, height_m: float, histories: dict, setti
         peak_midspan_deflection_m=float(np.max(columns["midspan_deflection_m"])),
         peak_midspan_moment_Nm=float(np.max(columns["midspan_moment_Nm"])),
         settings=settings,
+        sensors=sensors,
     )
 
 

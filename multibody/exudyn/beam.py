@@ -50,6 +50,11 @@ class ExudynBeam:
         index, local = self.element_at(x_m)
         return self.mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.elements[index], localPosition=[local, 0.0, 0.0]))
 
+    def node_sensor(self, x_m: float, variable):
+        """A stored sensor of the node at x (columns t, x, y, z of the variable)."""
+        return self.mbs.AddSensor(SensorNode(nodeNumber=self.nodes[self.node_at(x_m)], outputVariableType=variable,
+                                             storeInternal=True, writeToFile=False))
+
     def add_midspan_sensors(self, x_m: float) -> dict:
         """Displacement of the node at x, curvature just left and right of it."""
         node = self.node_at(x_m)

@@ -19,6 +19,7 @@ from exudyn.itemInterface import (
 )
 
 from models.response import Response
+from models.sensors import check_stations, sensor_columns
 
 from ..common import (
     BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
@@ -60,6 +61,7 @@ class ExudynSettings:
     output_step_s: float | None = None  # None: every time step
     beam_damping: str = "mass_proportional"
     front_tire: str = "compression_only"
+    acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical node acceleration at these x [m]
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
 
@@ -91,6 +93,7 @@ class ExudynSettings:
     def check_inputs(self, params) -> None:
         """A ValueError for what this model refuses in a parameter set (before any computation)."""
         check_axles_inside_span(params, ENGINE)
+        check_stations(params, self.acceleration_stations_m)
         self.step_for(params)
 
     def step_for(self, params) -> float:
@@ -145,7 +148,8 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     step = settings.step_for(params)
     mbs = exu.SystemContainer().AddSystem()
     midspan = params.bridge.span_m / 2.0
-    beam = build_beam(mbs, params, settings, required_x_m=[params.rear_axle_x_m, midspan])
+    stations = settings.acceleration_stations_m
+    beam = build_beam(mbs, params, settings, required_x_m=[params.rear_axle_x_m, midspan, *stations])
     tires = {"rear": UnilateralTire(height_m)}
     if settings.front_tire == "compression_only":
         tires["front"] = UnilateralTire()
@@ -154,6 +158,8 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     for tire, connector in connectors.items():
         sensors[f"{tire}_force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
         sensors[f"{tire}_displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
+    for x in stations:
+        sensors[f"acceleration {x!r}"] = beam.node_sensor(x, exu.OutputVariableType.Acceleration)
     mbs.Assemble()
     simulation = _simulation_settings(settings, step)
     _solve_static(mbs, simulation)
@@ -281,14 +287,16 @@ def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSetti
     release the obstacle is gone, so compression = -rise).
     """
     data = stored_data(mbs, sensors)
+    moment = beam.midspan_moment_Nm(data)
+    accelerations = {x: -data[f"acceleration {x!r}"][:, 2] for x in settings.acceleration_stations_m}
     return engine_response(ENGINE, params, height_m, {
         "time_s": data["deflection"][:, 0],
         "midspan_deflection_m": -data["deflection"][:, 2],
-        "midspan_moment_Nm": beam.midspan_moment_Nm(data),
+        "midspan_moment_Nm": moment,
         "front_tire_force_N": -data["front_force"][:, 2],
         "rear_tire_force_N": -data["rear_force"][:, 2],
         "front_tire_compression_m": -data["front_displacement"][:, 2],
         "rear_tire_compression_m": -data["rear_displacement"][:, 2],
     }, settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
                  "step_used_s": step_s, "node_count": len(beam.stations_m)},
-       attached=attached_tires(settings.front_tire))
+       attached=attached_tires(settings.front_tire), sensors=sensor_columns(params, moment, accelerations))

@@ -63,6 +63,28 @@ def beam_point_load_deflection_m(params, settings, load_N: float) -> float:
     return -float(data.xpos[body][2])
 
 
+def beam_free_decay(params, settings, load_N: float = 1e5, duration_s: float = 2.0):
+    """Mid-span deflection (down) after a static mid-span point load is removed at t = 0.
+
+    Returns (times [s], deflection [m]) at the settings' output step; the decay shows the
+    first mode's damping under the settings' beam damping law.
+    """
+    model, data, layout = beam_model(params, settings)
+    body = model.body(body_name(layout.station(params.bridge.span_m / 2.0) - 1)).id
+    mujoco.mj_forward(model, data)
+    mujoco.mj_applyFT(model, data, np.array([0.0, 0.0, -load_N]), np.zeros(3), data.xpos[body].copy(), body, data.qfrc_applied)
+    solve_static(model, data)
+    data.qfrc_applied[:] = 0.0
+    steps = int(round(settings.output_step_s / model.opt.timestep))
+    count = int(round(duration_s / settings.output_step_s)) + 1
+    deflection = np.empty(count)
+    for k in range(count):
+        if k:
+            mujoco.mj_step(model, data, nstep=steps)
+        deflection[k] = -data.xpos[body][2]
+    return np.arange(count) * settings.output_step_s, deflection
+
+
 def resting_on_contact(params, settings) -> dict:
     """Static state of the vehicle standing on the deck through the calibrated contact (h = 0).
 

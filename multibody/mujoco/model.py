@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from models.response import Response
+from models.sensors import check_stations, sensor_columns
 
 from ..common import (
     BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
@@ -54,6 +55,7 @@ class MujocoSettings:
     output_step_s: float = 1e-3
     beam_damping: str = "mass_proportional"
     front_tire: str = "compression_only"
+    acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
 
     def __post_init__(self):
         check_positive("link_count", self.link_count, integer=True)
@@ -76,6 +78,7 @@ class MujocoSettings:
     def check_inputs(self, params) -> None:
         """A ValueError for what this model refuses in a parameter set (before any computation)."""
         check_axles_inside_span(params, ENGINE)
+        check_stations(params, self.acceleration_stations_m)
 
     @property
     def first_step_s(self) -> float:
@@ -96,13 +99,15 @@ class BumpModel:
         self.height_m = params.check_bump_height(height_m)
         self.settings = settings
         self.step_s = step_s or settings.first_step_s
-        self.layout: ChainLayout = chain_layout(params, settings.link_count)
+        self.layout: ChainLayout = chain_layout(params, settings.link_count, settings.acceleration_stations_m)
         self.xml = model_mjcf(params, self.layout, self.height_m, self.step_s, settings.beam_damping,
                               settings.front_tire, contact_impedance=CONTACT_IMPEDANCE)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         midspan_station = self.layout.station(params.bridge.span_m / 2.0)
         self.midspan_body = self.model.body(body_name(midspan_station - 1)).id
+        self.station_bodies = {x: self.model.body(body_name(self.layout.station(x) - 1)).id
+                               for x in settings.acceleration_stations_m}
         self.midspan_hinge = self.model.joint(f"hinge{midspan_station}").qposadr[0]
         _, bending = equivalent_beam(params)
         hinge_k = self.layout.hinge_stiffness_Nm_rad(bending)[midspan_station - 1]
@@ -293,6 +298,7 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     steps_per_output = int(round(s.output_step_s / bump.step_s))
     names = ("time", "deflection", "hinge", *(f"{tire}_{kind}" for tire in TIRES for kind in ("force", "compression")))
     record = {name: np.empty(count) for name in names}
+    record |= {f"z {x!r}": np.empty(count) for x in bump.station_bodies}
     for k in range(count):
         if k:
             mujoco.mj_step(m, d, nstep=steps_per_output)
@@ -305,6 +311,8 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
             record[f"{tire}_force"][k] = force
         for tire, compression in bump.tire_compressions_m().items():
             record[f"{tire}_compression"][k] = compression
+        for x, body in bump.station_bodies.items():
+            record[f"z {x!r}"][k] = d.xpos[body][2]
     return record
 
 
@@ -319,14 +327,19 @@ def _check_health(m, d) -> None:
 
 
 def _response(bump: BumpModel, record: dict, spectral_radius: float) -> Response:
+    """Histories; station accelerations (down positive) by second differences of the stations' heights
+    on the output grid (exact for the frequencies a sensor resolves, << 1 / (pi output step))."""
+    moment = bump.moment_per_radian * record["hinge"]
+    accelerations = {x: -np.gradient(np.gradient(record[f"z {x!r}"], record["time"]), record["time"])
+                     for x in bump.station_bodies}
     return engine_response(ENGINE, bump.params, bump.height_m, {
         "time_s": record["time"],
         "midspan_deflection_m": record["deflection"],
-        "midspan_moment_Nm": bump.moment_per_radian * record["hinge"],
+        "midspan_moment_Nm": moment,
         "front_tire_force_N": record["front_force"],
         "rear_tire_force_N": record["rear_force"],
         "front_tire_compression_m": record["front_compression"],
         "rear_tire_compression_m": record["rear_compression"],
     }, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__, **asdict(bump.settings),
                  "step_used_s": bump.step_s, "transition_spectral_radius": spectral_radius},
-       attached=attached_tires(bump.settings.front_tire))
+       attached=attached_tires(bump.settings.front_tire), sensors=sensor_columns(bump.params, moment, accelerations))

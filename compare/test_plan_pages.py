@@ -1,0 +1,104 @@
+"""Report pages of the test-plan study (drawn from data["test_plan"])."""
+
+import numpy as np
+
+from .report import TEXT_PT, cover, model_style, text_block, verdict_page
+from .sensing import SENSORS
+from .validation_pages import parameters_page
+
+
+def identification_page(figure, data, _histories):
+    plan = data["test_plan"]["plan"]
+    bare, mode = plan["bare_bridge"][0], plan["coupled_bridge_mode"]
+    labels, frequencies, dampings = ["bare bridge", "truck on the bridge"], [bare["frequency_Hz"], mode["frequency_Hz"]], \
+        [bare["damping_ratio"], mode["damping_ratio"]]
+    for name, result in plan["identified"].items():
+        if result["frequency_Hz"]:
+            labels.append(f"identified, {name}")
+            frequencies.append(result["frequency_Hz"]["mean"])
+            dampings.append(result["damping_ratio"]["mean"])
+    confirmation = plan["engine_confirmation"]
+    if confirmation["era"]:
+        labels.append(f"{confirmation['engine']} record, ERA")
+        frequencies.append(confirmation["era"][0])
+        dampings.append(confirmation["era"][1])
+    for column, (values, label) in enumerate(((frequencies, "f1 [Hz]"), (dampings, "zeta1 [-]"))):
+        axes = figure.add_axes([0.07 + 0.48 * column, 0.12, 0.4, 0.55])
+        bars = axes.bar(range(len(values)), values, color=[model_style(i)["color"] for i in range(len(values))])
+        axes.bar_label(bars, fmt="%.4g", fontsize=TEXT_PT)
+        axes.set_xticks(range(len(values)), labels, rotation=20, ha="right", fontsize=TEXT_PT)
+        axes.set(ylabel=label, title=f"{label.split(' ')[0]}: what the test measures against the bridge")
+    text_block(figure, data["verdict"]["lines"][-12:], y=0.94)
+
+
+def spectrum_page(figure, data, _histories):
+    plan = data["test_plan"]["plan"]
+    spectrum = plan["spectrum"]
+    axes = figure.add_axes([0.07, 0.1, 0.88, 0.75])
+    axes.semilogy(spectrum["frequency_Hz"], spectrum["psd"], lw=1, label="mid-span acceleration (noise-free record)")
+    noise_psd = 2 * plan["sensor"]["noise_density"] ** 2  # one-sided PSD of the sensor's white noise
+    axes.axhline(noise_psd, color="0.4", ls=":", label="sensor noise floor")
+    for row in plan["bare_bridge"]:
+        axes.axvline(row["frequency_Hz"], color="tab:red", ls="--", lw=1)
+    for row in plan["coupled"]:
+        if row["frequency_Hz"] < spectrum["frequency_Hz"][-1]:
+            axes.axvline(row["frequency_Hz"], color="tab:green", ls=":", lw=1)
+    axes.plot([], [], color="tab:red", ls="--", label="bare bridge f_n")
+    axes.plot([], [], color="tab:green", ls=":", label="truck on the bridge (coupled model)")
+    axes.set(xlabel="frequency [Hz]", ylabel="PSD [(m/s^2)^2/Hz]", title="Spectrum of the decay in the identification window")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=TEXT_PT)
+
+
+def histories_page(figure, data, _histories):
+    plan = data["test_plan"]["plan"]
+    record = plan["record"]
+    time = np.asarray(record["time_s"])
+    names = [k for k in record if k != "time_s"]
+    axes = figure.add_axes([0.07, 0.1, 0.88, 0.75])
+    sigma = plan["noise_std_m_s2"]
+    for number, name in enumerate(n for n in names if n.startswith("acceleration")):
+        axes.plot(time, record[name], lw=0.8, label=name, **model_style(number))
+    axes.fill_between(time, -sigma, sigma, color="0.7", alpha=0.5, label="sensor noise, +- 1 sigma")
+    axes.set(xlabel="model time [s] (from the obstacle's removal)", ylabel="vertical acceleration, down [m/s^2]",
+             title=f"Acceleration record at h = {100 * plan['test_height_m']:.1f} cm")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=TEXT_PT)
+    if "midspan_bottom_fibre_strain" in record:
+        strain = np.asarray(record["midspan_bottom_fibre_strain"])
+        inset = figure.add_axes([0.62, 0.62, 0.3, 0.2])
+        inset.plot(time, 1e6 * strain, lw=0.8, color="k")
+        inset.set(ylabel="strain [1e-6]", title="mid-span bottom fibre")
+    else:
+        text_block(figure, ["No bottom-fibre strain: the parameter file gives no bridge.bottom_fibre_distance_m."], y=0.93)
+
+
+def tornado_page(figure, data, _histories):
+    spread = data["test_plan"]["tornado"]
+    if spread is None:
+        text_block(figure, ["The tornado of h_lim needs a design moment (bridge.design_moment_Nm or --design-moment)."])
+        return
+    bars = [b for b in spread["bars"] if b["swing_m"] is not None]
+    axes = figure.add_axes([0.3, 0.1, 0.65, 0.75])
+    base = 100 * spread["base_m"]
+    for row, bar in enumerate(reversed(bars)):
+        low, high = 100 * bar["h_low_m"], 100 * bar["h_high_m"]
+        axes.barh(row, low - base, left=base, color="tab:blue", label="low end" if row == 0 else None)
+        axes.barh(row, high - base, left=base, color="tab:orange", label="high end" if row == 0 else None)
+    axes.set_yticks(range(len(bars)), [f"{b['input']} x{b['low']:g} / x{b['high']:g}" for b in reversed(bars)],
+                    fontsize=TEXT_PT)
+    axes.axvline(base, color="k", lw=1)
+    axes.set(xlabel="limit bump height [cm] (corrected method)", title="Sensitivity of h_lim (tornado)")
+    axes.legend(fontsize=TEXT_PT)
+
+
+def sensors_note() -> str:
+    return ", ".join(f"{name} {density:.3g}" for name, density in SENSORS.items())
+
+
+PLAN_PAGES = (
+    ("Verdict: test plan", verdict_page), ("Cover: where this report came from", cover), ("Parameters", parameters_page),
+    ("Identified against true: frequency and damping", identification_page),
+    ("Spectrum of the decay", spectrum_page), ("Acceleration and strain records", histories_page),
+    ("Sensitivity of the limit height", tornado_page),
+)

@@ -1,0 +1,70 @@
+"""How sure the limit height is: its change over stated ranges of the uncertain inputs (a tornado chart).
+
+Each input is set to the low and the high end of its range alone, the rest as given, and
+h_lim is computed by the fast corrected method (`mechanics`); the widest bar's two ends
+are confirmed by one engine. RANGES are this suite's statement of typical uncertainty
+before a test, not data of any bridge: (low, high) multipliers of the input's value.
+"""
+
+import dataclasses
+
+from analytic import AnalyticModel
+from analytic.limit import limit_height
+
+from .engines import engine_runner
+
+RANGES = {
+    "bridge.distribution_coefficient": (0.8, 1.2),
+    "vehicle.rear_tire_stiffness_N_m": (0.7, 1.3),
+    "vehicle.body_mass_kg": (0.8, 1.2),
+    "test.rear_axle_position_m": (0.9, 1.1),
+    "bridge.damping_ratio": (0.5, 2.0),
+    "design moment": (0.9, 1.1),
+}
+
+
+def varied(params, key: str, factor: float):
+    """params with one value scaled (kept admissible: phi <= 1, damping < 1, the axles on the span)."""
+    section, name = key.split(".")
+    value = getattr(getattr(params, section), name) * factor
+    if key == "bridge.distribution_coefficient":
+        value = min(value, 1.0)
+    if key == "bridge.damping_ratio":
+        value = min(value, 0.99)
+    if key == "test.rear_axle_position_m":
+        value = min(value, params.bridge.span_m - params.vehicle.axle_spacing_m - 1e-3)
+    return dataclasses.replace(params, **{section: dataclasses.replace(getattr(params, section), **{name: value})})
+
+
+def tornado(params, design_Nm: float, engine: str | None = None, quick: bool = False) -> dict:
+    """{"bars": [{input, low, high, h_low, h_high, swing}], "base_m", "confirmation"}; widest bar first."""
+    base = AnalyticModel(params, "mechanics").limit_height(design_Nm).height_m
+    bars = []
+    for key, (low, high) in RANGES.items():
+        ends = []
+        for factor in (low, high):
+            if key == "design moment":
+                found = AnalyticModel(params, "mechanics").limit_height(design_Nm * factor)
+            else:
+                found = AnalyticModel(varied(params, key, factor), "mechanics").limit_height(design_Nm)
+            ends.append(found.height_m)
+        swing = None if None in ends else abs(ends[1] - ends[0])
+        bars.append({"input": key, "low": low, "high": high, "h_low_m": ends[0], "h_high_m": ends[1], "swing_m": swing})
+    bars.sort(key=lambda bar: -(bar["swing_m"] or 0.0))
+    result = {"base_m": base, "bars": bars, "ranges": {k: list(v) for k, v in RANGES.items()}, "confirmation": None}
+    if engine is not None and bars and bars[0]["swing_m"] is not None:
+        result["confirmation"] = confirm(params, design_Nm, bars[0], engine, quick)
+    return result
+
+
+def confirm(params, design_Nm: float, bar: dict, engine: str, quick: bool) -> dict:
+    """The widest bar's two ends by an engine's limit-height search."""
+    run = engine_runner(engine, quick)
+    ends = []
+    for factor in (bar["low"], bar["high"]):
+        case = params if bar["input"] == "design moment" else varied(params, bar["input"], factor)
+        moment = design_Nm * factor if bar["input"] == "design moment" else design_Nm
+        found = limit_height(lambda h: run(case, h).peak_midspan_moment_Nm, moment,
+                             max_height_m=case.vehicle.axle_spacing_m)
+        ends.append(found.height_m)
+    return {"engine": engine, "input": bar["input"], "h_low_m": ends[0], "h_high_m": ends[1]}
