@@ -43,6 +43,13 @@ def coupled_modes(params, mode_count: int = MODES) -> list[dict]:
     return sorted(rows, key=lambda row: row["frequency_Hz"])
 
 
+def second_bridge_mode(modes: list[dict], bare_first_Hz: float, band_Hz: float) -> dict | None:
+    """The girder's second mode with the truck on: the lowest mode above 1.5 f_1 that is mostly the girder's
+    (girder share above one half), if it lies in the band."""
+    middle = [m for m in modes if 1.5 * bare_first_Hz < m["frequency_Hz"] < band_Hz and m["girder_share"] > 0.5]
+    return min(middle, key=lambda m: m["frequency_Hz"]) if middle else None
+
+
 def bridge_mode(modes: list[dict], bare_first_Hz: float) -> dict:
     """The coupled mode that is most the girder's first: the largest girder share below 1.5 f_1 (bare)."""
     low = [m for m in modes if m["frequency_Hz"] < 1.5 * bare_first_Hz]

@@ -20,7 +20,8 @@ import numpy as np
 
 from analytic import AnalyticModel, MethodSettings
 
-from .coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes
+from .coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
+from .sensing import ANTI_ALIAS_FRACTION
 from .engines import engine_runner
 from .identification import era, nearest, ssi_cov
 from .sensing import Criterion, SensorModel
@@ -152,12 +153,16 @@ def run_test_plan(inputs: PlanInputs, limit_height_m: float | None, progress) ->
     record = method_record(inputs, h_test)
     signals = window(record, inputs)
     identified = {name: scatter(inputs, signals, target["frequency_Hz"], name) for name in ("ssi_cov", "era")}
+    second = second_bridge_mode(coupled, bare[0]["frequency_Hz"], ANTI_ALIAS_FRACTION * inputs.sensor.sampling_rate_Hz)
+    identified_second = ({name: scatter(inputs, signals, second["frequency_Hz"], name) for name in ("ssi_cov", "era")}
+                         if second else None)
     progress(f"test plan: {inputs.engine} record at h = {h_test:.3f} m (confirmation)")
     confirmation = engine_confirmation(inputs, h_test, target["frequency_Hz"])
     return {
         "bare_bridge": bare, "coupled": coupled, "coupled_bridge_mode": target, "search_up_to_m": top,
         "h_min_m": h_min, "limit_height_m": limit_height_m, "margin": inputs.margin, "bump_height_window_m": window_m,
         "test_height_m": h_test, "identified": identified, "engine_confirmation": confirmation,
+        "coupled_second_mode": second, "identified_second": identified_second,
         "wheel_lift_off_in_record": record.contact.wheels_leaving_deck,
         "record": {"time_s": record.time_s, **{k: v for k, v in record.sensors.items()}},
         "noise_std_m_s2": inputs.sensor.noise_std, "spectrum": spectrum(signals, inputs.sensor.sampling_rate_Hz),

@@ -37,6 +37,8 @@ def run_plan_study(inputs, progress) -> dict:
         "coupled_frequencies_Hz": [m["frequency_Hz"] for m in plan["coupled"]],
         "bare_bridge_frequencies_Hz": [m["frequency_Hz"] for m in plan["bare_bridge"]],
         "bump_height_window_m": plan["bump_height_window_m"],
+        "identified_second_frequency_Hz": _mean(plan["identified_second"], "frequency_Hz"),
+        "identified_second_damping_ratio": _mean(plan["identified_second"], "damping_ratio"),
         "limit": limit, "plan": plan, "tornado": spread,
     }
     data["verdict"] = {"lines": plan_verdict(data, inputs)}
@@ -72,6 +74,14 @@ def plan_verdict(data: dict, inputs) -> list[str]:
     if confirmation["era"]:
         lines.append(f"  {confirmation['engine']} record (noise-free, ERA): f1 = {confirmation['era'][0]:.3f} Hz, "
                      f"zeta1 = {confirmation['era'][1]:.4f}")
+    second = plan["identified_second"]
+    if second and second["ssi_cov"]["frequency_Hz"]:
+        found, model = second["ssi_cov"], plan["coupled_second_mode"]
+        lines.append(f"  second girder mode (SSI-cov): f2 = {found['frequency_Hz']['mean']:.3f} Hz, zeta2 = "
+                     f"{found['damping_ratio']['mean']:.4f}; truck on the bridge: {model['frequency_Hz']:.3f} Hz, "
+                     f"{model['damping_ratio']:.4f}")
+    elif plan["coupled_second_mode"]:
+        lines.append("  second girder mode: not identified in the record (too weak at the sensors)")
     lines.append(f"  the truck standing on the bridge (linear model): f = {mode['frequency_Hz']:.3f} Hz, "
                  f"zeta = {mode['damping_ratio']:.4f} (girder share {mode['girder_share']:.0%})")
     lines.append(f"  the bare bridge: f1 = {bare['frequency_Hz']:.3f} Hz, zeta1 = {bare['damping_ratio']:.4f} (input)")
@@ -92,6 +102,11 @@ def plan_verdict(data: dict, inputs) -> list[str]:
             lines.append(f"  {confirmation['engine']} at the same ends: {_cm(confirmation['h_low_m'])} to "
                          f"{_cm(confirmation['h_high_m'])}")
     return lines
+
+
+def _mean(identified, key):
+    found = (identified or {}).get("ssi_cov", {}).get(key)
+    return found["mean"] if found else None
 
 
 def _cm(height):
