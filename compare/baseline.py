@@ -15,7 +15,7 @@ from pathlib import Path
 from models import builtin_parameter_file, load_parameters
 from models.cli import add_version_argument
 
-from .engines import ENGINE_NAMES
+from .registry import ENGINE_NAMES
 from .keys import height_key
 from .study import Progress, Study, StudyInputs, error_rows
 

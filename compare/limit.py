@@ -16,7 +16,7 @@ from analytic.limit import limit_height
 from models.cli import add_parameter_arguments, add_version_argument, fail, json_default, parameters_from_args
 from models.errors import ParameterError
 
-from .engines import ENGINE_NAMES, check_engine_inputs, engine_runner
+from .registry import ENGINE_NAMES, check_engine_inputs, engine_runner
 
 DEFAULT_MODELS = ("paper", "mechanics", *ENGINE_NAMES)
 

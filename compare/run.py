@@ -25,7 +25,7 @@ from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
 from models.slab_file import load_slab_bridge
 
-from .engines import ENGINE_NAMES, check_engine_inputs
+from .registry import ENGINE_NAMES, check_engine_inputs
 from .output import ReportSet, write_csv, write_json
 from .provenance import git_commit, software_versions, tool_version, utc_now
 from .report import write_report

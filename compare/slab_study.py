@@ -20,7 +20,7 @@ from analytic.readings import DEFAULT_READING
 from models.distribution import PHI_DEFINITIONS
 from models.slab_bridge import influence_matrix
 
-from .engines import check_engine_inputs, engine_runner
+from .registry import check_engine_inputs, engine_runner
 from .section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own

@@ -14,7 +14,7 @@ from analytic import AnalyticModel
 from analytic.readings import DEFAULT_READING
 from multibody.common import EngineError
 
-from .engines import check_engine_inputs, engine_runner
+from .registry import check_engine_inputs, engine_runner
 from .errors import claim_verdict, compare_peaks
 from .flags import contact_flags, convergence_flags, failure_flags
 from .keys import height_key

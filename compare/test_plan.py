@@ -22,7 +22,7 @@ from analytic import AnalyticModel, MethodSettings
 
 from .coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
 from .sensing import ANTI_ALIAS_FRACTION
-from .engines import engine_runner
+from .registry import engine_runner
 from .identification import era, nearest, ssi_cov
 from .sensing import Criterion, SensorModel
 

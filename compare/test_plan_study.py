@@ -3,7 +3,7 @@
 from analytic import AnalyticModel
 from analytic.limit import limit_height
 
-from .engines import engine_runner
+from .registry import engine_runner
 from .test_plan import run_test_plan
 from .tornado import tornado
 

@@ -11,7 +11,7 @@ import dataclasses
 from analytic import AnalyticModel
 from analytic.limit import limit_height
 
-from .engines import engine_runner
+from .registry import engine_runner
 
 RANGES = {
     "bridge.distribution_coefficient": (0.8, 1.2),

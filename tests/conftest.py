@@ -38,7 +38,7 @@ _ENGINE_RUNS = {}
 
 def engine_drop(engine: str, params, height_m: float, **settings):
     """An engine's drop, run once per test session for the same inputs (tests share the slow runs)."""
-    from compare.engines import engine_runner, engine_settings
+    from compare.registry import engine_runner, engine_settings
 
     chosen = engine_settings(engine, **settings)
     key = (params.name, tuple(params.values().items()), height_m, chosen)

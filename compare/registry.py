@@ -1,0 +1,109 @@
+"""Every model behind one interface, found by name: run(params, scenario, settings) -> Response.
+
+    entry = model_entry("mujoco")              # or "exudyn", or "analytic[<reading>]"
+    response = entry.run(params, Drop(0.2), entry.settings(quick=True))
+
+The engines are the entries of ENGINE_NAMES; a reading of the method is the entry
+"analytic[<reading>]" for any reading in the one reading syntax (analytic/readings.py).
+compare/ asks the registry, never an if-chain of names.
+"""
+
+import dataclasses
+from dataclasses import dataclass
+
+from models.scenario import Drop
+
+ENGINE_NAMES = ("exudyn", "mujoco")
+
+
+@dataclass(frozen=True)
+class ModelEntry:
+    """One model: its name, how its settings are made, and how it runs a scenario."""
+
+    name: str
+    settings_type: type
+    quick_settings: dict
+    simulate: object            # (params, height_m, settings) -> Response
+    check: object               # (params, settings) -> None or a ValueError
+
+    def settings(self, quick: bool = False, **overrides):
+        return self.settings_type(**((self.quick_settings if quick else {}) | overrides))
+
+    def check_inputs(self, params, settings) -> None:
+        self.check(params, settings)
+
+    def run(self, params, scenario: Drop, settings):
+        if not isinstance(scenario, Drop):
+            raise ValueError(f"{self.name}: scenario {scenario!r}: expected a Drop")
+        return self.simulate(params, scenario.height_m, settings)
+
+
+def _exudyn() -> ModelEntry:
+    from multibody.exudyn import ExudynSettings, simulate_drop
+
+    return ModelEntry("exudyn", ExudynSettings, {"element_count": 20, "max_step_s": 2e-3, "duration_s": 1.5},
+                      simulate_drop, lambda params, settings: settings.check_inputs(params))
+
+
+def _mujoco() -> ModelEntry:
+    from multibody.mujoco import MujocoSettings, simulate_drop
+
+    return ModelEntry("mujoco", MujocoSettings, {"link_count": 20, "max_step_s": 2e-4, "duration_s": 1.5},
+                      simulate_drop, lambda params, settings: settings.check_inputs(params))
+
+
+def _analytic(reading: str) -> ModelEntry:
+    from analytic import AnalyticModel, MethodSettings
+    from analytic.readings import reading as build_reading
+
+    build_reading(reading)  # an unknown reading is refused here
+
+    def simulate(params, height_m, settings):
+        return AnalyticModel(params, reading, settings).run(height_m)
+
+    def check(params, settings):
+        AnalyticModel(params, reading, settings)
+
+    return ModelEntry(f"analytic[{reading}]", MethodSettings, {}, simulate, check)
+
+
+BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco}
+
+
+def model_entry(name: str) -> ModelEntry:
+    """The registry's entry for a model name: an engine, or "analytic[<reading>]"."""
+    if name in BUILDERS:
+        return BUILDERS[name]()
+    if name.startswith("analytic[") and name.endswith("]"):
+        return _analytic(name[len("analytic["):-1])
+    raise ValueError(f"model {name!r}: expected one of {', '.join(ENGINE_NAMES)} or analytic[<reading>]")
+
+
+def engine_settings(name: str, quick: bool = False, **overrides):
+    """The settings of model `name` (quick: coarser, for a fast look; every page made with them says so)."""
+    return model_entry(name).settings(quick, **overrides)
+
+
+def engine_runner(name: str, quick: bool = False, **overrides):
+    """A function (params, height_m) -> Response for model `name`."""
+    entry = model_entry(name)
+    settings = entry.settings(quick, **overrides)
+    return _Runner(entry, settings)
+
+
+def check_engine_inputs(name: str, params, quick: bool = False) -> None:
+    """What a model would refuse for this parameter set, raised before any computation (ValueError)."""
+    entry = model_entry(name)
+    entry.check_inputs(params, entry.settings(quick))
+
+
+@dataclass(frozen=True)
+class _Runner:
+    entry: ModelEntry
+    settings: object
+
+    def __call__(self, params, height_m):
+        return self.entry.run(params, Drop(height_m), self.settings)
+
+    def with_settings(self, **changes) -> "_Runner":
+        return dataclasses.replace(self, settings=dataclasses.replace(self.settings, **changes))
