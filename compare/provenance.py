@@ -1,6 +1,8 @@
 """Where a report came from: software versions, the git commit, the date."""
 
 import datetime
+import functools
+import hashlib
 import platform
 import subprocess
 from importlib import metadata
@@ -36,6 +38,22 @@ def git_commit() -> str:
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return commit + ("+changes" if dirty else "")
+
+
+MODEL_PACKAGES = ("models", "analytic", "multibody")
+
+
+@functools.cache
+def model_code_sha256() -> str:
+    """A hash of the source of every package a result depends on (models/, analytic/, multibody/,
+    and the sweep's case runner): a cached result is reused only by the code that made it."""
+    root = Path(__file__).resolve().parent.parent
+    files = sorted(path for package in MODEL_PACKAGES for path in (root / package).rglob("*.py"))
+    files += [root / "compare" / "sweep_cases.py", root / "compare" / "registry.py"]
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
 
 
 def utc_now() -> str:

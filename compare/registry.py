@@ -25,6 +25,7 @@ class ModelEntry:
     quick_settings: dict
     simulate: object            # (params, height_m, settings) -> Response
     check: object               # (params, settings) -> None or a ValueError
+    limit: object = None        # (params, design_Nm, settings, max_height_m) -> LimitHeight; None: the generic search
 
     def settings(self, quick: bool = False, **overrides):
         return self.settings_type(**((self.quick_settings if quick else {}) | overrides))
@@ -36,6 +37,16 @@ class ModelEntry:
         if not isinstance(scenario, Drop):
             raise ValueError(f"{self.name}: scenario {scenario!r}: expected a Drop")
         return self.simulate(params, scenario.height_m, settings)
+
+    def limit_height(self, params, design_Nm: float, settings, max_height_m: float | None = None):
+        """Eq. 18 for this model (analytic/limit.py), searched up to max_height_m (default: below the axle spacing)."""
+        top = max_height_m or params.vehicle.axle_spacing_m
+        if self.limit is not None:
+            return self.limit(params, design_Nm, settings, top)
+        from analytic.limit import limit_height
+
+        return limit_height(lambda h: self.simulate(params, h, settings).peak_midspan_moment_Nm, design_Nm,
+                            max_height_m=top)
 
 
 def _exudyn() -> ModelEntry:
@@ -64,7 +75,10 @@ def _analytic(reading: str) -> ModelEntry:
     def check(params, settings):
         AnalyticModel(params, reading, settings)
 
-    return ModelEntry(f"analytic[{reading}]", MethodSettings, {}, simulate, check)
+    def limit(params, design_Nm, settings, top_m):
+        return AnalyticModel(params, reading, settings).limit_height(design_Nm, top_m)
+
+    return ModelEntry(f"analytic[{reading}]", MethodSettings, {}, simulate, check, limit)
 
 
 BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco}

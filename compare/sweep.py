@@ -1,0 +1,150 @@
+"""python -m compare.sweep: a population of bridges and trucks, on dask.distributed, cached case by case.
+
+    python -m compare.sweep --spec compare/sweeps/girders.toml [--workers 2] [--scheduler ADDRESS] [--out reports]
+
+Runs every case x model of the spec (compare/sweep_spec.py) on a LocalCluster of --workers
+processes (one thread each, BLAS pinned to one thread), or on the cluster at --scheduler;
+tasks hold about a second of work; every result is cached on disk by its CaseSpec's hash
+(OUT/sweep_cache/), so a re-run or an extended spec computes only the new cases; a case
+that fails is recorded with its message and the sweep goes on. Writes the set
+OUT/bump_audit_sweep/: sweep_cases.csv (every case x model), sweep_errors.csv (every
+method reading against the verified model of its case), sweep.json, sweep.pdf.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from models.cli import add_version_argument, fail
+from models.errors import ParameterError
+
+from .output import ReportSet, write_csv, write_json
+from .sweep_cases import Cache, batches, run_batch
+from .sweep_spec import case_specs, load_spec
+from .sweep_summary import error_rows, summary
+
+NAME = "bump_audit_sweep"
+BLAS_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(prog="python -m compare.sweep", description=__doc__.splitlines()[0])
+    add_version_argument(parser)
+    parser.add_argument("--spec", type=Path, required=True, help="sweep spec (TOML; compare/sweep_spec.py)")
+    parser.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS", help="an existing dask scheduler to use")
+    parser.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default reports/)")
+    return parser.parse_args(argv)
+
+
+class ProgressBar:
+    """[#####-----] done/total, elapsed and the time left at the rate so far, on one stderr line."""
+
+    def __init__(self, total: int, stream=sys.stderr):
+        self.total, self.done, self.stream, self.start = total, 0, stream, time.perf_counter()
+
+    def advance(self, count: int) -> None:
+        self.done += count
+        elapsed = time.perf_counter() - self.start
+        left = elapsed / self.done * (self.total - self.done) if self.done else float("nan")
+        filled = int(30 * self.done / max(self.total, 1))
+        self.stream.write(f"\r[{'#' * filled}{'-' * (30 - filled)}] {self.done}/{self.total}  "
+                          f"{elapsed:6.1f} s, about {left:6.1f} s left")
+        self.stream.flush()
+        if self.done >= self.total:
+            self.stream.write("\n")
+
+
+def client_for(scheduler: str | None, workers: int):
+    """A dask Client: of the cluster at `scheduler`, else of a new LocalCluster (one thread per worker)."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler), None
+    environment = dask.config.get("distributed.nanny.pre-spawn-environ", {}) | BLAS_ENVIRONMENT
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environment}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+    client = Client(cluster)
+    print(f"dask dashboard: {client.dashboard_link}", file=sys.stderr)
+    return client, cluster
+
+
+def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None, progress=sys.stderr) -> dict:
+    """Every record of the spec (from the cache where present) and how many were computed now.
+
+    client: a dask Client to use (else one of the cluster at `scheduler`, else of a new LocalCluster).
+    """
+    cases = case_specs(spec)
+    cache = Cache(cache_folder)
+    todo = [case for case in cases if cache.get(case) is None]
+    if todo:
+        own = client is None
+        if own:
+            client, cluster = client_for(scheduler, workers)
+        try:
+            _compute(client, todo, cache, ProgressBar(len(todo), progress) if progress else None)
+        finally:
+            if own:
+                client.close()
+                if cluster is not None:
+                    cluster.close()
+    return {"records": [cache.get(case) for case in cases], "computed": len(todo), "cached": len(cases) - len(todo)}
+
+
+def _compute(client, todo, cache, bar) -> None:
+    from distributed import as_completed
+
+    futures = client.map(run_batch, batches(todo), pure=False)
+    for future in as_completed(futures):
+        records = future.result()
+        for record in records:
+            cache.put(record)
+        if bar:
+            bar.advance(len(records))
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        spec = load_spec(args.spec)
+        if args.workers < 1:
+            raise ParameterError(f"--workers {args.workers}: expected a whole number >= 1")
+    except ValueError as error:
+        fail(str(error))
+    start = time.perf_counter()
+    result = run_sweep(spec, args.out / "sweep_cache", args.scheduler, args.workers)
+    errors = error_rows(spec, result["records"])
+    data = {"meta": _meta(spec, argv), "spec": spec.path, "name": spec.name, "computed": result["computed"],
+            "cached": result["cached"], "run_time_s": time.perf_counter() - start,
+            **summary(spec, result["records"], errors)}
+    from .sweep_report import write_sweep_report
+
+    with ReportSet(args.out, NAME) as files:
+        write_csv(files.path("sweep_cases.csv"), _columns(result["records"]))
+        write_csv(files.path("sweep_errors.csv"), _columns(errors))
+        write_sweep_report(files.path("sweep.pdf"), spec, data, errors)
+        write_json(files.path("sweep.json"), data)
+        files.commit()
+    print(f"{result['computed']} computed, {result['cached']} from the cache; wrote {args.out / NAME}/", file=sys.stderr)
+    return 0
+
+
+def _meta(spec, argv) -> dict:
+    from .provenance import git_commit, software_versions, tool_version, utc_now
+
+    return {"case": f"sweep {spec.name} ({spec.path})", "git_commit": git_commit(), "date": utc_now(),
+            "quick": spec.quick, "tool_version": tool_version(), "versions": software_versions(),
+            "command": "python -m compare.sweep " + " ".join(sys.argv[1:] if argv is None else argv),
+            "base_file": spec.base_file, "base_sha256": spec.base_sha256}
+
+
+def _columns(rows: list[dict]) -> dict[str, list]:
+    """Rows as CSV columns (the union of the rows' keys; empty where a row has none)."""
+    names = list(dict.fromkeys(key for row in rows for key in row))
+    return {name: ["" if row.get(name) is None else row.get(name, "") for row in rows] for name in names}
+
+
+if __name__ == "__main__":
+    sys.exit(main())

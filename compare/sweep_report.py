@@ -1,0 +1,157 @@
+"""The sweep report (PDF): the method's error over the population, where each reading holds, the reduction rule."""
+
+import numpy as np
+
+from .report import TEXT_PT, model_style, text_block, write_report
+from .sweep_summary import WITHIN, error_names, varying_groups
+
+GROUP_LABELS = {"mass_ratio": "vehicle / bridge mass, phi m_v / (m l) [-]",
+                "frequency_ratio": "body bounce / bridge f1 [-]", "phi": "distribution coefficient phi [-]",
+                "height_over_static_deflection": "h / static mid-span deflection [-]"}
+
+
+def summary_lines(spec, data) -> list[str]:
+    lines = [f"Sweep {spec.name}: {data['cases']} cases from {spec.base_file}; {data['records']} case x model "
+             f"results ({data['computed']} computed in this run, {data['cached']} from the cache).",
+             f"Sampling: {spec.plan}" + (f", {spec.cases} cases, seed {spec.seed}" if spec.plan != "grid"
+                                         else f", {spec.points} points per range") + "; varied: "
+             + ", ".join(_vary_text(v) for v in spec.vary) + ".",
+             "Heights: " + (f"each model's own limit height (Eq. 18) for {design_text(spec)}"
+                            if spec.heights == "limit" else ", ".join(f"{h:g} m" for h in spec.heights)) + ".",
+             f"Verified model per case: the first available of {', '.join(spec.reference)}.", ""]
+    for name, result in data["readings"].items():
+        against = ", ".join(f"{model} on {count}" for model, count in result["verified_models"].items())
+        lines.append(f"{name} ({result['rows']} rows; verified model: {against}):")
+        for error, stats in result["errors"].items():
+            if stats["count"]:
+                lines.append(f"    {error}: median {stats['median']:+.1%}, 5-95 % {stats['p5']:+.1%} .. "
+                             f"{stats['p95']:+.1%}, range {stats['min']:+.1%} .. {stats['max']:+.1%} "
+                             f"({stats['count']} values)")
+            else:
+                lines.append(f"    {error}: no comparable values")
+        fraction = result["within_10_percent_fraction"]
+        lines.append(f"    within {WITHIN:.0%} of the verified model: "
+                     + (f"{fraction:.0%} of {result['judged_rows']}" if fraction is not None else "not judged"))
+        if "rule_unconservative_fraction" in result:
+            rule = result["rule_unconservative_fraction"]
+            lines.append(f"    the {spec.reduction_factor:.0%} rule is unconservative (factor x method limit > "
+                         "verified limit) in " + (f"{rule:.0%} of {result['rule_judged_rows']} cases"
+                                                  if rule is not None else "no judged case"))
+    if not data["readings"]:
+        lines.append("No method reading could be compared with a verified model.")
+    lines += ["", "Results per model: " + "; ".join(f"{m} {c['ok']} ok, {c['failed']} failed"
+                                                    for m, c in data["models"].items())]
+    for failure in data["failures"][:12]:
+        lines.append(f"FAILED case {failure['case']} {failure['model']}: {failure['error'][:140]}")
+    if len(data["failures"]) > 12:
+        lines.append(f"... {len(data['failures']) - 12} more failures in sweep.json")
+    return lines
+
+
+def design_text(spec) -> str:
+    if spec.design_moment_Nm is not None:
+        return f"the design moment M_s = {spec.design_moment_Nm:.4g} N m"
+    if spec.design_moment_over_static is not None:
+        return (f"M_s = {spec.design_moment_over_static:g} x the case's static mid-span moment of the vehicle at rest "
+                "(vehicle-induced, self-weight excluded)")
+    return "each case's bridge.design_moment_Nm"
+
+
+def _vary_text(vary) -> str:
+    if vary.kind == "fraction_of":
+        return f"{vary.key} = {vary.values[1]:g} x {vary.values[0]}"
+    if vary.kind == "choice":
+        return f"{vary.key} in {{{', '.join(f'{v:g}' for v in vary.values)}}}"
+    return f"{vary.key} {vary.kind.replace('_', '-')} [{vary.values[0]:g}, {vary.values[1]:g}]"
+
+
+def _readings(errors):
+    return list(dict.fromkeys(row["reading"] for row in errors))
+
+
+def _values(rows, name, group=None):
+    chosen = [row for row in rows if row.get(name) is not None and (group is None or row.get(group) is not None)]
+    return chosen
+
+
+def distribution_page(spec, errors):
+    def draw(figure, _data, _histories):
+        names = error_names(spec)
+        for column, name in enumerate(names):
+            axes = figure.add_axes([0.07 + 0.47 * column, 0.12, 0.4 if len(names) > 1 else 0.86, 0.74])
+            for index, reading in enumerate(_readings(errors)):
+                values = [row[name] for row in _values([r for r in errors if r["reading"] == reading], name)]
+                if values:
+                    axes.hist(np.array(values) * 100, bins=30, histtype="step", lw=1.5, label=reading,
+                              color=model_style(index)["color"])
+            for edge in (-WITHIN, WITHIN):
+                axes.axvline(edge * 100, color="0.5", ls=":")
+            axes.set(xlabel=f"{name} [%]  (method - verified) / verified", ylabel="rows")
+            axes.legend(fontsize=TEXT_PT)
+    return "The method's error over the population, per reading", draw
+
+
+def groups_page(spec, errors):
+    name = error_names(spec)[-1]
+
+    def draw(figure, _data, _histories):
+        present = varying_groups(errors)
+        for slot, group in enumerate(present):
+            axes = figure.add_axes([0.07 + 0.47 * (slot % 2), 0.56 - 0.44 * (slot // 2), 0.4, 0.33])
+            for index, reading in enumerate(_readings(errors)):
+                rows = _values([r for r in errors if r["reading"] == reading], name, group)
+                axes.scatter([row[group] for row in rows], [100 * row[name] for row in rows], s=8,
+                             color=model_style(index)["color"], label=reading)
+            axes.axhspan(-100 * WITHIN, 100 * WITHIN, color="0.9", zorder=0)
+            axes.set(xlabel=GROUP_LABELS[group], ylabel=f"{name} [%]")
+            if group in ("mass_ratio", "height_over_static_deflection"):
+                axes.set_xscale("log")
+            if slot == 0:
+                axes.legend(fontsize=TEXT_PT)
+    return f"{name} against the derived groups (grey band: within {WITHIN:.0%})", draw
+
+
+def region_page(spec, errors):
+    def draw(figure, _data, _histories):
+        readings = _readings(errors)
+        for slot, reading in enumerate(readings[:4]):
+            axes = figure.add_axes([0.07 + 0.47 * (slot % 2), 0.56 - 0.44 * (slot // 2), 0.4, 0.33])
+            rows = [r for r in errors if r["reading"] == reading and r["within_10_percent"] is not None]
+            for within, marker, label in ((True, "o", f"within {WITHIN:.0%}"), (False, "x", "outside")):
+                chosen = [r for r in rows if r["within_10_percent"] is within]
+                axes.scatter([r["mass_ratio"] for r in chosen], [r["frequency_ratio"] for r in chosen], s=14,
+                             marker=marker, color="tab:green" if within else "tab:red", label=label)
+            axes.set(xscale="log", xlabel=GROUP_LABELS["mass_ratio"], ylabel=GROUP_LABELS["frequency_ratio"],
+                     title=reading)
+            axes.title.set_fontsize(9)
+            axes.legend(fontsize=TEXT_PT)
+        if len(readings) > 4:
+            figure.text(0.02, 0.02, f"{len(readings) - 4} more readings: sweep.json", fontsize=TEXT_PT)
+    return f"Where each reading is within {WITHIN:.0%} of the verified model", draw
+
+
+def rule_page(spec, errors):
+    def draw(figure, _data, _histories):
+        axes = figure.add_axes([0.08, 0.1, 0.55, 0.76])
+        top = 0.0
+        for index, reading in enumerate(_readings(errors)):
+            rows = _values([r for r in errors if r["reading"] == reading], "limit_height_error")
+            x = np.array([r["limit_height_verified_m"] for r in rows])
+            y = spec.reduction_factor * np.array([r["limit_height_method_m"] for r in rows])
+            axes.scatter(100 * x, 100 * y, s=10, color=model_style(index)["color"], label=reading)
+            top = max(top, *(100 * x), *(100 * y)) if rows else top
+        axes.plot([0, top], [0, top], color="0.3", lw=1, label="rule height = verified limit")
+        axes.set(xlabel="verified limit height [cm]", ylabel=f"{spec.reduction_factor:.0%} x method limit height [cm]")
+        axes.legend(fontsize=TEXT_PT)
+        text_block(figure, ["Above the line the rule's height would overload", "the verified bridge (unconservative)."],
+                   x=0.66, y=0.85)
+    return f"The {spec.reduction_factor:.0%} reduction rule over the population", draw
+
+
+def write_sweep_report(path, spec, data, errors) -> None:
+    pages = [("Sweep summary", lambda figure, d, _h: text_block(figure, summary_lines(spec, d), y=0.94))]
+    if errors:
+        pages += [distribution_page(spec, errors), groups_page(spec, errors), region_page(spec, errors)]
+        if spec.heights == "limit" and spec.reduction_factor:
+            pages.append(rule_page(spec, errors))
+    write_report(path, data, {}, pages)
