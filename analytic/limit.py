@@ -59,7 +59,7 @@ class LimitHeight:
 
 
 def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = HEIGHT_TOLERANCE_M,
-                 max_height_m: float = MAX_HEIGHT_M) -> LimitHeight:
+                 max_height_m: float = MAX_HEIGHT_M, guess_m: float | None = None) -> LimitHeight:
     """Solve peak_moment_Nm(h) = design_moment_Nm for h, to within tolerance_m.
 
     The bracket starts at h = 0 and doubles from FIRST_TRIAL_HEIGHT_M until the
@@ -69,6 +69,8 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     (the drop momentum goes as sqrt(h)), so few evaluations are needed; any model's
     function works. The tolerance in s is set so that |h - h_root| <= tolerance_m / 2.
     A moment that is not reached, or exceeded already at rest, is a result (status).
+    guess_m (e.g. another model's limit): the bracket is first tried at guess_m (1 +- GUESS_SPAN),
+    which saves evaluations of a slow model; the root found is this model's own either way.
     """
     if not math.isfinite(design_moment_Nm) or design_moment_Nm <= 0:
         raise ValueError(f"design_moment_Nm = {design_moment_Nm!r}: expected a finite moment > 0 N m")
@@ -86,6 +88,8 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     low, high = 0.0, min(FIRST_TRIAL_HEIGHT_M, top)
     if excess(low) >= 0:
         return LimitHeight(EXCEEDED_AT_REST, design_moment_Nm, 0.0, len(moments), peak_moment_Nm=moment(0.0))
+    if guess_m is not None and math.isfinite(guess_m) and 0 < guess_m < top:
+        low, high = _bracket_near(excess, guess_m, top)
     while excess(high) < 0:
         if high >= top:
             return LimitHeight(NOT_REACHED, design_moment_Nm, top, len(moments), peak_moment_Nm=moment(top))
@@ -96,6 +100,18 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, tolerance_m: float = H
     slope = _secant_slope(moments, height)
     return LimitHeight(REACHED, design_moment_Nm, top, len(moments), height, moment(height), bracket, slope,
                        0.01 * design_moment_Nm / slope)
+
+
+GUESS_SPAN = 0.05  # a guessed limit is bracketed by (1 -+ 5 %) of it first
+
+
+def _bracket_near(excess, guess_m: float, top_m: float) -> tuple[float, float]:
+    """(low, high) with excess(low) < 0 (low may be 0) and, unless high is still below the root, excess(high) >= 0."""
+    high = min((1 + GUESS_SPAN) * guess_m, top_m)
+    if excess(high) < 0:
+        return high, min(2.0 * high, top_m)
+    low = (1 - GUESS_SPAN) * guess_m
+    return (low, high) if excess(low) < 0 else (0.0, low)
 
 
 SLOPE_SPAN = 0.01  # the secant's points lie at least 1 % of h_lim from it (noise-free, yet local)

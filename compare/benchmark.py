@@ -2,10 +2,11 @@
 
 Targets: the paper reading <= 1 ms for a 2 s response with 10 modes, one limit height
 search <= 10 ms; the corrected method (`mechanics`, 20 modes, piecewise-exact) <= 5 ms
-per response and <= 50 ms per limit search; one converged 2 s drop <= 0.3 s per engine
-(not met yet); the unilateral front tire costs each engine at most 20 %; the whole
-default run of compare.run <= 30 s. Each figure is the best of several repeats (wall
-time), ratios are measured in the same run.
+per response and <= 50 ms per limit search; a 2 s drop at today's accuracy <= 0.15 s in
+Exudyn and <= 0.3 s in MuJoCo, each speed measure shown with its time and its peaks
+against a finer reference; the whole default run of compare.run <= 30 s. Each figure is
+the best of several repeats (wall time), ratios are measured in the same run. The sweep's
+figures: python -m compare.sweep_benchmark.
 """
 
 import argparse
@@ -52,26 +53,67 @@ def mechanics_times_s(params, repeats: int) -> dict[str, float]:
 
 
 def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
-    """Each engine's 2 s drop at h = 0.25 m, compression-only front tire against the two-sided one."""
-    from multibody.exudyn import ExudynSettings
-    from multibody.exudyn import simulate_drop as exudyn_drop
-    from multibody.mujoco import MujocoSettings
-    from multibody.mujoco import simulate_drop as mujoco_drop
-
+    """The corrected method, then each engine's 2 s drop at h = 0.25 m under each speed measure."""
     mechanics = mechanics_times_s(params, 5 * repeats)
     rows = [("mechanics reading (the corrected method), 2 s response, 20 modes", mechanics["response"],
              "target <= 5 ms"),
             ("mechanics reading, one limit-height search", mechanics["limit"], "target <= 50 ms")]
-    target = "target <= 0.3 s (converged to 0.2 %: tests/test_tire_contact.py)"
-    for name, simulate, settings_type in (("Exudyn", exudyn_drop, ExudynSettings), ("MuJoCo", mujoco_drop, MujocoSettings)):
-        times = {law: best_time_s(lambda: simulate(params, 0.25, settings_type(front_tire=law)), repeats)
-                 for law in ("compression_only", "two_sided")}
-        step = simulate(params, 0.25, settings_type()).settings["step_used_s"]
-        rows.append((f"{name} drop, 2 s, {step * 1e3:g} ms step, both tires compression-only",
-                     times["compression_only"],
-                     f"{target}; / mechanics = {times['compression_only'] / mechanics['response']:.0f}x"))
-        rows.append((f"{name} drop, same, front tire two-sided (first release)", times["two_sided"],
-                     f"unilateral / two-sided = {times['compression_only'] / times['two_sided']:.2f} (target <= 1.20)"))
+    return rows + exudyn_rows(params, repeats) + mujoco_rows(params, repeats)
+
+
+def _peak_note(response, reference) -> str:
+    deflection = response.peak_midspan_deflection_m / reference.peak_midspan_deflection_m - 1
+    moment = response.peak_midspan_moment_Nm / reference.peak_midspan_moment_Nm - 1
+    return f"peaks vs reference {deflection:+.3%} / {moment:+.3%}"
+
+
+def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
+    """Exudyn: the sparse linear solver against the dense one (same numbers), 20/40/80 elements, the unilateral
+    tire's Python user function (two-sided front tire: one user function fewer), exudynFast (a fresh process)."""
+    from multibody.exudyn import ExudynSettings, simulate_drop
+
+    reference = simulate_drop(params, 0.25, ExudynSettings(element_count=80))
+    rows = []
+    for label, settings in (("default (40 elements, sparse LU)", ExudynSettings()),
+                            ("dense LU (the first release)", ExudynSettings(linear_solver="dense")),
+                            ("20 elements", ExudynSettings(element_count=20)),
+                            ("front tire two-sided (one user function fewer)", ExudynSettings(front_tire="two_sided"))):
+        seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
+        note = _peak_note(simulate_drop(params, 0.25, settings), reference) + " (80 elements)"
+        rows.append((f"Exudyn drop, 2 s: {label}", seconds, ("target <= 0.15 s; " if not rows else "") + note))
+    rows.append(("Exudyn drop, default, with sys.exudynFast (no range checks)", _exudyn_fast_s(repeats),
+                 "a fresh process; not the default: an index error would crash instead of raising"))
+    return rows
+
+
+def _exudyn_fast_s(repeats: int) -> float:
+    import subprocess
+    import sys
+
+    code = ("import sys; sys.exudynFast = True\n"
+            "from compare.benchmark import best_time_s\n"
+            "from models import builtin_parameter_file, load_parameters\n"
+            "from multibody.exudyn import simulate_drop\n"
+            "p = load_parameters(builtin_parameter_file('tan2017_section41'))\n"
+            f"print(best_time_s(lambda: simulate_drop(p, 0.25), {repeats}))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return float(done.stdout.split()[-1])
+
+
+def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
+    """MuJoCo: the default (30 links, the largest stable step <= 0.1 ms) against 20 links at its own stable step
+    (the chain's error falls as N^-2) and the two-sided front tire; the reference is 60 links at 25 us."""
+    from multibody.mujoco import MujocoSettings, simulate_drop
+
+    reference = simulate_drop(params, 0.25, MujocoSettings(link_count=60, max_step_s=2.5e-5))
+    rows = []
+    for label, settings in (("default (30 links)", MujocoSettings()),
+                            ("20 links, max step 0.5 ms", MujocoSettings(link_count=20, max_step_s=5e-4)),
+                            ("front tire two-sided", MujocoSettings(front_tire="two_sided"))):
+        seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
+        response = simulate_drop(params, 0.25, settings)
+        note = f"step {response.settings['step_used_s'] * 1e3:g} ms; " + _peak_note(response, reference) + " (60 links)"
+        rows.append((f"MuJoCo drop, 2 s: {label}", seconds, ("target <= 0.3 s; " if not rows else "") + note))
     return rows
 
 

@@ -38,15 +38,17 @@ class ModelEntry:
             raise ValueError(f"{self.name}: scenario {scenario!r}: expected a Drop")
         return self.simulate(params, scenario.height_m, settings)
 
-    def limit_height(self, params, design_Nm: float, settings, max_height_m: float | None = None):
-        """Eq. 18 for this model (analytic/limit.py), searched up to max_height_m (default: below the axle spacing)."""
+    def limit_height(self, params, design_Nm: float, settings, max_height_m: float | None = None,
+                     guess_m: float | None = None):
+        """Eq. 18 for this model (analytic/limit.py), searched up to max_height_m (default: below the axle
+        spacing); guess_m (e.g. the corrected method's limit) starts a slow model's bracket near the root."""
         top = max_height_m or params.vehicle.axle_spacing_m
         if self.limit is not None:
             return self.limit(params, design_Nm, settings, top)
         from analytic.limit import limit_height
 
         return limit_height(lambda h: self.simulate(params, h, settings).peak_midspan_moment_Nm, design_Nm,
-                            max_height_m=top)
+                            max_height_m=top, guess_m=guess_m)
 
 
 def _exudyn() -> ModelEntry:

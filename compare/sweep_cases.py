@@ -60,6 +60,18 @@ def design_moment_Nm(case, params) -> float:
     return params.bridge.design_moment_Nm
 
 
+GUESS_MODEL = "analytic[mechanics]"
+
+
+def _guess_m(entry, params, design_Nm: float) -> float | None:
+    """Where a slow model's limit search starts: the corrected method's limit (within 1-2 % of the engines
+    where verified); None for a fast model or when the method has no limit."""
+    if entry.limit is not None:
+        return None
+    guess = model_entry(GUESS_MODEL)
+    return guess.limit_height(params, design_Nm, guess.settings()).height_m
+
+
 def run_case(case) -> dict:
     """The record of one case x model."""
     start = time.perf_counter()
@@ -73,8 +85,9 @@ def run_case(case) -> dict:
         entry.check_inputs(params, settings)
         if case.heights == "limit":
             design = design_moment_Nm(case, params)
-            found = entry.limit_height(params, design, settings)
+            found = entry.limit_height(params, design, settings, guess_m=_guess_m(entry, params, design))
             record.update(design_moment_Nm=design, limit_height_m=found.height_m, limit_status=found.status,
+                          limit_evaluations=found.evaluations,
                           height_over_static_deflection=(found.height_m / groups["static_deflection_m"]
                                                          if found.height_m is not None else None))
         else:

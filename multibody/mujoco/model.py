@@ -37,6 +37,7 @@ FIRST_STEP_S = 1e-4           # the automatic step starts at max_step_s (default
 MIN_STEP_S = 1e-7             # the automatic step gives up below this
 STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
 GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
+HEALTH_STRIDE = 25            # MuJoCo's warnings are checked every this many output samples (and at the end)
 
 
 @dataclass(frozen=True)
@@ -303,7 +304,8 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
         if k:
             mujoco.mj_step(m, d, nstep=steps_per_output)
         mujoco.mj_forward(m, d)
-        _check_health(m, d)
+        if k % HEALTH_STRIDE == 0 or k == count - 1:
+            _check_health(m, d)  # reading MuJoCo's warnings costs ~0.1 ms: not at every sample
         record["time"][k] = k * s.output_step_s
         record["deflection"][k] = -d.xpos[bump.midspan_body][2]
         record["hinge"][k] = d.qpos[bump.midspan_hinge]
@@ -317,7 +319,8 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
 
 
 def _check_health(m, d) -> None:
-    """An EngineError on a non-finite state or on any MuJoCo warning."""
+    """An EngineError on a non-finite state or on any MuJoCo warning so far (MuJoCo resets the state on a
+    bad acceleration and only warns: a warning is a failure, caught within HEALTH_STRIDE samples)."""
     if not np.all(np.isfinite(d.qpos)):
         raise EngineError(ENGINE, d.time, "the state became non-finite (unstable step?)")
     for kind, warning in enumerate(d.warning):
