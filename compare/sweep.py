@@ -20,7 +20,7 @@ from models.cli import add_version_argument, fail
 from models.errors import ParameterError
 
 from .output import ReportSet, write_csv, write_json
-from .sweep_cases import Cache, batches, run_batch
+from .sweep_cases import Cache, batches, estimated_cost_s, run_batch
 from .sweep_spec import case_specs, load_spec
 from .sweep_summary import error_rows, summary
 
@@ -39,17 +39,23 @@ def parse_args(argv):
 
 
 class ProgressBar:
-    """[#####-----] done/total, elapsed and the time left at the rate so far, on one stderr line."""
+    """[#####-----] done/total cases, elapsed and the time left, on one stderr line.
 
-    def __init__(self, total: int, stream=sys.stderr):
-        self.total, self.done, self.stream, self.start = total, 0, stream, time.perf_counter()
+    The time left is the elapsed time scaled by the estimated work left (compare/sweep_cases.py:
+    an engine case costs far more than a reading), not by the count of cases left.
+    """
 
-    def advance(self, count: int) -> None:
-        self.done += count
+    def __init__(self, cases, stream=sys.stderr):
+        self.total, self.done, self.stream, self.start = len(cases), 0, stream, time.perf_counter()
+        self.work, self.work_done = sum(map(estimated_cost_s, cases)), 0.0
+
+    def advance(self, cases) -> None:
+        self.done += len(cases)
+        self.work_done += sum(map(estimated_cost_s, cases))
         elapsed = time.perf_counter() - self.start
-        left = elapsed / self.done * (self.total - self.done) if self.done else float("nan")
-        filled = int(30 * self.done / max(self.total, 1))
-        self.stream.write(f"\r[{'#' * filled}{'-' * (30 - filled)}] {self.done}/{self.total}  "
+        left = elapsed / self.work_done * (self.work - self.work_done) if self.work_done else float("nan")
+        filled = int(30 * self.work_done / max(self.work, 1e-12))
+        self.stream.write(f"\r[{'#' * filled}{'-' * (30 - filled)}] {self.done}/{self.total} cases  "
                           f"{elapsed:6.1f} s, about {left:6.1f} s left")
         self.stream.flush()
         if self.done >= self.total:
@@ -84,7 +90,7 @@ def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None,
         if own:
             client, cluster = client_for(scheduler, workers)
         try:
-            _compute(client, todo, cache, ProgressBar(len(todo), progress) if progress else None)
+            _compute(client, todo, cache, ProgressBar(todo, progress) if progress else None)
         finally:
             if own:
                 client.close()
@@ -96,13 +102,14 @@ def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None,
 def _compute(client, todo, cache, bar) -> None:
     from distributed import as_completed
 
-    futures = client.map(run_batch, batches(todo), pure=False)
+    groups = batches(todo)
+    futures = client.map(run_batch, groups, pure=False)
+    batch_of = {future.key: group for future, group in zip(futures, groups)}
     for future in as_completed(futures):
-        records = future.result()
-        for record in records:
+        for record in future.result():
             cache.put(record)
         if bar:
-            bar.advance(len(records))
+            bar.advance(batch_of[future.key])
 
 
 def main(argv=None) -> int:

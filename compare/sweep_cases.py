@@ -17,8 +17,8 @@ from models.scenario import Drop
 
 from .registry import model_entry
 
-COST_S = {"analytic": 0.05, "engine": 1.0}   # rough cost of one drop (engines) or one limit search (analytic)
-ENGINE_LIMIT_EVALUATIONS = 10
+COST_S = {"analytic": 0.03, "exudyn": 0.15, "mujoco": 0.8}  # s: one 2 s drop (engines), one limit search (analytic)
+ENGINE_LIMIT_EVALUATIONS = 6  # drops per engine limit search started near the method's limit (measured 5-7)
 
 
 def case_parameters(case):
@@ -111,9 +111,10 @@ def run_batch(cases) -> list[dict]:
 
 
 def estimated_cost_s(case) -> float:
-    engine = not case.model.startswith("analytic[")
-    per = COST_S["engine"] if engine else COST_S["analytic"]
-    count = (ENGINE_LIMIT_EVALUATIONS if engine else 1) if case.heights == "limit" else len(case.heights)
+    """Rough seconds of one case x model (compare.sweep_benchmark measures the real figures)."""
+    analytic = case.model.startswith("analytic[")
+    per = COST_S["analytic"] if analytic else COST_S.get(case.model, 1.0)
+    count = (1 if analytic else ENGINE_LIMIT_EVALUATIONS) if case.heights == "limit" else len(case.heights)
     return per * count
 
 
