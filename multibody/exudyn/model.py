@@ -157,7 +157,8 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     tires = {"rear": UnilateralTire(height_m)}
     if settings.front_tire == "compression_only":
         tires["front"] = UnilateralTire()
-    connectors = _add_vehicle(mbs, beam, params, height_m, tires)
+    deck = {"front": beam.position_marker(params.front_axle_x_m), "rear": beam.position_marker(params.rear_axle_x_m)}
+    connectors = _add_vehicle(mbs, beam.ground[0], params, height_m, tires, deck)
     sensors = beam.add_midspan_sensors(midspan)
     for tire, connector in connectors.items():
         sensors[f"{tire}_force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
@@ -173,18 +174,19 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     return _response(mbs, sensors, params, height_m, settings, step, beam)
 
 
-def _add_vehicle(mbs, beam: ExudynBeam, params, height_m: float, tires: dict) -> dict:
+def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict) -> dict:
     """Wheels as mass points and the body as a 2D rigid body, on vertical springs.
 
     The initial state puts the rear wheel on the obstacle: rear wheel up by h, the
     body pitched rigidly about the front wheel (mass centre up by h r_1 / a). `tires`
-    holds the user-function law of each unilateral tire (a tire not in it is two-sided).
-    Returns the tire connectors {"front": .., "rear": ..}.
+    holds the user-function law of each unilateral tire (a tire not in it is two-sided);
+    `deck` the marker each tire stands on ({"front": .., "rear": ..}: a point of the beam,
+    or a follower that moves along it). Every spring acts in y only, so the vehicle's own
+    x is a reference, not a position on the span. Returns the tire connectors.
     """
     v = params.vehicle
     g = params.test.gravity_m_s2
     rear_x, front_x = params.rear_axle_x_m, params.front_axle_x_m
-    ground_x = beam.ground[0]
     front_wheel = _wheel(mbs, ground_x, front_x, v.front_wheel_mass_kg, lift_m=0.0)
     rear_wheel = _wheel(mbs, ground_x, rear_x, v.rear_wheel_mass_kg, lift_m=height_m)
     pitch = -math.asin(height_m / v.axle_spacing_m)
@@ -203,9 +205,9 @@ def _add_vehicle(mbs, beam: ExudynBeam, params, height_m: float, tires: dict) ->
     _vertical_spring(mbs, rear_wheel["marker"], body_rear, v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m, suspension_offset)
     tire_offset = [0.0, WHEEL_HEIGHT_M, 0.0]
     return {
-        "front": _vertical_spring(mbs, beam.position_marker(front_x), front_wheel["marker"], v.front_tire_stiffness_N_m,
+        "front": _vertical_spring(mbs, deck["front"], front_wheel["marker"], v.front_tire_stiffness_N_m,
                                   v.front_tire_damping_N_s_m, tire_offset, tires.get("front", 0)),
-        "rear": _vertical_spring(mbs, beam.position_marker(rear_x), rear_wheel["marker"], v.rear_tire_stiffness_N_m,
+        "rear": _vertical_spring(mbs, deck["rear"], rear_wheel["marker"], v.rear_tire_stiffness_N_m,
                                  v.rear_tire_damping_N_s_m, tire_offset, tires.get("rear", 0)),
     }
 

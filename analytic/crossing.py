@@ -1,0 +1,260 @@
+"""A crossing in modal coordinates: the girder's modes and the vehicle (or a verification load)
+moving at a constant speed, compression-only tires following deck + obstacle profile.
+
+An independent model for the crossing scenario (models/scenario.py), written from the
+equations, not from either engine. All displacements down positive (y down, as the
+method); the vehicle's from its unloaded state on a level, undeflected road.
+
+    girder (equivalent beam m/phi, EI/phi, Eq. 1-5, mass-proportional damping):
+        M_n (q_n'' + 2 zeta omega_1 q_n' + omega_n^2 q_n) = sum_i F_i phi_n(x_i(t)),  M_n = m l / (2 phi)
+    tire i at x_i(t) = x_rear(t) + offset_i, deck w(x) = sum_n phi_n(x) q_n (0 off the span):
+        compression d_i = u_i - w(x_i) + r(x_i),  rate d_i' = u_i' - dw/dt|_(x_i) + v r'(x_i),
+        dw/dt|_(x_i) = sum_n (phi_n q_n' + v phi_n' q_n),
+        F_i = k d_i + c d_i' while d_i > 0 and that force > 0, else 0
+    half car (wheel u_f, u_r; body u_b; pitch theta, rear down positive):
+        suspension compressions s_f = u_b - r_1 theta - u_f, s_r = u_b + r_2 theta - u_r;
+        m_ti u_i'' = m_ti g + (k_ai s_i + c_ai s_i') - F_i; m_b u_b'' = m_b g - S_f - S_r;
+        I theta'' = r_1 S_f - r_2 S_r.
+
+Time stepping: Newmark's average acceleration (unconditionally stable, second order) on
+the coupled linear system of each step, with the tires' contact states found by an
+active-set iteration within the step. Outputs by mode acceleration: the exact static
+state under the current tire forces plus the modal series of the dynamic remainder,
+    y(x) = y_static(x; F) + sum_n phi_n(x) (q_n - q_n,static),
+so that the moment converges with the modes as the deflection does.
+"""
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from models.response import Response
+from models.scenario import Crossing, MovingForce, SprungMass
+
+from .beam import mode_curvature_factors, mode_shapes, static_state
+
+MODEL = "analytic[crossing]"
+MAX_ACTIVE_SET_ITERATIONS = 8
+
+
+@dataclass(frozen=True)
+class CrossingSettings:
+    """Numerical settings of the modal crossing model."""
+
+    mode_count: int = 20
+    step_s: float = 5e-4
+    output_step_s: float = 1e-3
+
+    def __post_init__(self):
+        if not isinstance(self.mode_count, int) or isinstance(self.mode_count, bool) or self.mode_count < 1:
+            raise ValueError(f"mode_count = {self.mode_count!r}: expected a whole number >= 1")
+        for name in ("step_s", "output_step_s"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+                raise ValueError(f"{name} = {value!r}: expected a finite number > 0")
+        ratio = self.output_step_s / self.step_s
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+            raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
+
+
+@dataclass
+class _Tire:
+    name: str
+    offset_m: float
+    dof: int            # the vehicle coordinate the tire pushes (the wheel, or the sprung mass)
+    stiffness_N_m: float
+    damping_N_s_m: float
+
+
+class ModalCrossing:
+    """The assembled system of one parameter set and one crossing."""
+
+    def __init__(self, params, crossing: Crossing, settings: CrossingSettings):
+        crossing.check_start(params)
+        self.params, self.crossing, self.settings = params, crossing, settings
+        b = params.bridge
+        self.n = settings.mode_count
+        self.span = b.span_m
+        phi = b.distribution_coefficient
+        modal_mass = b.mass_per_length_kg_m / phi * b.span_m / 2.0
+        omegas = np.array([b.natural_frequency_rad_s(k) for k in range(1, self.n + 1)])
+        self.modal_stiffness = modal_mass * omegas**2
+        self.bending_stiffness = b.bending_stiffness_Nm2 / phi
+        masses, stiffness, damping, gravity, self.tires = self._vehicle(params, crossing)
+        size = self.n + len(masses)
+        self.mass = np.diag(np.concatenate([np.full(self.n, modal_mass), masses]))
+        self.stiffness = np.zeros((size, size))
+        self.damping = np.zeros((size, size))
+        self.stiffness[:self.n, :self.n] = np.diag(self.modal_stiffness)
+        self.damping[:self.n, :self.n] = np.diag(np.full(self.n, 2 * b.damping_ratio * omegas[0] * modal_mass))
+        self.stiffness[self.n:, self.n:] = stiffness
+        self.damping[self.n:, self.n:] = damping
+        self.gravity = np.concatenate([np.zeros(self.n), gravity])
+        self.force_N = crossing.load.force_N if isinstance(crossing.load, MovingForce) else 0.0
+
+    def _vehicle(self, params, crossing):
+        """(masses, stiffness, damping, gravity force, tires) of the vehicle coordinates."""
+        g = params.test.gravity_m_s2
+        load = crossing.load
+        if isinstance(load, MovingForce):
+            return np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), []
+        if isinstance(load, SprungMass):
+            tire = _Tire("rear", 0.0, self.n, load.stiffness_N_m, load.damping_N_s_m)
+            return (np.array([load.mass_kg]), np.zeros((1, 1)), np.zeros((1, 1)), np.array([load.mass_kg * g]), [tire])
+        v = params.vehicle
+        # coordinates: u_f, u_r, u_b, theta
+        masses = np.array([v.front_wheel_mass_kg, v.rear_wheel_mass_kg, v.body_mass_kg, v.body_pitch_inertia_kg_m2])
+        stiffness, damping = np.zeros((4, 4)), np.zeros((4, 4))
+        for wheel, lever, k, c in ((0, -v.front_axle_to_body_centre_m, v.front_suspension_stiffness_N_m,
+                                    v.front_suspension_damping_N_s_m),
+                                   (1, v.rear_axle_to_body_centre_m, v.rear_suspension_stiffness_N_m,
+                                    v.rear_suspension_damping_N_s_m)):
+            s = np.zeros(4)
+            s[wheel], s[2], s[3] = -1.0, 1.0, lever  # suspension compression s = u_b + lever theta - u_wheel
+            stiffness += k * np.outer(s, s)
+            damping += c * np.outer(s, s)
+        gravity = g * np.array([v.front_wheel_mass_kg, v.rear_wheel_mass_kg, v.body_mass_kg, 0.0])
+        tires = [_Tire("front", v.axle_spacing_m, self.n, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+                 _Tire("rear", 0.0, self.n + 1, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)]
+        return masses, stiffness, damping, gravity, tires
+
+    def coupling(self, times_s: np.ndarray) -> dict[str, np.ndarray]:
+        """Per time and tire: x [m], g and h of d = g.x + r, d' = g.x' + h.x + v r', r and v r'.
+
+        Off the span the deck does not move (phi_n = 0 there: the approach slabs)."""
+        offsets = np.array([tire.offset_m for tire in self.tires] or [0.0])
+        x = np.add.outer(self.crossing.rear_axle_x_m(times_s), offsets)          # (time, tire)
+        on_span = (x > 0.0) & (x < self.span)
+        wavenumbers = np.arange(1, self.n + 1) * np.pi / self.span
+        shapes = np.where(on_span[..., None], np.sin(x[..., None] * wavenumbers), 0.0)
+        slopes = np.where(on_span[..., None], wavenumbers * np.cos(x[..., None] * wavenumbers), 0.0)
+        size = len(self.gravity)
+        g = np.zeros(x.shape + (size,))
+        g[..., :self.n] = -shapes
+        for j, tire in enumerate(self.tires):
+            g[:, j, tire.dof] = 1.0
+        h = np.zeros_like(g)
+        h[..., :self.n] = -slopes * self.crossing.speed_m_s
+        return {"x": x, "shapes": shapes, "g": g, "h": h, "r": self.crossing.profile_at(x),
+                "r_rate": self.crossing.profile_slope_at(x) * self.crossing.speed_m_s}
+
+    def assembled(self, coupling: dict, k: int, active) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(K, C, F) of the linear system at step k with the given tire contact states."""
+        K, C, F = self.stiffness.copy(), self.damping.copy(), self.gravity.copy()
+        if self.force_N:
+            F[:self.n] += self.force_N * coupling["shapes"][k, 0]
+        for j, tire in enumerate(self.tires):
+            if active[j]:
+                g, h = coupling["g"][k, j], coupling["h"][k, j]
+                K += np.outer(g, tire.stiffness_N_m * g + tire.damping_N_s_m * h)
+                C += tire.damping_N_s_m * np.outer(g, g)
+                F -= g * (tire.stiffness_N_m * coupling["r"][k, j] + tire.damping_N_s_m * coupling["r_rate"][k, j])
+        return K, C, F
+
+    def compressions(self, coupling: dict, k: int, state, velocity) -> tuple[np.ndarray, np.ndarray]:
+        """(d, d') of every tire at step k."""
+        g, h = coupling["g"][k], coupling["h"][k]
+        return g @ state + coupling["r"][k], g @ velocity + h @ state + coupling["r_rate"][k]
+
+    def linear_forces(self, coupling, k, state, velocity) -> np.ndarray:
+        """The tires' linear-law forces k d + c d' (meaningful where d > 0)."""
+        d, rate = self.compressions(coupling, k, state, velocity)
+        stiffness = np.array([tire.stiffness_N_m for tire in self.tires])
+        damping = np.array([tire.damping_N_s_m for tire in self.tires])
+        return np.where(d > 0, stiffness * d + damping * rate, -1.0), d
+
+    def static_start(self, coupling) -> np.ndarray:
+        """The static state at t = 0 with every tire on the road (an error if one would lift)."""
+        K, _, F = self.assembled(coupling, 0, [True] * len(self.tires))
+        state = np.linalg.solve(K, F)
+        forces, _ = self.linear_forces(coupling, 0, state, np.zeros_like(state))
+        if np.any(forces <= 0):
+            raise ValueError("crossing: a tire carries no load in the static start; expected every tire on the road")
+        return state
+
+
+def simulate_crossing(params, crossing: Crossing, settings: CrossingSettings = CrossingSettings()) -> Response:
+    """The crossing by Newmark's average acceleration; the shared Response (front tire zero for a one-point load)."""
+    system = ModalCrossing(params, crossing, settings)
+    dt = settings.step_s
+    per_output = int(round(settings.output_step_s / dt))
+    steps = int(round(crossing.duration_s / dt))
+    coupling = system.coupling(np.arange(steps + 1) * dt)
+    x = system.static_start(coupling)
+    v = np.zeros_like(x)
+    active = [True] * len(system.tires)
+    K, C, F = system.assembled(coupling, 0, active)
+    a = np.linalg.solve(system.mass, F - K @ x - C @ v)
+    states = [(x, v)]
+    for k in range(1, steps + 1):
+        x, v, a, active = _step(system, coupling, k, dt, x, v, a, active)
+        if k % per_output == 0:
+            states.append((x, v))
+    return _response(system, coupling, states, per_output, settings)
+
+
+def _step(system, coupling, k, dt, x, v, a, active):
+    """One Newmark step, iterating the tires' contact states until they agree with the solution."""
+    predictor_x = x + dt * v + dt * dt / 4.0 * a
+    predictor_v = v + dt / 2.0 * a
+    for _ in range(MAX_ACTIVE_SET_ITERATIONS):
+        K, C, F = system.assembled(coupling, k, active)
+        matrix = system.mass + dt / 2.0 * C + dt * dt / 4.0 * K
+        a_new = np.linalg.solve(matrix, F - K @ predictor_x - C @ predictor_v)
+        x_new = predictor_x + dt * dt / 4.0 * a_new
+        v_new = predictor_v + dt / 2.0 * a_new
+        state = list(system.linear_forces(coupling, k, x_new, v_new)[0] > 0)
+        if state == active:
+            return x_new, v_new, a_new, active
+        active = state
+    raise RuntimeError(f"{MODEL}: the tire contact states did not settle at t = {k * dt:.6g} s")
+
+
+def _outputs(system, coupling, k, x, v) -> tuple:
+    """(mid-span deflection, moment, tire forces, tire compressions) at step k, by mode acceleration."""
+    linear, compressions = system.linear_forces(coupling, k, x, v)
+    forces = np.maximum(linear, 0.0)
+    positions = coupling["x"][k]
+    loads = [(xi, f) for xi, f in zip(positions, forces) if 0 < xi < system.span]
+    if system.force_N and 0 < positions[0] < system.span:
+        loads.append((positions[0], system.force_N))
+    midspan = system.span / 2.0
+    static_deflection, static_moment = static_state(midspan, loads, system.span, system.bending_stiffness)
+    static_modes = sum((f * mode_shapes(xi, system.span, system.n) for xi, f in loads),
+                       np.zeros(system.n)) / system.modal_stiffness
+    dynamic = x[:system.n] - static_modes
+    deflection = static_deflection + mode_shapes(midspan, system.span, system.n) @ dynamic
+    phi = system.params.bridge.distribution_coefficient
+    moment = phi * (static_moment + system.bending_stiffness *
+                    (mode_curvature_factors(midspan, system.span, system.n) @ dynamic))
+    return deflection, moment, forces, compressions
+
+
+def _response(system, coupling, states, per_output, settings) -> Response:
+    from models.contact import contact_events
+
+    rows = [_outputs(system, coupling, j * per_output, x, v) for j, (x, v) in enumerate(states)]
+    times = np.arange(len(rows)) * settings.output_step_s
+    forces = {tire: np.zeros(len(times)) for tire in ("front", "rear")}
+    compressions = {tire: np.full(len(times), -1.0) for tire in ("front", "rear")}  # no tire: an open gap
+    for j, tire in enumerate(system.tires):
+        forces[tire.name] = np.array([row[2][j] for row in rows])
+        compressions[tire.name] = np.array([row[3][j] for row in rows])
+    deflection = np.array([row[0] for row in rows])
+    moment = np.array([row[1] for row in rows])
+    contact = contact_events(system.params, times, forces, compressions)
+    return Response(model=MODEL, height_m=system.crossing.obstacle.height_m if system.crossing.obstacle else 0.0,
+                    time_s=times, midspan_deflection_m=deflection, midspan_moment_Nm=moment,
+                    front_tire_force_N=forces["front"], rear_tire_force_N=forces["rear"],
+                    front_tire_compression_m=compressions["front"], rear_tire_compression_m=compressions["rear"],
+                    contact=contact, peak_midspan_deflection_m=float(deflection.max()),
+                    peak_midspan_moment_Nm=float(moment.max()),
+                    settings={"model": MODEL, **asdict(settings), "crossing": _crossing_summary(system.crossing)})
+
+
+def _crossing_summary(crossing: Crossing) -> dict:
+    return {"speed_m_s": crossing.speed_m_s, "rear_axle_start_m": crossing.rear_axle_start_m,
+            "duration_s": crossing.duration_s,
+            "obstacle": asdict(crossing.obstacle) if crossing.obstacle else None,
+            "load": {type(crossing.load).__name__: asdict(crossing.load)} if crossing.load else None}
