@@ -216,26 +216,29 @@ def calibrate_tires(bump: BumpModel) -> dict[str, tuple[float, float]]:
     return solrefs
 
 
-def solve_static(m, d) -> int:
-    """Newton's method on qacc(q) = 0 at zero velocity; returns the iterations used.
+def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE) -> int:
+    """Newton's method on qacc(q) = 0 at zero velocity over `dofs` (default all), until the Newton step is
+    below tolerance_m [m, rad]; returns the iterations used.
 
     The Jacobian d qacc / d q is finite-differenced column by column (every joint is
     a hinge or a slide, so qpos and qvel have the same size).
     """
     d.qvel[:] = 0.0
+    dofs = np.arange(m.nv) if dofs is None else np.asarray(dofs)
     for iteration in range(1, STATIC_MAX_ITERATIONS + 1):
         mujoco.mj_forward(m, d)
-        residual = d.qacc.copy()
-        jacobian = np.empty((m.nv, m.nv))
+        residual = d.qacc[dofs].copy()
+        jacobian = np.empty((len(dofs), len(dofs)))
         base = d.qpos.copy()
-        for j in range(m.nv):
+        for column, j in enumerate(dofs):
             d.qpos[:] = base
             d.qpos[j] += FD_STEP
             mujoco.mj_forward(m, d)
-            jacobian[:, j] = (d.qacc - residual) / FD_STEP
-        step = np.linalg.solve(jacobian, -residual)
+            jacobian[:, column] = (d.qacc[dofs] - residual) / FD_STEP
+        step = np.zeros(m.nv)
+        step[dofs] = np.linalg.solve(jacobian, -residual)
         d.qpos[:] = base + step
-        if np.linalg.norm(step) < STATIC_TOLERANCE:
+        if np.linalg.norm(step) < tolerance_m:
             mujoco.mj_forward(m, d)
             return iteration
     raise EngineError(ENGINE, 0.0, f"static state not found in {STATIC_MAX_ITERATIONS} Newton iterations")

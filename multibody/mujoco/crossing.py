@@ -1,0 +1,174 @@
+"""MuJoCo model of a crossing: the chain of links, the obstacle as geometry, the vehicle driven over it.
+
+    response = simulate_crossing(params, Crossing(...), MujocoSettings())
+
+The document is crossing_mjcf.py's. Procedure: the static state at the start (Newton on
+qacc = 0 over every degree of freedom but the carriage's, with the feet in contact), the
+step chosen as for the drop (the largest output_step / (n 2^k) <= max_step_s whose
+one-step transition is stable there), then the carriage gets the speed and the system
+is stepped in blocks, one block per output sample.
+"""
+
+import dataclasses
+
+import mujoco
+import numpy as np
+
+from models.response import Response
+from models.scenario import Crossing, MovingForce
+
+from ..common import EngineError, equivalent_beam, stations_with_nodes_at, engine_response
+from .crossing_mjcf import FOOT_MASS_KG, crossing_mjcf
+from .mjcf import ChainLayout, body_name
+from .model import (
+    ENGINE, HEALTH_STRIDE, MIN_STEP_S, MujocoSettings, _check_health, solve_static,
+    transition_spectral_radius,
+)
+
+TIRES = ("front", "rear")
+START_PENETRATION_M = 1e-5
+CONTACT_STATIC_TOLERANCE_M = 1e-9  # a foot on two link boxes leaves finite-difference noise near 1e-11 m
+CONTACT_STABILITY_TOLERANCE = 1e-4 # a foot over a hinge (two link boxes) shows a radius of 1 + 2e-5
+
+
+class CrossingModel:
+    """A compiled crossing model with its named parts."""
+
+    def __init__(self, params, crossing: Crossing, settings: MujocoSettings, step_s: float):
+        self.params, self.crossing, self.settings, self.step_s = params, crossing, settings, step_s
+        span = params.bridge.span_m
+        self.layout = ChainLayout(stations_with_nodes_at(span, settings.link_count, [span / 2.0]))
+        self.xml = crossing_mjcf(params, self.layout, crossing, step_s, settings.beam_damping)
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        station = self.layout.station(span / 2.0)
+        self.midspan_body = m.body(body_name(station - 1)).id
+        self.midspan_hinge = m.joint(f"hinge{station}").qposadr[0]
+        hinge_k = self.layout.hinge_stiffness_Nm_rad(equivalent_beam(params)[1])[station - 1]
+        self.moment_per_radian = params.bridge.distribution_coefficient * hinge_k
+        self.carriage = m.joint("carriage_x")
+        self.tires = [t for t in TIRES if t in crossing.axle_offsets_m(params)]
+        self.feet = {t: m.geom(f"{t}_foot").id for t in self.tires}
+        self.tire_joints = {} if isinstance(crossing.load, MovingForce) else {t: m.joint(f"{t}_tire") for t in self.tires}
+
+    def initial_pose(self) -> None:
+        """The Newton start: tires compressed by their static loads, every foot START_PENETRATION_M into the
+        road (a contact exists only once the surfaces overlap)."""
+        d, m = self.data, self.model
+        d.qpos[:] = 0.0
+        load = self.crossing.load
+        if isinstance(load, MovingForce):
+            d.qpos[m.joint("force_z").qposadr[0]] = -START_PENETRATION_M
+        elif load is not None:
+            compression = load.mass_kg * self.params.test.gravity_m_s2 / load.stiffness_N_m
+            d.qpos[self.tire_joints["rear"].qposadr[0]] = compression
+            d.qpos[m.joint("rear_wheel_z").qposadr[0]] = -compression - START_PENETRATION_M
+        else:
+            front, rear = self.params.static_tire_compressions_m()
+            for tire, compression in (("front", front), ("rear", rear)):
+                d.qpos[self.tire_joints[tire].qposadr[0]] = compression
+                d.qpos[m.joint(f"{tire}_wheel_z").qposadr[0]] = -compression - START_PENETRATION_M
+            d.qpos[m.joint("body_z").qposadr[0]] = -0.5 * (front + rear)
+        d.qvel[:] = 0.0
+
+    def apply_load(self) -> None:
+        """A verification force: F on the point less its own weight (so that the deck carries F)."""
+        load = self.crossing.load
+        if isinstance(load, MovingForce):
+            body = self.model.body("force_point").id
+            self.data.xfrc_applied[body, 2] = -(load.force_N - FOOT_MASS_KG * self.params.test.gravity_m_s2)
+
+    def tire_forces_N(self) -> dict[str, float]:
+        """Vertical force of each foot on the road (its contact normal forces' vertical parts)."""
+        m, d = self.model, self.data
+        forces = {t: 0.0 for t in TIRES}
+        owner = {geom: tire for tire, geom in self.feet.items()}
+        wrench = np.zeros(6)
+        for i in range(d.ncon):
+            tire = next((owner[g] for g in d.contact.geom[i] if g in owner), None)
+            if tire is not None:
+                mujoco.mj_contactForce(m, d, i, wrench)
+                forces[tire] += wrench[0] * abs(d.contact.frame[i][2])
+        return forces
+
+    def tire_compressions_m(self, forces) -> dict[str, float]:
+        """The tire joint's compression while the foot is on the road; a lifted foot: minus its height above
+        the road under it (the nearest surface geom below)."""
+        d = self.data
+        result = {t: -1.0 for t in TIRES}
+        for tire, joint in self.tire_joints.items():
+            result[tire] = float(d.qpos[joint.qposadr[0]]) if forces[tire] > 0 else -self._gap(tire)
+        return result
+
+    def _gap(self, tire: str) -> float:
+        foot = self.feet[tire]
+        distances = [mujoco.mj_geomDistance(self.model, self.data, foot, g, 10.0, None)
+                     for g in range(self.model.ngeom) if self.model.geom_contype[g] & 1]
+        return float(min(distances))
+
+
+def static_crossing(params, crossing: Crossing, settings: MujocoSettings) -> tuple[CrossingModel, float]:
+    """The model in its static start at a stable step; and the transition's spectral radius."""
+    step = settings.first_step_s
+    while True:
+        model = CrossingModel(params, crossing, settings, step)
+        model.initial_pose()
+        model.apply_load()
+        dofs = [j for j in range(model.model.nv) if j != model.carriage.dofadr[0]]
+        solve_static(model.model, model.data, dofs, CONTACT_STATIC_TOLERANCE_M)
+        radius = transition_spectral_radius(model.model, model.data)
+        if radius <= 1.0 + CONTACT_STABILITY_TOLERANCE:
+            return model, radius
+        if settings.step_s is not None:
+            raise EngineError(ENGINE, 0.0, f"step_s = {step} s is unstable for the crossing with "
+                              f"{settings.link_count} links (transition spectral radius {radius:.6f} > 1)")
+        step /= 2.0
+        if step < MIN_STEP_S:
+            raise EngineError(ENGINE, 0.0, f"no stable step down to {MIN_STEP_S} s for the crossing")
+
+
+def simulate_crossing(params, crossing: Crossing, settings: MujocoSettings = MujocoSettings()) -> Response:
+    """The crossing; the shared Response (for a one-point verification load, the front tire stays empty)."""
+    crossing.check_start(params)
+    settings = dataclasses.replace(settings, duration_s=crossing.duration_s)
+    model, radius = static_crossing(params, crossing, settings)
+    m, d = model.model, model.data
+    d.qvel[model.carriage.dofadr[0]] = crossing.speed_m_s
+    d.ctrl[m.actuator("drive").id] = crossing.speed_m_s
+    d.time = 0.0
+    record = _step_and_record(model)
+    speed = np.gradient(record["carriage"], record["time"])
+    return engine_response(ENGINE, params, crossing.obstacle.height_m if crossing.obstacle else 0.0, {
+        "time_s": record["time"],
+        "midspan_deflection_m": record["deflection"],
+        "midspan_moment_Nm": model.moment_per_radian * record["hinge"],
+        **{f"{t}_tire_force_N": record[f"{t}_force"] for t in TIRES},
+        **{f"{t}_tire_compression_m": record[f"{t}_compression"] for t in TIRES},
+    }, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__, **dataclasses.asdict(settings),
+                 "step_used_s": model.step_s, "transition_spectral_radius": radius, "scenario": "crossing",
+                 "speed_deviation_max_m_s": float(np.max(np.abs(speed[1:-1] - crossing.speed_m_s)))})
+
+
+def _step_and_record(model: CrossingModel) -> dict[str, np.ndarray]:
+    m, d, s = model.model, model.data, model.settings
+    count = s.output_count + 1
+    per_output = int(round(s.output_step_s / model.step_s))
+    names = ("time", "deflection", "hinge", "carriage", *(f"{t}_{k}" for t in TIRES for k in ("force", "compression")))
+    record = {name: np.empty(count) for name in names}
+    carriage = model.carriage.qposadr[0]
+    for k in range(count):
+        if k:
+            mujoco.mj_step(m, d, nstep=per_output)
+        mujoco.mj_forward(m, d)
+        if k % HEALTH_STRIDE == 0 or k == count - 1:
+            _check_health(m, d)
+        record["time"][k] = k * s.output_step_s
+        record["deflection"][k] = -d.xpos[model.midspan_body][2]
+        record["hinge"][k] = d.qpos[model.midspan_hinge]
+        record["carriage"][k] = d.qpos[carriage]
+        forces = model.tire_forces_N()
+        for tire, compression in model.tire_compressions_m(forces).items():
+            record[f"{tire}_force"][k] = forces[tire]
+            record[f"{tire}_compression"][k] = compression
+    return record
