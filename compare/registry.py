@@ -1,19 +1,23 @@
 """Every model behind one interface, found by name: run(params, scenario, settings) -> Response.
 
-    entry = model_entry("mujoco")              # or "exudyn", or "analytic[<reading>]"
+    entry = model_entry("mujoco")              # or "exudyn", "modal", or "analytic[<reading>]"
     response = entry.run(params, Drop(0.2), entry.settings(quick=True))
+    response = entry.run(params, Crossing(...), entry.settings())
 
-The engines are the entries of ENGINE_NAMES; a reading of the method is the entry
-"analytic[<reading>]" for any reading in the one reading syntax (analytic/readings.py).
-compare/ asks the registry, never an if-chain of names.
+The engines are the entries of ENGINE_NAMES (both scenarios); a reading of the method is
+the entry "analytic[<reading>]" for any reading in the one reading syntax
+(analytic/readings.py), which runs the drop; "modal" is the modal crossing model
+(analytic/crossing.py), which runs crossings. A model asked for a scenario it does not
+simulate says so. compare/ asks the registry, never an if-chain of names.
 """
 
 import dataclasses
 from dataclasses import dataclass
 
-from models.scenario import Drop
+from models.scenario import Crossing, Drop
 
 ENGINE_NAMES = ("exudyn", "mujoco")
+CROSSING_MODELS = ("exudyn", "mujoco", "modal")
 
 
 @dataclass(frozen=True)
@@ -23,9 +27,10 @@ class ModelEntry:
     name: str
     settings_type: type
     quick_settings: dict
-    simulate: object            # (params, height_m, settings) -> Response
+    simulate: object            # (params, height_m, settings) -> Response; None: no drop
     check: object               # (params, settings) -> None or a ValueError
     limit: object = None        # (params, design_Nm, settings, max_height_m) -> LimitHeight; None: the generic search
+    cross: object = None        # (params, crossing, settings) -> Response; None: no crossing
 
     def settings(self, quick: bool = False, **overrides):
         return self.settings_type(**((self.quick_settings if quick else {}) | overrides))
@@ -33,10 +38,14 @@ class ModelEntry:
     def check_inputs(self, params, settings) -> None:
         self.check(params, settings)
 
-    def run(self, params, scenario: Drop, settings):
-        if not isinstance(scenario, Drop):
-            raise ValueError(f"{self.name}: scenario {scenario!r}: expected a Drop")
-        return self.simulate(params, scenario.height_m, settings)
+    def run(self, params, scenario, settings):
+        runners = {Drop: self.simulate and (lambda: self.simulate(params, scenario.height_m, settings)),
+                   Crossing: self.cross and (lambda: self.cross(params, scenario, settings))}
+        runner = runners.get(type(scenario))
+        if not runner:
+            offered = [kind.__name__ for kind, function in runners.items() if function]
+            raise ValueError(f"{self.name}: scenario {type(scenario).__name__}: expected one of {', '.join(offered)}")
+        return runner()
 
     def limit_height(self, params, design_Nm: float, settings, max_height_m: float | None = None,
                      guess_m: float | None = None):
@@ -53,16 +62,25 @@ class ModelEntry:
 
 def _exudyn() -> ModelEntry:
     from multibody.exudyn import ExudynSettings, simulate_drop
+    from multibody.exudyn.crossing import simulate_crossing
 
     return ModelEntry("exudyn", ExudynSettings, {"element_count": 20, "max_step_s": 2e-3, "duration_s": 1.5},
-                      simulate_drop, lambda params, settings: settings.check_inputs(params))
+                      simulate_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_crossing)
 
 
 def _mujoco() -> ModelEntry:
     from multibody.mujoco import MujocoSettings, simulate_drop
+    from multibody.mujoco.crossing import simulate_crossing
 
     return ModelEntry("mujoco", MujocoSettings, {"link_count": 20, "max_step_s": 2e-4, "duration_s": 1.5},
-                      simulate_drop, lambda params, settings: settings.check_inputs(params))
+                      simulate_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_crossing)
+
+
+def _modal() -> ModelEntry:
+    from analytic.crossing import CrossingSettings, simulate_crossing
+
+    return ModelEntry("modal", CrossingSettings, {"mode_count": 10, "step_s": 1e-3}, None,
+                      lambda params, settings: None, cross=simulate_crossing)
 
 
 def _analytic(reading: str) -> ModelEntry:
@@ -83,7 +101,7 @@ def _analytic(reading: str) -> ModelEntry:
     return ModelEntry(f"analytic[{reading}]", MethodSettings, {}, simulate, check, limit)
 
 
-BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco}
+BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal}
 
 
 def model_entry(name: str) -> ModelEntry:
@@ -92,7 +110,7 @@ def model_entry(name: str) -> ModelEntry:
         return BUILDERS[name]()
     if name.startswith("analytic[") and name.endswith("]"):
         return _analytic(name[len("analytic["):-1])
-    raise ValueError(f"model {name!r}: expected one of {', '.join(ENGINE_NAMES)} or analytic[<reading>]")
+    raise ValueError(f"model {name!r}: expected one of {', '.join(BUILDERS)} or analytic[<reading>]")
 
 
 def engine_settings(name: str, quick: bool = False, **overrides):

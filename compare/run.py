@@ -25,7 +25,9 @@ from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
 from models.slab_file import load_slab_bridge
 
-from .registry import ENGINE_NAMES, check_engine_inputs
+from .crossing_pages import crossing_pages
+from .crossing_study import CrossingInputs, run_crossing_study
+from .registry import CROSSING_MODELS, ENGINE_NAMES, check_engine_inputs
 from .output import ReportSet, write_csv, write_json
 from .provenance import git_commit, software_versions, tool_version, utc_now
 from .report import write_report
@@ -41,11 +43,11 @@ from .test_plan_study import run_plan_study
 UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_N_m", "N/m"),
                  ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"))
 REPORT_NAME = "bump_audit"
-STUDIES = ("validation", "slab-bridge", "test-plan")
+STUDIES = ("validation", "slab-bridge", "test-plan", "crossing")
 DEFAULT_SLABS = Path(__file__).resolve().parent.parent / "models" / "tan2017_section5_slabs.toml"
 PLAN_OPTIONS = {"sensor", "noise_density", "sampling_rate", "record_length", "margin"}
 STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs", "phi_definitions"},
-                 "test-plan": PLAN_OPTIONS}
+                 "test-plan": PLAN_OPTIONS, "crossing": set()}
 INTERRUPTED = 130
 
 
@@ -56,7 +58,9 @@ def parse_args(argv):
     add_parameter_arguments(parser, height=False, default=None)
     parser.add_argument("--study", choices=STUDIES, default=STUDIES[0],
                         help="validation (default): the method against the engines on one bridge; slab-bridge: limit "
-                        "heights of a hinge-jointed slab bridge's load cases (from --slabs)")
+                        "heights of a hinge-jointed slab bridge's load cases (from --slabs); test-plan: the bump-height "
+                        "window and what the test identifies; crossing: the truck driving over the block at the "
+                        "speeds of test.crossing_speeds_m_s against the stationary drop")
     parser.add_argument("--slabs", type=Path, default=None, metavar="FILE",
                         help="slab-bridge description for --study slab-bridge (default: the paper's Sec. 5 bridge)")
     parser.add_argument("--phi-definition", action="append", dest="phi_definitions", default=None,
@@ -163,6 +167,8 @@ def prepare(args) -> Job:
         return _prepare_slab_bridge(args)
     if args.study == "test-plan":
         return _prepare_test_plan(args)
+    if args.study == "crossing":
+        return _prepare_crossing(args)
     args.params = args.params or DEFAULT_PARAMETER_SET
     params = parameters_from_args(args, exit_on_error=False)
     readings = tuple(args.readings or PRESETS)
@@ -198,6 +204,38 @@ def _prepare_test_plan(args) -> Job:
     inputs = PlanInputs(params, sensor, engine=args.engines[0], design_moment_Nm=design, design_moment_source=source,
                         margin=margin, quick=args.quick)
     return Job("test-plan", params, inputs, args.out, f"{REPORT_NAME}_test_plan", params.files)
+
+
+def _prepare_crossing(args) -> Job:
+    args.params = args.params or DEFAULT_PARAMETER_SET
+    params = parameters_from_args(args, exit_on_error=False)
+    design, source = _design_moment(args, params)
+    models = tuple(name for name in CROSSING_MODELS if name not in ENGINE_NAMES or name in args.engines)
+    inputs = CrossingInputs(params, models, args.quick, design, source).check()
+    return Job("crossing", params, inputs, args.out, f"{REPORT_NAME}_crossing", params.files)
+
+
+def run_crossing_job(job: Job, files: ReportSet, argv, progress) -> int:
+    results, histories = run_crossing_study(job.inputs, progress)
+    data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.models) | {"readings": ["mechanics"],
+                                                                                    "heights_m": list(job.params.test.bump_heights_m)},
+            "parameters": parameter_rows(job.params), "crossing": results, "failures": results["failures"],
+            "flags": [], "verdict": results["verdict"]}
+    data["crossing"]["histories_csv"] = write_crossing_histories(files, histories)
+    progress("writing the report")
+    write_report(files.path(f"{job.name}.pdf"), data, histories, pages=crossing_pages(data))
+    data["meta"]["run_time_s"] = progress.elapsed_s
+    write_json(files.path(f"{job.name}.json"), data)
+    return 1 if results["failures"] else 0
+
+
+def write_crossing_histories(files: ReportSet, histories: dict) -> list[str]:
+    names = []
+    for (height, speed, model), response in histories.items():
+        name = f"{REPORT_NAME}_crossing_h{height}_v{speed:g}_{model}.csv"
+        write_csv(files.path(name), response.histories())
+        names.append(name)
+    return names
 
 
 def run_test_plan_job(job: Job, files: ReportSet, argv, progress) -> int:
@@ -297,7 +335,8 @@ def _checked_run(argv) -> int:
     code = None
     try:
         with report as files:
-            runner = {"validation": run_validation, "slab-bridge": run_slab_bridge, "test-plan": run_test_plan_job}[job.study]
+            runner = {"validation": run_validation, "slab-bridge": run_slab_bridge, "test-plan": run_test_plan_job,
+                      "crossing": run_crossing_job}[job.study]
             code = runner(job, files, argv, progress)
             files.commit()
     except KeyboardInterrupt:

@@ -88,6 +88,10 @@ class BumpTest:
     rear_axle_position_m: float
     bump_heights_m: tuple[float, ...]
     gravity_m_s2: float
+    obstacle_up_ramp_m: float | None = None      # the crossing's block (models/README.md): None = not given
+    obstacle_top_m: float | None = None
+    obstacle_down_ramp_m: float | None = None
+    crossing_speeds_m_s: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)

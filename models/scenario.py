@@ -145,12 +145,15 @@ class Crossing:
         return np.zeros_like(np.asarray(x_m, float)) if self.obstacle is None else self.obstacle.slope_at(x_m)
 
     def check_start(self, params) -> None:
-        """The start must be on level road: no axle on the obstacle at t = 0 (the static start needs it)."""
+        """The start must be level: no axle on a ramp at t = 0 (the static start needs level road; an axle on
+        the block's top is level, and is the paper's drop when the rear axle starts just before the edge)."""
         if self.obstacle is None:
             return
+        o = self.obstacle
         for name, offset in self.axle_offsets_m(params).items():
             x = self.rear_axle_start_m + offset
-            if self.obstacle.start_x_m < x < self.obstacle.end_x_m:
+            if o.start_x_m < x < o.start_x_m + o.up_ramp_m or o.edge_x_m <= x < o.end_x_m:
                 raise ParameterError(f"crossing.rear_axle_start_m = {self.rear_axle_start_m}: the {name} axle "
-                                     f"starts on the obstacle (x = {x} m); expected every axle before "
-                                     f"x = {self.obstacle.start_x_m} m or past {self.obstacle.end_x_m} m")
+                                     f"starts on a ramp of the obstacle (x = {x} m); expected every axle on level "
+                                     f"road: before x = {o.start_x_m} m, on the top ({o.start_x_m + o.up_ramp_m} to "
+                                     f"{o.edge_x_m} m) or past {o.end_x_m} m")

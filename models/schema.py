@@ -77,6 +77,13 @@ KEYS = (
     Key("test", "rear_axle_position_m", NON_NEGATIVE, "c: rear axle (obstacle) from the pin"),
     Key("test", "bump_heights_m", NON_NEGATIVE, "obstacle heights h to run", is_list=True),
     Key("test", "gravity_m_s2", POSITIVE, "gravitational acceleration g"),
+    Key("test", "obstacle_up_ramp_m", POSITIVE,
+        "crossing: length of the block's ramp up to the height h (its drop edge stands at c)", optional=True),
+    Key("test", "obstacle_top_m", NON_NEGATIVE, "crossing: length of the block's level top", optional=True),
+    Key("test", "obstacle_down_ramp_m", NON_NEGATIVE,
+        "crossing: length of the block's ramp down from its edge (0: a vertical drop edge, the paper's drop)",
+        optional=True),
+    Key("test", "crossing_speeds_m_s", POSITIVE, "crossing: the truck's speeds to run", optional=True, is_list=True),
 )
 
 KEYS_BY_PATH = {key.path: key for key in KEYS}

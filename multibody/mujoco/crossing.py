@@ -59,17 +59,21 @@ class CrossingModel:
         d.qpos[:] = 0.0
         load = self.crossing.load
         if isinstance(load, MovingForce):
-            d.qpos[m.joint("force_z").qposadr[0]] = -START_PENETRATION_M
+            lift = float(self.crossing.profile_at(self.crossing.rear_axle_start_m))
+            d.qpos[m.joint("force_z").qposadr[0]] = lift - START_PENETRATION_M
         elif load is not None:
             compression = load.mass_kg * self.params.test.gravity_m_s2 / load.stiffness_N_m
+            lift = float(self.crossing.profile_at(self.crossing.rear_axle_start_m))
             d.qpos[self.tire_joints["rear"].qposadr[0]] = compression
-            d.qpos[m.joint("rear_wheel_z").qposadr[0]] = -compression - START_PENETRATION_M
+            d.qpos[m.joint("rear_wheel_z").qposadr[0]] = lift - compression - START_PENETRATION_M
         else:
             front, rear = self.params.static_tire_compressions_m()
+            lift = {tire: float(self.crossing.profile_at(self.crossing.rear_axle_start_m + offset))
+                    for tire, offset in self.crossing.axle_offsets_m(self.params).items()}
             for tire, compression in (("front", front), ("rear", rear)):
                 d.qpos[self.tire_joints[tire].qposadr[0]] = compression
-                d.qpos[m.joint(f"{tire}_wheel_z").qposadr[0]] = -compression - START_PENETRATION_M
-            d.qpos[m.joint("body_z").qposadr[0]] = -0.5 * (front + rear)
+                d.qpos[m.joint(f"{tire}_wheel_z").qposadr[0]] = lift[tire] - compression - START_PENETRATION_M
+            d.qpos[m.joint("body_z").qposadr[0]] = 0.5 * (lift["front"] + lift["rear"] - front - rear)
         d.qvel[:] = 0.0
 
     def apply_load(self) -> None:

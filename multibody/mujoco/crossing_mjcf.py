@@ -29,7 +29,7 @@ from .mjcf import (
 )
 
 FOOT_MASS_KG = 5.0
-FOOT_RADIUS_M = 0.02
+FOOT_RADIUS_M = 0.002
 KV_PER_MASS = 1000.0          # 1/s: the drive's time constant is 1 ms
 FOOT_TIMECONST_STEPS = 8.0    # the foot contact: solref time constant in steps and impedance; the one-step
 FOOT_IMPEDANCE = 0.99         # transition is stable there (radius 1: 0.9999 gives ~100, 4 steps 1.03: chatter)

@@ -1,0 +1,87 @@
+"""Report pages of --study crossing (drawn from data["crossing"] and the crossing histories)."""
+
+import numpy as np
+
+from .report import TEXT_PT, cover, model_style, text_block, verdict_page
+from .validation_pages import parameters_page
+
+EVENT_STYLE = {"front": dict(color="0.35", ls="--"), "rear": dict(color="0.35", ls=":")}
+
+
+def peaks_page(figure, data, _histories):
+    crossing = data["crossing"]
+    heights = list(dict.fromkeys(row["height_m"] for row in crossing["cases"]))
+    for column, (quantity, label, scale) in enumerate((("peak_deflection_m", "peak mid-span deflection [mm]", 1e3),
+                                                       ("peak_moment_Nm", "peak mid-span moment [kN m]", 1e-3))):
+        for row_index, h in enumerate(heights):
+            axes = figure.add_axes([0.07 + 0.48 * column, 0.55 - 0.45 * row_index / max(1, len(heights) - 1) * 0.9
+                                    if len(heights) > 1 else 0.12, 0.4, 0.3 if len(heights) > 1 else 0.7])
+            rows = [r for r in crossing["cases"] if r["height_m"] == h]
+            for index, name in enumerate(crossing["models"]):
+                points = [(r["speed_km_h"], scale * r["models"][name][quantity]) for r in rows if name in r["models"]]
+                if points:
+                    axes.plot(*zip(*points), marker="o", label=f"{name} crossing", **model_style(index))
+            for index, (name, peaks) in enumerate(crossing["drops"].get(str(h), {}).items()):
+                axes.axhline(scale * peaks[quantity], lw=0.8, label=f"{name} stationary drop",
+                             **model_style(index + len(crossing["models"])))
+            axes.set(xlabel="speed [km/h]", ylabel=label, title=f"h = {h:g} m")
+            axes.grid(alpha=0.3)
+            axes.legend(fontsize=TEXT_PT)
+
+
+def histories_page_for(height_m: float):
+    def draw(figure, data, histories):
+        crossing = data["crossing"]
+        rows = [r for r in crossing["cases"] if r["height_m"] == height_m]
+        grid = figure.add_gridspec(len(rows), 1, top=0.9, bottom=0.07, left=0.07, right=0.98, hspace=0.5)
+        for slot, row in enumerate(rows):
+            axes = figure.add_subplot(grid[slot, 0])
+            for index, name in enumerate(crossing["models"]):
+                response = histories.get((height_m, row["speed_m_s"], name))
+                if response is not None:
+                    axes.plot(response.time_s, 1e3 * response.midspan_deflection_m, lw=0.9, label=name,
+                              **model_style(index))
+            for axle, events in row["axle_events_s"].items():
+                for what, time in events.items():
+                    if what != "leaves_block_s":
+                        axes.axvline(time, lw=0.8, **EVENT_STYLE[axle])
+            axes.set(title=f"{row['speed_km_h']:.3g} km/h: dashed = front axle at the block / its edge, "
+                     "dotted = rear axle", ylabel="deflection [mm]")
+            axes.title.set_fontsize(TEXT_PT + 1)
+            axes.grid(alpha=0.3)
+            if slot == 0:
+                axes.legend(fontsize=TEXT_PT, ncol=3)
+        axes.set_xlabel("time from the start [s]")
+    return f"Mid-span deflection through the crossing, h = {height_m:g} m", draw
+
+
+def contact_page(figure, data, _histories):
+    lines = ["Contact events per crossing (s from the start): lift-offs and re-landings of each wheel", ""]
+    for row in data["crossing"]["cases"]:
+        for name, peaks in row["models"].items():
+            contact = peaks["contact"]
+            parts = []
+            for tire in ("front", "rear"):
+                events = contact[tire]
+                parts.append(f"{tire}: lift-offs {_times(events['liftoff_s'])}, re-landings {_times(events['relanding_s'])}")
+            lines.append(f"h = {row['height_m']:g} m, {row['speed_km_h']:5.3g} km/h, {name:<8} " + "; ".join(parts))
+    text_block(figure, lines, y=0.94)
+
+
+def _times(values) -> str:
+    return "none" if not values else ", ".join(f"{t:.3f}" for t in values[:6]) + (" ..." if len(values) > 6 else "")
+
+
+def crossing_pages(data) -> tuple:
+    heights = list(dict.fromkeys(row["height_m"] for row in data["crossing"]["cases"]))
+    return (("Verdict: the crossing against the stationary drop", verdict_page),
+            ("Cover: where this report came from", cover), ("Parameters", parameters_page),
+            ("Peaks against speed, beside the stationary drop", peaks_page),
+            *(histories_page_for(h) for h in heights),
+            ("Contact events of the crossings", contact_page))
+
+
+def crossing_csv_columns(histories) -> dict:
+    """{(h, speed, model): columns} of the crossing histories for the CSV files."""
+    return {key: {name: np.asarray(values) for name, values in response.histories().items()}
+            for key, response in histories.items()}

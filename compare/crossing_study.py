@@ -1,0 +1,188 @@
+"""--study crossing: the truck driving over the block at speed, against the stationary drop of the paper.
+
+For each height h (test.bump_heights_m) the block has the user's shape (test.obstacle_up_ramp_m,
+obstacle_top_m, obstacle_down_ramp_m; none of them is in the paper, so none is assumed) with
+its drop edge at c (test.rear_axle_position_m), where the drop model puts the rear axle.
+The truck starts at rest-equilibrium with its front axle START_CLEARANCE_M before the block
+(on the approach slab if that is off the span) and drives at each speed of
+test.crossing_speeds_m_s until its rear axle is START_CLEARANCE_M past the block, then
+RING_DOWN_S more. Every crossing model (registry.CROSSING_MODELS) runs every case; the
+stationary drop runs in the engines and the corrected method. The stationary idealisation is
+conservative at a speed when the drop's peak moment is at least the crossing's (per model).
+"""
+
+from dataclasses import dataclass
+
+from analytic import AnalyticModel
+from models.errors import ParameterError
+from models.scenario import Crossing, Drop, Obstacle
+from multibody.common import EngineError
+
+from .registry import CROSSING_MODELS, ENGINE_NAMES, model_entry
+
+START_CLEARANCE_M = 1.0
+RING_DOWN_S = 2.0
+OBSTACLE_KEYS = ("test.obstacle_up_ramp_m", "test.obstacle_top_m", "test.obstacle_down_ramp_m",
+                 "test.crossing_speeds_m_s")
+
+
+@dataclass(frozen=True)
+class CrossingInputs:
+    params: object
+    models: tuple[str, ...]
+    quick: bool = False
+    design_moment_Nm: float | None = None
+    design_moment_source: str = ""
+
+    def check(self) -> "CrossingInputs":
+        """Every input the study needs, or a ParameterError naming what is missing (before any computation)."""
+        t = self.params.test
+        missing = [key for key in OBSTACLE_KEYS if getattr(t, key.removeprefix("test.")) is None]
+        if missing:
+            raise ParameterError(f"--study crossing needs {', '.join(missing)} (the block's shape and the speeds "
+                                 "are not in the source's case: give your own, e.g. --set "
+                                 "test.obstacle_up_ramp_m=0.6 --set test.obstacle_top_m=0.3 --set "
+                                 "test.obstacle_down_ramp_m=0 --set test.crossing_speeds_m_s=0.5,2.8,5.6)")
+        if not t.bump_heights_m or any(h <= 0 for h in t.bump_heights_m):
+            raise ParameterError(f"test.bump_heights_m = {list(t.bump_heights_m)}: expected heights > 0 m for a block")
+        for h in t.bump_heights_m:
+            for speed in t.crossing_speeds_m_s:
+                crossing_case(self.params, h, speed).check_start(self.params)
+        for name in self.models:
+            entry = model_entry(name)
+            entry.check_inputs(self.params, entry.settings(self.quick))
+        return self
+
+
+def obstacle_for(params, height_m: float) -> Obstacle:
+    """The user's block of height h with its drop edge at c."""
+    t = params.test
+    start = t.rear_axle_position_m - t.obstacle_top_m - t.obstacle_up_ramp_m
+    return Obstacle(height_m, start, t.obstacle_up_ramp_m, t.obstacle_top_m, t.obstacle_down_ramp_m)
+
+
+def crossing_case(params, height_m: float, speed_m_s: float) -> Crossing:
+    obstacle = obstacle_for(params, height_m)
+    start = obstacle.start_x_m - params.vehicle.axle_spacing_m - START_CLEARANCE_M
+    travel = obstacle.end_x_m + START_CLEARANCE_M - start
+    return Crossing(speed_m_s, start, travel / speed_m_s + RING_DOWN_S, obstacle)
+
+
+def axle_events(params, crossing: Crossing) -> dict[str, dict[str, float]]:
+    """When each axle reaches the block, its edge and its end [s]."""
+    o = crossing.obstacle
+    events = {}
+    for name, offset in crossing.axle_offsets_m(params).items():
+        x0 = crossing.rear_axle_start_m + offset
+        events[name] = {what: (x - x0) / crossing.speed_m_s
+                        for what, x in (("reaches_block_s", o.start_x_m), ("edge_s", o.edge_x_m), ("leaves_block_s", o.end_x_m))}
+    return events
+
+
+def _peaks(response) -> dict:
+    return {"peak_deflection_m": response.peak_midspan_deflection_m, "peak_moment_Nm": response.peak_midspan_moment_Nm,
+            "contact": response.contact.summary()}
+
+
+def run_crossing_study(inputs: CrossingInputs, progress) -> tuple[dict, dict]:
+    """(results, histories): per h and speed the crossing models' peaks; the drops; failures recorded."""
+    params = inputs.params
+    failures, histories, cases = [], {}, []
+    drops = _drops(inputs, progress, failures)
+    for h in params.test.bump_heights_m:
+        for speed in params.test.crossing_speeds_m_s:
+            crossing = crossing_case(params, h, speed)
+            row = {"height_m": h, "speed_m_s": speed, "speed_km_h": 3.6 * speed, "duration_s": crossing.duration_s,
+                   "axle_events_s": axle_events(params, crossing), "models": {}}
+            for name in inputs.models:
+                progress(f"crossing h = {h} m at {3.6 * speed:.3g} km/h: {name}")
+                response = _run(name, params, crossing, inputs.quick, failures, {"height_m": h, "speed_m_s": speed})
+                if response is not None:
+                    row["models"][name] = _peaks(response) | {"step_used_s": response.settings.get("step_used_s")}
+                    histories[(h, speed, name)] = response
+            cases.append(row)
+    results = {"cases": cases, "drops": drops, "failures": failures, "models": list(inputs.models),
+               "limits": _drop_limits(inputs, progress, failures), "obstacle": _obstacle_summary(params)}
+    results["verdict"] = {"lines": crossing_verdict(results, params)}
+    return results, histories
+
+
+def _run(name, params, scenario, quick, failures, where):
+    entry = model_entry(name)
+    try:
+        return entry.run(params, scenario, entry.settings(quick))
+    except (EngineError, RuntimeError) as error:  # a failing model is a result: shown as failed, the rest goes on
+        failures.append({"engine": name, **where, "error": f"{type(error).__name__}: {error}"})
+        return None
+
+
+def _drops(inputs, progress, failures) -> dict:
+    """The stationary drop's peaks at each h: both engines and the corrected method."""
+    result = {}
+    for h in inputs.params.test.bump_heights_m:
+        result[str(h)] = {}
+        for name in (*ENGINE_NAMES, "analytic[mechanics]"):
+            progress(f"stationary drop h = {h} m: {name}")
+            response = _run(name, inputs.params, Drop(h), inputs.quick, failures, {"height_m": h, "speed_m_s": 0.0})
+            if response is not None:
+                result[str(h)][name] = _peaks(response)
+    return result
+
+
+def _drop_limits(inputs, progress, failures) -> dict:
+    """The stationary drop's limit heights (Eq. 18) by the corrected method, when a design moment is given."""
+    if inputs.design_moment_Nm is None:
+        return {"design_moment_Nm": None, "text": "no design moment: no limit height (peak moments are shown)"}
+    progress("stationary drop: the corrected method's limit height")
+    found = AnalyticModel(inputs.params, "mechanics").limit_height(inputs.design_moment_Nm)
+    return {"design_moment_Nm": inputs.design_moment_Nm, "source": inputs.design_moment_source,
+            "analytic[mechanics]": found.summary()}
+
+
+def _obstacle_summary(params) -> dict:
+    t = params.test
+    return {"up_ramp_m": t.obstacle_up_ramp_m, "top_m": t.obstacle_top_m, "down_ramp_m": t.obstacle_down_ramp_m,
+            "edge_x_m": t.rear_axle_position_m, "speeds_m_s": list(t.crossing_speeds_m_s)}
+
+
+def conservative_speeds(results: dict) -> dict:
+    """Per h and model: the speeds [m/s] at which the drop's peak moment >= the crossing's (and those where not)."""
+    verdicts = {}
+    for row in results["cases"]:
+        drop = results["drops"].get(str(row["height_m"]), {})
+        for name, peaks in row["models"].items():
+            reference = drop.get(name) or drop.get("analytic[mechanics]")
+            if reference is None:
+                continue
+            key = f"{row['height_m']}|{name}"
+            entry = verdicts.setdefault(key, {"height_m": row["height_m"], "model": name, "conservative": [],
+                                              "not_conservative": [], "worst_ratio": 0.0})
+            ratio = peaks["peak_moment_Nm"] / reference["peak_moment_Nm"]
+            entry["conservative" if ratio <= 1.0 else "not_conservative"].append(row["speed_m_s"])
+            entry["worst_ratio"] = max(entry["worst_ratio"], ratio)
+    return verdicts
+
+
+def crossing_verdict(results: dict, params) -> list[str]:
+    o = results["obstacle"]
+    edge = "a vertical drop edge" if o["down_ramp_m"] == 0 else f"a ramp down of {o['down_ramp_m']:g} m"
+    lines = [f"Block: ramp up {o['up_ramp_m']:g} m, top {o['top_m']:g} m, {edge} at x = {o['edge_x_m']:g} m (the drop "
+             f"model's rear-axle position); speeds {', '.join(f'{3.6 * v:.3g}' for v in o['speeds_m_s'])} km/h.",
+             "The stationary drop (the paper's idealisation) is conservative at a speed when its peak mid-span moment "
+             "is at least the crossing's.", ""]
+    for verdict in conservative_speeds(results).values():
+        unsafe = verdict["not_conservative"]
+        text = ("conservative at every speed run" if not unsafe else
+                "NOT conservative at " + ", ".join(f"{3.6 * v:.3g}" for v in unsafe) + " km/h")
+        lines.append(f"h = {verdict['height_m']:g} m, {verdict['model']}: {text} (largest crossing / drop moment "
+                     f"{verdict['worst_ratio']:.3f})")
+    limits = results["limits"]
+    if limits["design_moment_Nm"] is None:
+        lines.append(limits["text"])
+    else:
+        lines.append(f"Stationary limit height (corrected method, M_s = {limits['design_moment_Nm']:.4g} N m): "
+                     f"{limits['analytic[mechanics]']['text']}.")
+    for failure in results["failures"]:
+        lines.append(f"FAILED: {failure['engine']} at h = {failure['height_m']} m, v = {failure['speed_m_s']} m/s: "
+                     f"{failure['error'][:150]}")
+    return lines
