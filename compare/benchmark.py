@@ -4,7 +4,8 @@ Targets: the paper reading <= 1 ms for a 2 s response with 10 modes, one limit h
 search <= 10 ms; the corrected method (`mechanics`, 20 modes, piecewise-exact) <= 5 ms
 per response and <= 50 ms per limit search; a 2 s drop at today's accuracy <= 0.15 s in
 Exudyn and <= 0.3 s in MuJoCo, each speed measure shown with its time and its peaks
-against a finer reference; the whole default run of compare.run <= 30 s. Each figure is
+against a finer reference; one crossing of the 20 m span at 10 km/h (about 10 s simulated)
+<= 3 s per engine, beside its drop; the whole default run of compare.run <= 30 s. Each figure is
 the best of several repeats (wall time), ratios are measured in the same run. The sweep's
 figures: python -m compare.sweep_benchmark.
 """
@@ -117,6 +118,28 @@ def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     return rows
 
 
+def crossing_rows(params) -> list[tuple[str, float, str]]:
+    """One crossing of the span at 10 km/h over a smooth deck (about 10 s simulated, the truck from the
+    approach slab to past the far support) per crossing model, beside the same model's 2 s drop."""
+    from compare.registry import CROSSING_MODELS, model_entry
+    from models.scenario import Crossing, Drop
+
+    speed = 10 / 3.6
+    start = -params.vehicle.axle_spacing_m - 1.0
+    crossing = Crossing(speed, start, (params.bridge.span_m + 1.0 - start) / speed)
+    rows = []
+    for name in CROSSING_MODELS:
+        entry = model_entry(name)
+        settings = entry.settings()
+        seconds = best_time_s(lambda: entry.run(params, crossing, settings), 1)
+        note = f"{crossing.duration_s:.1f} s simulated; target <= 3 s"
+        if entry.simulate is not None:
+            drop_s = best_time_s(lambda: entry.run(params, Drop(0.25), settings), 1)
+            note += f"; its 2 s drop {drop_s:.2f} s"
+        rows.append((f"{name} crossing of the span at 10 km/h", seconds, note))
+    return rows
+
+
 def default_run_rows() -> list[tuple[str, float, str]]:
     """The whole `python -m compare.run`, with its breakdown per model (from the run's JSON)."""
     import json
@@ -154,7 +177,7 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     print(f"{'what':<62} {'time':>10}  note")
-    rows = analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25))
+    rows = analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25)) + crossing_rows(params)
     if not args.skip_default_run:
         rows += default_run_rows()
     for what, seconds, note in rows:

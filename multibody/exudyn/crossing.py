@@ -34,7 +34,8 @@ from .model import (
 )
 
 FOLLOWER_MASS_KG = 1.0   # the contact point's own mass (it moves with the deck: negligible against m l)
-END_MARGIN = 1e-9        # a follower at a support stays this fraction of the span inside it
+END_MARGIN = 1e-4        # a follower at a support stays this fraction of the span inside it (the deflected
+                         # cable is longer than its chord: at the chord's end the sliding joint would leave it)
 
 
 class ProfileTire:
