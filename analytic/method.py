@@ -16,6 +16,7 @@ import numpy as np
 
 from models.contact import ContactEvents, TireEvents, negative_intervals
 from models.sensors import check_stations, sensor_columns
+from models.span import SpanHistories, span_stations_m
 from models.parameters import ParameterSet
 from models.response import Response
 
@@ -43,6 +44,7 @@ class MethodSettings:
     solver: str = "exact"
     rk4_step_s: float = 1e-4
     acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
+    span_outputs: bool = False                       # deflection and moment at every span station (models/span.py)
 
     def __post_init__(self):
         if not isinstance(self.mode_count, int) or self.mode_count < 1:
@@ -173,7 +175,15 @@ class AnalyticModel:
             peak_midspan_moment_Nm=peaks[1],
             settings=self._settings_summary(solution, stages),
             sensors=sensor_columns(self.params, histories["midspan_moment_Nm"], accelerations),
+            span=self._span(solution, height_m) if self.settings.span_outputs else None,
         )
+
+    def _span(self, solution, height_m: float) -> SpanHistories:
+        """Deflection and moment at every span station, from the same phases (or by RK4)."""
+        stations = span_stations_m(self.params)
+        values = [self._samples(height_m, x, ("deflection", "moment"))[1] if solution is None
+                  else self.outputs_at(solution, x, ("deflection", "moment"), self.settings.times_s) for x in stations]
+        return SpanHistories(stations, np.column_stack([v[0] for v in values]), np.column_stack([v[1] for v in values]))
 
     def _station_samples(self, solution, height_m: float, x_m: float) -> np.ndarray:
         """The acceleration at x on the grid, from the same phases (or by RK4)."""

@@ -209,7 +209,7 @@ def _heights(path, value, params):
 
 
 def _vary(path, key, entry) -> Vary:
-    if key not in KEYS_BY_PATH or KEYS_BY_PATH[key].is_list:
+    if key not in KEYS_BY_PATH or KEYS_BY_PATH[key].is_list or KEYS_BY_PATH[key].choices:
         raise ParameterError(f"{path}: vary.{key}: expected a parameter key with one number (models/README.md)")
     if not isinstance(entry, dict) or len(entry) not in (1, 2) or not set(entry) & set(DISTRIBUTIONS):
         raise ParameterError(f"{path}: vary.{key} = {entry!r}: expected one of {', '.join(DISTRIBUTIONS)}")

@@ -12,7 +12,7 @@ from .files import read_toml, resolve_named_file, sha256_of, shipped_file
 from .errors import ParameterError
 from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
 from .reference import Reference, parse_reference
-from .schema import ABOVE_ONE, EXPECTED, KEYS, KEYS_BY_PATH, NON_NEGATIVE, POSITIVE, RATIO, SECTIONS, SHARE
+from .schema import ABOVE_ONE, CHOICE, EXPECTED, KEYS, KEYS_BY_PATH, NON_NEGATIVE, POSITIVE, RATIO, SECTIONS, SHARE
 
 CASE_KEYS = {"name", "citation", "notes", "based_on"}
 ENTRY_KEYS = {"value", "source"}
@@ -60,6 +60,8 @@ def parse_override(text: str) -> tuple[str, object]:
     key = KEYS_BY_PATH.get(key_path)
     if key is None:
         raise ParameterError(f"--set {key_path}: unknown key; known keys: {', '.join(KEYS_BY_PATH)}")
+    if key.kind == CHOICE:
+        return key_path, raw
     items = [item.strip() for item in raw.split(",")] if key.is_list else [raw]
     parsed = []
     for item in items:
@@ -145,6 +147,10 @@ def unpack_entry(path: Path, key_path: str, entry):
 
 def _checked_value(key, value, origin: str):
     """Check one value against its key's kind; lists are checked item by item."""
+    if key.kind == CHOICE:
+        if value not in key.choices:
+            raise ParameterError(f"{origin}: {key.path} = {value!r}: expected one of {', '.join(key.choices)}")
+        return value
     if key.is_list:
         if not isinstance(value, list) or not value:
             raise ParameterError(f"{origin}: {key.path} = {value!r}: expected a non-empty list of numbers, each {EXPECTED[key.kind]}")
@@ -195,6 +201,27 @@ def _build(path: Path, case: dict, values: dict, sources: dict, origins: dict, r
     )
 
 
+def _check_design_envelope(origins: dict, bridge: Bridge) -> None:
+    """The design-moment envelope (models/span.py): a table is increasing, within the span, of equal lengths,
+    and given exactly when the envelope is a table; constant and parabolic scale the mid-span M_s."""
+    xs, ms, kind = bridge.design_moment_envelope_x_m, bridge.design_moment_envelope_Nm, bridge.design_moment_envelope
+    table = xs is not None or ms is not None
+    where = origins.get("bridge.design_moment_envelope_x_m") or origins.get("bridge.design_moment_envelope_Nm") or \
+        origins.get("bridge.design_moment_envelope", "")
+    if table and (xs is None or ms is None or len(xs) != len(ms) or len(xs) < 2):
+        raise ParameterError(f"{where}: bridge.design_moment_envelope_x_m and _Nm: expected two lists of the same "
+                             "length, at least 2 points each")
+    if table and (any(b <= a for a, b in zip(xs, xs[1:])) or xs[-1] > bridge.span_m):
+        raise ParameterError(f"{where}: bridge.design_moment_envelope_x_m = {list(xs)}: expected increasing "
+                             f"stations within [0, {bridge.span_m}] m")
+    if table and kind not in (None, "table"):
+        raise ParameterError(f"{where}: bridge.design_moment_envelope = {kind!r} with a table given: expected "
+                             "\"table\" (or leave the table out)")
+    if kind == "table" and not table:
+        raise ParameterError(f"{where}: bridge.design_moment_envelope = 'table' needs design_moment_envelope_x_m "
+                             "and design_moment_envelope_Nm")
+
+
 def _check_geometry(origins: dict, bridge: Bridge, vehicle: Vehicle, test: BumpTest) -> None:
     """a = r_1 + r_2, and both axles on the span: 0 <= c and c + a <= l."""
     r_sum = vehicle.front_axle_to_body_centre_m + vehicle.rear_axle_to_body_centre_m
@@ -209,6 +236,7 @@ def _check_geometry(origins: dict, bridge: Bridge, vehicle: Vehicle, test: BumpT
                 f"{origins['test.bump_heights_m']}: test.bump_heights_m holds h = {height} m: expected each "
                 f"below the axle spacing vehicle.axle_spacing_m = {vehicle.axle_spacing_m} m"
             )
+    _check_design_envelope(origins, bridge)
     rear = test.rear_axle_position_m
     front = rear + vehicle.axle_spacing_m
     if rear > bridge.span_m or front > bridge.span_m:

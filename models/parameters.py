@@ -25,6 +25,9 @@ class Bridge:
     damping_ratio: float
     distribution_coefficient: float
     design_moment_Nm: float | None = None
+    design_moment_envelope: str | None = None             # models/span.py: None = from what is given
+    design_moment_envelope_x_m: tuple[float, ...] | None = None
+    design_moment_envelope_Nm: tuple[float, ...] | None = None
     bottom_fibre_distance_m: float | None = None
 
     @property

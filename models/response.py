@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .contact import ContactEvents
+from .span import SpanHistories
 
 HISTORIES = ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_N", "rear_tire_force_N",
              "front_tire_compression_m", "rear_tire_compression_m")
@@ -42,6 +43,7 @@ class Response:
     peak_midspan_moment_Nm: float
     settings: dict = field(default_factory=dict)
     sensors: dict = field(default_factory=dict)  # {column: samples}: models/sensors.py
+    span: SpanHistories | None = None            # along the span, when the settings ask (models/span.py)
 
     def __post_init__(self):
         """Every history as long as time_s; every number finite (a NaN is a failure, never a result)."""
@@ -52,13 +54,16 @@ class Response:
         for name in ("time_s", *HISTORIES, "peak_midspan_deflection_m", "peak_midspan_moment_Nm"):
             if not np.all(np.isfinite(getattr(self, name))):
                 raise ValueError(f"{self.model}: Response.{name} is not finite at h = {self.height_m} m")
+        if self.span is not None and self.span.deflection_m.shape[0] != length:
+            raise ValueError(f"{self.model}: span histories have {self.span.deflection_m.shape[0]} samples, time_s {length}")
         for name, samples in self.sensors.items():
             if len(samples) != length or not np.all(np.isfinite(samples)):
                 raise ValueError(f"{self.model}: sensor {name} has {len(samples)} samples (time_s {length}) or is not finite")
 
     def histories(self) -> dict[str, np.ndarray]:
         """{column name with unit: samples}, time first (the CSV columns)."""
-        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}, **self.sensors}
+        span = self.span.columns() if self.span is not None else {}
+        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}, **self.sensors, **span}
 
     def summary(self) -> dict:
         """The JSON summary every model's command line prints."""

@@ -12,6 +12,7 @@ NON_NEGATIVE = "non-negative"  # >= 0 (damping coefficients, heights)
 RATIO = "ratio"                # 0 <= value < 1 (damping ratio)
 SHARE = "share"                # 0 < value <= 1 (distribution coefficient phi)
 ABOVE_ONE = "above one"        # > 1 (a multiple of a static value)
+CHOICE = "choice"              # one of the key's choices (a word, not a number)
 
 EXPECTED = {
     POSITIVE: "a finite number > 0",
@@ -19,6 +20,7 @@ EXPECTED = {
     RATIO: "a finite number in [0, 1)",
     SHARE: "a finite number in (0, 1]",
     ABOVE_ONE: "a finite number > 1",
+    CHOICE: "one of the key's choices",
 }
 
 
@@ -33,6 +35,7 @@ class Key:
     optional: bool = False
     is_list: bool = False
     default: float | None = None  # used when an optional key is absent
+    choices: tuple[str, ...] = ()  # the admissible words of a CHOICE key
 
 
     @property
@@ -51,6 +54,13 @@ KEYS = (
         "phi: share of the axle loads carried by the girder"),
     Key("bridge", "design_moment_Nm", POSITIVE,
         "design bending moment at mid-span (Eq. 18)", optional=True),
+    Key("bridge", "design_moment_envelope", CHOICE,
+        "how the design moment varies along the span (models/span.py)", optional=True,
+        choices=("midspan", "constant", "parabolic", "table")),
+    Key("bridge", "design_moment_envelope_x_m", NON_NEGATIVE,
+        "stations of the design-moment table, increasing, within [0, l]", optional=True, is_list=True),
+    Key("bridge", "design_moment_envelope_Nm", POSITIVE,
+        "design moments at those stations (vehicle-induced, as Eq. 18)", optional=True, is_list=True),
     Key("bridge", "bottom_fibre_distance_m", POSITIVE,
         "distance from the neutral axis to the bottom fibre (for the mid-span strain sensor)", optional=True),
     Key("vehicle", "front_wheel_mass_kg", POSITIVE, "m_t1"),

@@ -71,7 +71,7 @@ def stations_with_nodes_at(span_m: float, element_count: int, required_x_m) -> n
 
 
 def engine_response(engine: str, params, height_m: float, histories: dict, settings: dict,
-                    model: str | None = None, attached=(), sensors=None) -> Response:
+                    model: str | None = None, attached=(), sensors=None, span=None) -> Response:
     """A Response from sampled histories {"time_s": .., and each of HISTORIES}; peaks are the samples' maxima.
 
     attached: tires that cannot separate (a two-sided front tire). A non-finite sample
@@ -99,6 +99,7 @@ def engine_response(engine: str, params, height_m: float, histories: dict, setti
         peak_midspan_moment_Nm=float(np.max(columns["midspan_moment_Nm"])),
         settings=settings,
         sensors=sensors,
+        span=span,
     )
 
 

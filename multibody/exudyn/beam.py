@@ -21,6 +21,8 @@ from exudyn.itemInterface import (
     SensorNode,
 )
 
+from models.span import SpanHistories
+
 from ..common import equivalent_beam, stations_with_nodes_at
 
 
@@ -66,6 +68,34 @@ class ExudynBeam:
             "curvature_left": self.mbs.AddSensor(SensorBody(bodyNumber=self.elements[node - 1], localPosition=[lengths[node - 1], 0.0, 0.0], outputVariableType=curvature, **sensor)),
             "curvature_right": self.mbs.AddSensor(SensorBody(bodyNumber=self.elements[node], localPosition=[0.0, 0.0, 0.0], outputVariableType=curvature, **sensor)),
         }
+
+    def add_span_sensors(self, stations_m) -> dict:
+        """Per station: the displacement at it, and the curvature on each element side that meets it."""
+        sensor = dict(storeInternal=True, writeToFile=False)
+        lengths = np.diff(self.stations_m)
+        result = {}
+        for j, x in enumerate(stations_m):
+            index, local = self.element_at(x)
+            sides = [(index, local)]
+            if abs(local) < 1e-9 and index > 0:
+                sides = [(index - 1, lengths[index - 1]), (index, 0.0)]
+            result[f"span_deflection {j}"] = self.mbs.AddSensor(SensorBody(
+                bodyNumber=self.elements[index], localPosition=[local, 0.0, 0.0],
+                outputVariableType=exu.OutputVariableType.Displacement, **sensor))
+            for k, (element, position) in enumerate(sides):
+                result[f"span_curvature {j} {k}"] = self.mbs.AddSensor(SensorBody(
+                    bodyNumber=self.elements[element], localPosition=[position, 0.0, 0.0],
+                    outputVariableType=exu.OutputVariableType.CurvatureLocal, **sensor))
+        return result
+
+    def span_histories(self, data: dict, stations_m) -> SpanHistories:
+        """Deflection (down) and girder moment EI kappa (sagging; the mean of both sides at a node)."""
+        deflection = np.column_stack([-data[f"span_deflection {j}"][:, 2] for j in range(len(stations_m))])
+        moment = np.column_stack([
+            self.bending_stiffness_Nm2 * np.mean([data[name][:, 1] for name in data if name.startswith(f"span_curvature {j} ")],
+                                                 axis=0)
+            for j in range(len(stations_m))])
+        return SpanHistories(np.asarray(stations_m, float), deflection, moment)
 
     def midspan_moment_Nm(self, data: dict) -> np.ndarray:
         """Girder moment EI kappa at the node (sagging positive), mean of both sides."""

@@ -20,6 +20,7 @@ from exudyn.itemInterface import (
 
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
+from models.span import span_stations_m
 
 from ..common import (
     BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
@@ -66,6 +67,7 @@ class ExudynSettings:
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
+    span_outputs: bool = False     # deflection and moment at every span station (models/span.py)
 
     def __post_init__(self):
         check_positive("element_count", self.element_count, integer=True)
@@ -153,7 +155,7 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     mbs = exu.SystemContainer().AddSystem()
     midspan = params.bridge.span_m / 2.0
     stations = settings.acceleration_stations_m
-    beam = build_beam(mbs, params, settings, required_x_m=[params.rear_axle_x_m, midspan, *stations])
+    beam = build_beam(mbs, params, settings, required_x_m=[params.rear_axle_x_m, params.front_axle_x_m, midspan, *stations])
     tires = {"rear": UnilateralTire(height_m)}
     if settings.front_tire == "compression_only":
         tires["front"] = UnilateralTire()
@@ -165,6 +167,8 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
         sensors[f"{tire}_displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
     for x in stations:
         sensors[f"acceleration {x!r}"] = beam.node_sensor(x, exu.OutputVariableType.Acceleration)
+    if settings.span_outputs:
+        sensors |= beam.add_span_sensors(span_stations_m(params))
     mbs.Assemble()
     simulation = _simulation_settings(settings, step)
     _solve_static(mbs, simulation)
@@ -306,4 +310,5 @@ def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSetti
         "rear_tire_compression_m": -data["rear_displacement"][:, 2],
     }, settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
                  "step_used_s": step_s, "node_count": len(beam.stations_m)},
-       attached=attached_tires(settings.front_tire), sensors=sensor_columns(params, moment, accelerations))
+       attached=attached_tires(settings.front_tire), sensors=sensor_columns(params, moment, accelerations),
+       span=beam.span_histories(data, span_stations_m(params)) if settings.span_outputs else None)

@@ -71,9 +71,11 @@ def _n(value) -> str:
 
 
 def chain_layout(params, link_count: int, extra_stations_m=()) -> ChainLayout:
-    """Hinges at the rear axle, mid-span and any extra station (sensors)."""
+    """Hinges at both axles (a point load between hinges would be smeared over its link), mid-span and any
+    extra station (sensors)."""
     span = params.bridge.span_m
-    return ChainLayout(stations_with_nodes_at(span, link_count, [params.rear_axle_x_m, span / 2.0, *extra_stations_m]))
+    return ChainLayout(stations_with_nodes_at(span, link_count, [params.rear_axle_x_m, params.front_axle_x_m, span / 2.0,
+                                                                 *extra_stations_m]))
 
 
 def body_name(link: int) -> str:

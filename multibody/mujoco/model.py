@@ -17,6 +17,7 @@ import numpy as np
 
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
+from models.span import SpanHistories, interpolated, span_stations_m
 
 from ..common import (
     BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
@@ -57,6 +58,7 @@ class MujocoSettings:
     beam_damping: str = "mass_proportional"
     front_tire: str = "compression_only"
     acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
+    span_outputs: bool = False  # deflection and moment at every span station (models/span.py), linear between hinges
 
     def __post_init__(self):
         check_positive("link_count", self.link_count, integer=True)
@@ -110,6 +112,9 @@ class BumpModel:
         self.station_bodies = {x: self.model.body(body_name(self.layout.station(x) - 1)).id
                                for x in settings.acceleration_stations_m}
         self.midspan_hinge = self.model.joint(f"hinge{midspan_station}").qposadr[0]
+        count = settings.link_count
+        self.hinges = np.array([self.model.joint(f"hinge{j}").qposadr[0] for j in range(1, count)])
+        self.node_bodies = np.array([self.model.body(body_name(j)).id for j in range(count)])  # frames at x_1 .. x_N
         _, bending = equivalent_beam(params)
         hinge_k = self.layout.hinge_stiffness_Nm_rad(bending)[midspan_station - 1]
         # girder moment = phi x hinge moment; a sagging chain turns the hinge positively about +y
@@ -303,6 +308,7 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     names = ("time", "deflection", "hinge", *(f"{tire}_{kind}" for tire in TIRES for kind in ("force", "compression")))
     record = {name: np.empty(count) for name in names}
     record |= {f"z {x!r}": np.empty(count) for x in bump.station_bodies}
+    nodes_z, hinge_angles = np.empty((count, len(bump.node_bodies))), np.empty((count, len(bump.hinges)))
     for k in range(count):
         if k:
             mujoco.mj_step(m, d, nstep=steps_per_output)
@@ -318,7 +324,25 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
             record[f"{tire}_compression"][k] = compression
         for x, body in bump.station_bodies.items():
             record[f"z {x!r}"][k] = d.xpos[body][2]
+        if s.span_outputs:
+            nodes_z[k] = d.xpos[bump.node_bodies, 2]
+            hinge_angles[k] = d.qpos[bump.hinges]
+    if s.span_outputs:
+        record["nodes_z"], record["hinge_angles"] = nodes_z, hinge_angles
     return record
+
+
+def span_histories(bump: BumpModel, record: dict) -> SpanHistories:
+    """The chain's node deflections (x_0 pinned) and hinge moments (0 at the supports), linear between nodes
+    to the span stations: the chain is exact at its nodes, and its links carry no load between them."""
+    nodes = bump.layout.stations_m
+    time_count = len(record["time"])
+    deflection = np.column_stack([np.zeros(time_count), -record["nodes_z"]])
+    stiffness = bump.layout.hinge_stiffness_Nm_rad(equivalent_beam(bump.params)[1])
+    hinge_moments = bump.params.bridge.distribution_coefficient * stiffness * record["hinge_angles"]
+    moment = np.column_stack([np.zeros(time_count), hinge_moments, np.zeros(time_count)])
+    stations = span_stations_m(bump.params)
+    return SpanHistories(stations, interpolated(nodes, deflection, stations), interpolated(nodes, moment, stations))
 
 
 def _check_health(m, d) -> None:
@@ -348,4 +372,5 @@ def _response(bump: BumpModel, record: dict, spectral_radius: float) -> Response
         "rear_tire_compression_m": record["rear_compression"],
     }, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__, **asdict(bump.settings),
                  "step_used_s": bump.step_s, "transition_spectral_radius": spectral_radius},
-       attached=attached_tires(bump.settings.front_tire), sensors=sensor_columns(bump.params, moment, accelerations))
+       attached=attached_tires(bump.settings.front_tire), sensors=sensor_columns(bump.params, moment, accelerations),
+       span=span_histories(bump, record) if bump.settings.span_outputs else None)
