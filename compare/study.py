@@ -10,7 +10,7 @@ import sys
 import time
 from dataclasses import dataclass
 
-from analytic import AnalyticModel
+from analytic import AnalyticModel, MethodSettings
 from analytic.readings import DEFAULT_READING
 from multibody.common import EngineError
 
@@ -20,6 +20,7 @@ from .flags import contact_flags, convergence_flags, failure_flags
 from .keys import height_key
 from .limits import limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
 from .method_audit import assumptions, audit_rows, correction_ladder, energy_audit, modal_convergence
+from .span_results import critical_limit, span_section
 from .verdict import verdict
 
 TYPICAL_DAMPING_RATIO = 0.02
@@ -84,10 +85,10 @@ class Study:
         self.params, self.heights, self.engines, self.quick = inputs.params, inputs.heights_m, inputs.engines, inputs.quick
         self.readings = inputs.readings if DEFAULT_READING in inputs.readings else (DEFAULT_READING, *inputs.readings)
         self.progress = progress
-        self.runners = {name: engine_runner(name, self.quick) for name in self.engines}
+        self.runners = {name: engine_runner(name, self.quick, span_outputs=True) for name in self.engines}
         self.engine_time_s = {name: 0.0 for name in self.engines}
         self.failures = []
-        self.method = {name: AnalyticModel(self.params, name) for name in self.readings}
+        self.method = {name: AnalyticModel(self.params, name, MethodSettings(span_outputs=True)) for name in self.readings}
         self.analytic = {name: {h: model.run(h) for h in self.heights} for name, model in self.method.items()}
         self.engine = {name: {h: self.run_engine(name, self.params, h) for h in self.heights} for name in self.engines}
 
@@ -218,6 +219,30 @@ def limit_section(study: Study) -> dict:
     return section
 
 
+def whole_span(study: Study) -> dict:
+    """Envelopes, shapes and the critical section of every run; Eq. 18 at every section when the design
+    envelope is more than a mid-span moment (the method's readings, then each engine started near `mechanics`)."""
+    inputs = study.inputs
+    section = span_section(study.responses(), study.params, inputs.design_moment_Nm)
+    limits = {}
+    top = inputs.search_up_to_m
+    for name, model in study.method.items():
+        found = critical_limit(model.run, study.params, inputs.design_moment_Nm, top)
+        if found is None:
+            break
+        limits[f"analytic[{name}]"] = found
+    guess = limits.get("analytic[mechanics]", {}).get("height_m")
+    for engine in study.engines if limits else ():
+        study.progress(f"{engine}: Eq. 18 at every section")
+        try:
+            limits[engine] = critical_limit(lambda h: study.runners[engine](study.params, h), study.params,
+                                            inputs.design_moment_Nm, top, guess)
+        except EngineError as error:
+            study.failures.append({"engine": engine, "height_m": None, "purpose": "critical section", "error": str(error)})
+    section["critical_limits"] = limits
+    return section
+
+
 def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict]:
     """All sections of the validation study; engine failures are recorded, not raised."""
     progress(f"analytic method: readings {', '.join(inputs.readings)}")
@@ -240,6 +265,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict]:
         "damping_law": damping_law_sensitivity(study),
         "contact": contact_summary(study),
         "audit": audit_rows(study),
+        "span": whole_span(study),
         "assumptions": assumptions(study.params),
         "readings": {name: model.reading.choices() for name, model in study.method.items()},
         "reference": study.params.reference.summary(),

@@ -4,6 +4,7 @@ import numpy as np
 
 from .keys import height_key
 from .report import TEXT_PT, cover, figure_note, model_style, text_block, verdict_page
+from .span_pages import SPAN_PAGES
 
 
 def parameters_page(figure, data, _histories):
@@ -232,6 +233,7 @@ VALIDATION_PAGES = (
     ("Verdict", verdict_page), ("Cover: where this report came from", cover), ("Parameters", parameters_page),
     ("Mid-span deflection histories", deflection_histories),
     ("Peak errors: method against engines", error_tables), ("Limit heights (Eq. 18)", limit_page),
+    *SPAN_PAGES,
     ("Modal convergence of the method, every reading", convergence_page),
     ("Energy audit and the corrections one at a time", energy_page),
     ("Damping: ratio and beam damping law", damping_page),

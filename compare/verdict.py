@@ -8,6 +8,7 @@ and every flag raised.
 """
 
 from .keys import height_key
+from .span_results import span_lines
 
 
 def verdict(results: dict, params, heights, engines) -> dict:
@@ -23,6 +24,8 @@ def verdict(results: dict, params, heights, engines) -> dict:
     lines += _error_lines(results, heights) or ["  no engine ran: nothing to compare the method with"]
     lines += _claim_lines(results["claims"])
     lines += [""] + _limit_lines(results["limit"], engines)
+    if "span" in results:
+        lines += [""] + span_lines(results)
     lines += [""] + _flag_lines(results["flags"])
     return {"lines": lines}
 
