@@ -113,18 +113,32 @@ def test_short_stiff_undamped_girder_gets_a_stable_step(section41):
     assert response.peak_midspan_deflection_m > response.midspan_deflection_m[0]
 
 
-def test_export_is_a_loadable_model_with_sources(tmp_path):
+def test_the_exported_model_drops_in_the_viewer_as_the_cli_does(tmp_path, section41):
+    """The viewer-ready file (multibody/mujoco/viewer.py): sources kept, reset to its keyframe, the obstacle's
+    control set to 0, 2 s stepped: the peak mid-span deflection is the CLI's within 0.5 % (the issue's bound)."""
     path = tmp_path / "bump.xml"
     done = subprocess.run([sys.executable, "-m", "multibody.mujoco", "--export", str(path), "--height", "0.2"],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    text = path.read_text()
-    assert "bridge.span_m = 20.0  [Sec. 4.1]" in text
+    assert "bridge.span_m = 20.0  [Sec. 4.1]" in path.read_text()
     model = mujoco.MjModel.from_xml_path(str(path))
     data = mujoco.MjData(model)
-    mujoco.mj_step(model, data, nstep=100)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("static_on_obstacle").id)
+    assert data.ctrl[model.actuator("obstacle").id] == 1.0
+    data.ctrl[model.actuator("obstacle").id] = 0.0
+    site = model.site("midspan").id
+    per_sample = int(round(1e-3 / model.opt.timestep))
+    peak = 0.0
+    for _ in range(2000):
+        mujoco.mj_step(model, data, nstep=per_sample)
+        mujoco.mj_forward(model, data)
+        peak = max(peak, -data.site_xpos[site][2])
     assert all(warning.number == 0 for warning in data.warning)
-    assert model.pair_solref[0][0] < 0  # the calibrated direct stiffness
+    cli = json.loads(subprocess.run([sys.executable, "-m", "multibody.mujoco", "--height", "0.2", "--json"],
+                                    capture_output=True, text=True, check=True).stdout)
+    assert peak == pytest.approx(cli["peak_midspan_deflection_m"], rel=5e-3)
+    visual_geoms = int(np.sum(model.geom_group == 1))  # the deck of every link, two supports, obstacle, body
+    assert visual_geoms >= MujocoSettings().link_count + 4 and model.ncam == 1 and model.nlight >= 1
 
 
 def test_cli_json_summary():

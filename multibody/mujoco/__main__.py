@@ -6,7 +6,8 @@ from pathlib import Path
 from models.cli import add_parameter_arguments, add_version_argument, fail, parameters_from_args, print_engine_summary
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
-from .model import MujocoSettings, export_mjcf, simulate_drop
+from .model import MujocoSettings, simulate_drop
+from .viewer import viewer_mjcf
 
 
 def main(argv=None) -> None:
@@ -15,7 +16,8 @@ def main(argv=None) -> None:
     add_parameter_arguments(parser, height=False)
     parser.add_argument("--height", type=float, default=None, metavar="H", help="bump height h [m] (required to simulate)")
     parser.add_argument("--json", action="store_true", help="print the JSON summary")
-    parser.add_argument("--export", metavar="FILE.xml", help="write the MJCF model (at --height, default 0) and stop")
+    parser.add_argument("--export", metavar="FILE.xml", help="write the viewer-ready MJCF model (at --height, default 0) "
+                        "and stop: reset to the keyframe static_on_obstacle, set the control 'obstacle' to 0")
     defaults = MujocoSettings()
     parser.add_argument("--links", type=int, default=defaults.link_count, help="links in the beam chain")
     parser.add_argument("--step", type=float, default=None,
@@ -32,7 +34,7 @@ def main(argv=None) -> None:
                                   output_step_s=args.output_step, beam_damping=args.beam_damping,
                                   front_tire=args.front_tire)
         if args.export:
-            Path(args.export).write_text(export_mjcf(params, args.height or 0.0, settings))
+            Path(args.export).write_text(viewer_mjcf(params, args.height or 0.0, settings))
             print(f"wrote {args.export}")
             return
         if args.height is None:

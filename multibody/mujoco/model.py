@@ -288,19 +288,6 @@ def simulate_drop(params, height_m: float, settings: MujocoSettings = MujocoSett
     return _response(bump, _step_and_record(bump), radius)
 
 
-def export_mjcf(params, height_m: float, settings: MujocoSettings = MujocoSettings()) -> str:
-    """The MJCF document with the calibrated tires, as simulate_drop builds it.
-
-    It holds the vehicle on the obstacle (tendons `obstacle` and `front_tire_static`);
-    set their stiffness and damping to 0 and enable contacts to let the rear drop.
-    """
-    bump, _ = static_model(params, height_m, settings)
-    solrefs = {tire: tuple(bump.model.pair_solref[bump.pair[tire]]) for tire in bump.contact_tires}
-    solrefs.setdefault("front", (-1.0, -0.0))
-    return model_mjcf(params, bump.layout, bump.height_m, bump.step_s, settings.beam_damping, settings.front_tire,
-                      contact_solrefs=solrefs, contact_impedance=CONTACT_IMPEDANCE)
-
-
 def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     m, d, s = bump.model, bump.data, bump.settings
     count = s.output_count + 1
