@@ -25,6 +25,7 @@ from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
 from models.slab_file import load_slab_bridge
 
+from .animation import FRAME_STEP_S, write_animation
 from .crossing_pages import crossing_pages
 from .crossing_study import CrossingInputs, run_crossing_study
 from .registry import CROSSING_MODELS, ENGINE_NAMES, check_engine_inputs
@@ -46,7 +47,7 @@ REPORT_NAME = "bump_audit"
 STUDIES = ("validation", "slab-bridge", "test-plan", "crossing")
 DEFAULT_SLABS = Path(__file__).resolve().parent.parent / "models" / "tan2017_section5_slabs.toml"
 PLAN_OPTIONS = {"sensor", "noise_density", "sampling_rate", "record_length", "margin"}
-STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height"}, "slab-bridge": {"slabs", "phi_definitions"},
+STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height", "animate"}, "slab-bridge": {"slabs", "phi_definitions"},
                  "test-plan": PLAN_OPTIONS, "crossing": set()}
 INTERRUPTED = 130
 
@@ -91,6 +92,8 @@ def parse_args(argv):
     parser.add_argument("--out", type=Path, default=Path("reports"),
                         help=f"output folder (default: reports/); the report goes to OUT/{REPORT_NAME}/")
     parser.add_argument("--quick", action="store_true", help="coarse engine settings for a fast look (marked on every page)")
+    parser.add_argument("--animate", action="store_true", default=None,
+                        help="also write a GIF of the drop at each height (the first engine; a frame per 10 ms)")
     return parser.parse_args(argv)
 
 
@@ -136,6 +139,7 @@ class Job:
     out: Path
     name: str
     files: tuple
+    animate: bool = False
 
 
 def check_output_folder(out: Path) -> None:
@@ -155,7 +159,7 @@ def check_output_folder(out: Path) -> None:
 
 def prepare(args) -> Job:
     """Every input checked, in order, before any computation; a ParameterError names the first bad one."""
-    given = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions", *PLAN_OPTIONS)
+    given = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions", "animate", *PLAN_OPTIONS)
              if getattr(args, name) is not None}
     ignored = sorted(given - STUDY_OPTIONS[args.study])
     if ignored:
@@ -177,7 +181,7 @@ def prepare(args) -> Job:
     design, source = _design_moment(args, params)
     inputs = StudyInputs(params, args.heights or params.test.bump_heights_m, args.engines, readings, args.quick,
                          design, source, args.max_height).check()
-    return Job("validation", params, inputs, args.out, REPORT_NAME, params.files)
+    return Job("validation", params, inputs, args.out, REPORT_NAME, params.files, bool(args.animate))
 
 
 def _prepare_slab_bridge(args) -> Job:
@@ -272,12 +276,14 @@ def meta(job: Job, argv, progress, quick: bool, engines) -> dict:
 
 
 def run_validation(job: Job, files: ReportSet, argv, progress) -> int:
-    results, histories = run_study(job.inputs, progress)
+    results, histories, responses = run_study(job.inputs, progress)
     inputs = job.inputs
     results["meta"] = meta(job, argv, progress, inputs.quick, inputs.engines) | {
         "heights_m": list(inputs.heights_m), "readings": list(inputs.readings)}
     results["parameters"] = parameter_rows(job.params)
     results["histories_csv"] = write_histories(files, histories)
+    if job.animate:
+        results["animations"] = write_animations(files, responses, job.params, inputs.engines, progress)
     progress("writing the report")
     write_report(files.path(f"{job.name}.pdf"), results, histories, VALIDATION_PAGES)
     results["meta"]["run_time_s"] = progress.elapsed_s
@@ -297,6 +303,22 @@ def run_slab_bridge(job: Job, files: ReportSet, argv, progress) -> int:
     data["meta"]["run_time_s"] = progress.elapsed_s
     write_json(files.path(f"{job.name}.json"), data)
     return 1 if slab["failures"] else 0
+
+
+def write_animations(files: ReportSet, responses: dict, params, engines, progress) -> list[dict]:
+    """A GIF of the drop at each height, by the first engine that ran (one frame per 10 ms)."""
+    model = next((name for name in engines if responses.get(name)), None)
+    if model is None:
+        progress("--animate: no engine result to animate")
+        return []
+    written = []
+    for height, response in responses[model].items():
+        name = f"{REPORT_NAME}_animation_h{height}_{model}.gif"
+        progress(f"--animate: {name}")
+        frames = write_animation(files.path(name), response, params)
+        written.append({"file": name, "model": model, "height_m": height, "frames": frames,
+                        "frame_step_s": FRAME_STEP_S})
+    return written
 
 
 def write_histories(files: ReportSet, histories: dict) -> list[str]:

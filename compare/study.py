@@ -243,8 +243,9 @@ def whole_span(study: Study) -> dict:
     return section
 
 
-def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict]:
-    """All sections of the validation study; engine failures are recorded, not raised."""
+def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict]:
+    """All sections of the validation study, the histories' columns, and {model: {h: Response}}; engine failures
+    are recorded, not raised."""
     progress(f"analytic method: readings {', '.join(inputs.readings)}")
     start = time.perf_counter()
     study = Study(inputs, progress)
@@ -276,7 +277,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict]:
     total = time.perf_counter() - start
     results["timings_s"] = {**study.engine_time_s, "analytic and bookkeeping": total - sum(study.engine_time_s.values())}
     results["verdict"] = verdict(results, study.params, study.heights, study.engines)
-    return results, histories(study)
+    return results, histories(study), study.responses()
 
 
 def histories(study: Study) -> dict:

@@ -44,6 +44,8 @@ class SpanHistories:
     stations_m: np.ndarray
     deflection_m: np.ndarray
     moment_Nm: np.ndarray
+    vehicle_m: dict | None = None  # {"front_wheel_m", "rear_wheel_m", "body_front_m", "body_rear_m"}: the wheel
+    #                                centres and the body above each axle, down, from the level unloaded reference
 
     def __post_init__(self):
         for name in ("deflection_m", "moment_Nm"):

@@ -144,7 +144,7 @@ def _add_load(mbs, ground_x, params, crossing: Crossing, tires: dict, deck: dict
         mass_marker = mbs.AddMarker(MarkerNodePosition(nodeNumber=node))
         return {"rear": _vertical_spring(mbs, deck["rear"], mass_marker, load.stiffness_N_m, load.damping_N_s_m,
                                          [0.0, WHEEL_HEIGHT_M, 0.0], tires["rear"])}
-    return _add_vehicle(mbs, ground_x, params, 0.0, tires, deck)
+    return _add_vehicle(mbs, ground_x, params, 0.0, tires, deck)[0]
 
 
 def _response(mbs, sensors, params, crossing, settings, step_s, beam) -> Response:

@@ -7,6 +7,7 @@ beam is excluded, gravity acts on the vehicle only (as the paper's FEM output).
     response = simulate_drop(params, height_m=0.25, settings=ExudynSettings())
 """
 
+import dataclasses
 import math
 from dataclasses import asdict, dataclass
 
@@ -15,7 +16,7 @@ import numpy as np
 from exudyn.itemInterface import (
     CartesianSpringDamper, CoordinateConstraint, LoadMassProportional, MarkerBodyMass,
     MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition, MassPoint2D,
-    NodePoint2D, NodeRigidBody2D, ObjectRigidBody2D, SensorObject,
+    NodePoint2D, NodeRigidBody2D, ObjectRigidBody2D, SensorMarker, SensorObject,
 )
 
 from models.response import Response
@@ -160,7 +161,7 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     if settings.front_tire == "compression_only":
         tires["front"] = UnilateralTire()
     deck = {"front": beam.position_marker(params.front_axle_x_m), "rear": beam.position_marker(params.rear_axle_x_m)}
-    connectors = _add_vehicle(mbs, beam.ground[0], params, height_m, tires, deck)
+    connectors, points = _add_vehicle(mbs, beam.ground[0], params, height_m, tires, deck)
     sensors = beam.add_midspan_sensors(midspan)
     for tire, connector in connectors.items():
         sensors[f"{tire}_force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
@@ -169,13 +170,17 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
         sensors[f"acceleration {x!r}"] = beam.node_sensor(x, exu.OutputVariableType.Acceleration)
     if settings.span_outputs:
         sensors |= beam.add_span_sensors(span_stations_m(params))
+        sensors |= {f"vehicle {name}": mbs.AddSensor(SensorMarker(markerNumber=marker, storeInternal=True,
+                    writeToFile=False, outputVariableType=exu.OutputVariableType.Position))
+                    for name, (marker, _) in points.items()}
+    references = {name: y for name, (_, y) in points.items()}
     mbs.Assemble()
     simulation = _simulation_settings(settings, step)
     _solve_static(mbs, simulation)
     for tire in tires.values():
         tire.release()
     _solve_dynamic(mbs, simulation, settings)
-    return _response(mbs, sensors, params, height_m, settings, step, beam)
+    return _response(mbs, sensors, params, height_m, settings, step, beam, references)
 
 
 def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict) -> dict:
@@ -186,7 +191,8 @@ def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict
     holds the user-function law of each unilateral tire (a tire not in it is two-sided);
     `deck` the marker each tire stands on ({"front": .., "rear": ..}: a point of the beam,
     or a follower that moves along it). Every spring acts in y only, so the vehicle's own
-    x is a reference, not a position on the span. Returns the tire connectors.
+    x is a reference, not a position on the span. Returns (the tire connectors, the position
+    markers of the wheel centres and the body points above the axles with their reference y).
     """
     v = params.vehicle
     g = params.test.gravity_m_s2
@@ -208,12 +214,15 @@ def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict
     _vertical_spring(mbs, front_wheel["marker"], body_front, v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m, suspension_offset)
     _vertical_spring(mbs, rear_wheel["marker"], body_rear, v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m, suspension_offset)
     tire_offset = [0.0, WHEEL_HEIGHT_M, 0.0]
-    return {
+    connectors = {
         "front": _vertical_spring(mbs, deck["front"], front_wheel["marker"], v.front_tire_stiffness_N_m,
                                   v.front_tire_damping_N_s_m, tire_offset, tires.get("front", 0)),
         "rear": _vertical_spring(mbs, deck["rear"], rear_wheel["marker"], v.rear_tire_stiffness_N_m,
                                  v.rear_tire_damping_N_s_m, tire_offset, tires.get("rear", 0)),
     }
+    points = {"front_wheel": (front_wheel["marker"], WHEEL_HEIGHT_M), "rear_wheel": (rear_wheel["marker"], WHEEL_HEIGHT_M),
+              "body_front": (body_front, BODY_HEIGHT_M), "body_rear": (body_rear, BODY_HEIGHT_M)}
+    return connectors, points
 
 
 def _wheel(mbs, ground_x, x_m: float, mass_kg: float, lift_m: float) -> dict:
@@ -290,7 +299,7 @@ def stored_data(mbs, sensors: dict) -> dict:
 
 
 def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSettings, step_s: float,
-              beam: ExudynBeam) -> Response:
+              beam: ExudynBeam, references: dict) -> Response:
     """Histories in the shared convention: y up in Exudyn, deflection and compression down.
 
     A tire's force sensor gives the force on its wheel (y up = compression); its
@@ -311,4 +320,10 @@ def _response(mbs, sensors: dict, params, height_m: float, settings: ExudynSetti
     }, settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
                  "step_used_s": step_s, "node_count": len(beam.stations_m)},
        attached=attached_tires(settings.front_tire), sensors=sensor_columns(params, moment, accelerations),
-       span=beam.span_histories(data, span_stations_m(params)) if settings.span_outputs else None)
+       span=_span(beam, data, params, references) if settings.span_outputs else None)
+
+
+def _span(beam: ExudynBeam, data: dict, params, references: dict):
+    """The span histories, with the vehicle's points (down, from the level unloaded reference)."""
+    vehicle = {f"{name}_m": references[name] - data[f"vehicle {name}"][:, 2] for name in references}
+    return dataclasses.replace(beam.span_histories(data, span_stations_m(params)), vehicle_m=vehicle)

@@ -23,7 +23,7 @@ from ..common import (
     BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
     equivalent_beam,
 )
-from .mjcf import WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
+from .mjcf import BODY_HEIGHT_M, WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
 
 ENGINE = "mujoco"
 TIRES = ("front", "rear")
@@ -38,6 +38,7 @@ FIRST_STEP_S = 1e-4           # the automatic step starts at max_step_s (default
 MIN_STEP_S = 1e-7             # the automatic step gives up below this
 STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
 GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
+VEHICLE_POINTS = ("front_wheel", "rear_wheel", "body_front", "body_rear")  # sites of the span outputs' vehicle
 HEALTH_STRIDE = 25            # MuJoCo's warnings are checked every this many output samples (and at the end)
 
 
@@ -115,6 +116,7 @@ class BumpModel:
         count = settings.link_count
         self.hinges = np.array([self.model.joint(f"hinge{j}").qposadr[0] for j in range(1, count)])
         self.node_bodies = np.array([self.model.body(body_name(j)).id for j in range(count)])  # frames at x_1 .. x_N
+        self.vehicle_sites = np.array([self.model.site(name).id for name in VEHICLE_POINTS])
         _, bending = equivalent_beam(params)
         hinge_k = self.layout.hinge_stiffness_Nm_rad(bending)[midspan_station - 1]
         # girder moment = phi x hinge moment; a sagging chain turns the hinge positively about +y
@@ -296,6 +298,7 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     record = {name: np.empty(count) for name in names}
     record |= {f"z {x!r}": np.empty(count) for x in bump.station_bodies}
     nodes_z, hinge_angles = np.empty((count, len(bump.node_bodies))), np.empty((count, len(bump.hinges)))
+    vehicle_z = np.empty((count, len(VEHICLE_POINTS)))
     for k in range(count):
         if k:
             mujoco.mj_step(m, d, nstep=steps_per_output)
@@ -314,8 +317,9 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
         if s.span_outputs:
             nodes_z[k] = d.xpos[bump.node_bodies, 2]
             hinge_angles[k] = d.qpos[bump.hinges]
+            vehicle_z[k] = d.site_xpos[bump.vehicle_sites, 2]
     if s.span_outputs:
-        record["nodes_z"], record["hinge_angles"] = nodes_z, hinge_angles
+        record["nodes_z"], record["hinge_angles"], record["vehicle_z"] = nodes_z, hinge_angles, vehicle_z
     return record
 
 
@@ -329,7 +333,11 @@ def span_histories(bump: BumpModel, record: dict) -> SpanHistories:
     hinge_moments = bump.params.bridge.distribution_coefficient * stiffness * record["hinge_angles"]
     moment = np.column_stack([np.zeros(time_count), hinge_moments, np.zeros(time_count)])
     stations = span_stations_m(bump.params)
-    return SpanHistories(stations, interpolated(nodes, deflection, stations), interpolated(nodes, moment, stations))
+    references = {"front_wheel": WHEEL_HEIGHT_M, "rear_wheel": WHEEL_HEIGHT_M, "body_front": BODY_HEIGHT_M,
+                  "body_rear": BODY_HEIGHT_M}
+    vehicle = {f"{name}_m": references[name] - record["vehicle_z"][:, j] for j, name in enumerate(VEHICLE_POINTS)}
+    return SpanHistories(stations, interpolated(nodes, deflection, stations), interpolated(nodes, moment, stations),
+                         vehicle)
 
 
 def _check_health(m, d) -> None:
