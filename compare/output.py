@@ -114,8 +114,14 @@ def write_json(path: Path, data) -> None:
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
+    """Columns as CSV, numbers round-trip exact (17 significant digits); all-numeric tables by numpy's writer."""
     names = list(columns)
+    arrays = [np.asarray(columns[n]) for n in names]
     with open(path, "w", newline="") as handle:
+        if arrays and all(a.dtype.kind in "fiu" for a in arrays):
+            handle.write(",".join(names) + "\n")
+            np.savetxt(handle, np.column_stack(arrays), delimiter=",", fmt="%.17g")
+            return
         writer = csv.writer(handle)
         writer.writerow(names)
-        writer.writerows(zip(*(np.asarray(columns[n]).tolist() for n in names)))
+        writer.writerows(zip(*(a.tolist() for a in arrays)))

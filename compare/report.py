@@ -22,8 +22,13 @@ MODEL_LINES = ("-", "--", ":", "-.")
 
 
 def write_report(path, data: dict, histories: dict, pages) -> None:
-    """One page per (title, draw) in pages; path is inside the report set being written."""
-    with PdfPages(path) as pdf:
+    """One page per (title, draw) in pages; path is inside the report set being written.
+
+    An interrupt while a page is written leaves a broken file in the staging folder (discarded by the
+    report set); closing it then may fail too, and that failure must not replace the interrupt.
+    """
+    pdf = PdfPages(path)
+    try:
         for number, (title, draw) in enumerate(pages, start=1):
             figure = plt.figure(figsize=PAGE_SIZE_IN)
             figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
@@ -31,6 +36,14 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
             _footer(figure, data, number, len(pages))
             pdf.savefig(figure)
             plt.close(figure)
+    except BaseException:
+        plt.close("all")
+        try:
+            pdf.close()
+        except Exception:  # a half-written page: the staging folder is thrown away anyway
+            pass
+        raise
+    pdf.close()
 
 
 def _footer(figure, data, number, count):

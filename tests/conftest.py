@@ -1,6 +1,16 @@
 """Shared fixtures: the paper's parameter sets."""
 
 import dataclasses
+import os
+
+from threadpoolctl import threadpool_limits
+
+# Two test workers on two cores: BLAS pinned to one thread each, here and in the runs the tests start (two
+# threads per process make the small SVDs of the identification pathologically slow: compare/sweep.py pins
+# its workers for the same reason).
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_name] = "1"
+threadpool_limits(limits=1)
 
 import numpy as np
 import pytest
