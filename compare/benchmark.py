@@ -69,13 +69,15 @@ def _peak_note(response, reference) -> str:
 
 
 def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
-    """Exudyn: the sparse linear solver against the dense one (same numbers), 20/40/80 elements, the unilateral
-    tire's Python user function (two-sided front tire: one user function fewer), exudynFast (a fresh process)."""
+    """Exudyn: the sparse linear solver against the dense one (same numbers), 20/40/80 elements, the tire law as
+    a symbolic function against a Python one (and a two-sided front tire: one law fewer), exudynFast (a fresh
+    process)."""
     from multibody.exudyn import ExudynSettings, simulate_drop
 
     reference = simulate_drop(params, 0.25, ExudynSettings(element_count=80))
     rows = []
-    for label, settings in (("default (40 elements, sparse LU)", ExudynSettings()),
+    for label, settings in (("default (40 elements, sparse LU, symbolic tire law)", ExudynSettings()),
+                            ("tire law as a Python user function", ExudynSettings(tire_function="python")),
                             ("dense LU (the first release)", ExudynSettings(linear_solver="dense")),
                             ("20 elements", ExudynSettings(element_count=20)),
                             ("front tire two-sided (one user function fewer)", ExudynSettings(front_tire="two_sided"))):

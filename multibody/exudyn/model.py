@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass
 
 import exudyn as exu
 import numpy as np
+from exudyn.utilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (
     CartesianSpringDamper, CoordinateConstraint, LoadMassProportional, MarkerBodyMass,
     MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition, MassPoint2D,
@@ -29,6 +30,7 @@ from ..common import (
 from .beam import ExudynBeam, build_beam
 
 ENGINE = "exudyn"
+esym = exu.symbolic
 WHEEL_HEIGHT_M = 0.5   # wheel centre above the deck line in the reference state (geometry only)
 BODY_HEIGHT_M = 1.5    # body mass centre above the deck line in the reference state
 STATIC_RELATIVE_TOLERANCE = 1e-7
@@ -37,6 +39,7 @@ MAX_STEP_S = 1e-3                 # the automatic step never exceeds this
 STEPS_PER_CONTACT_PERIOD = 60     # automatic step: the shortest wheel-hop period / 60
 MIN_STEPS_PER_CONTACT_PERIOD = 20 # an explicit step coarser than period / 20 is refused
 LINEAR_SOLVERS = {"sparse": exu.LinearSolverType.EigenSparse, "dense": exu.LinearSolverType.EXUdense}
+TIRE_FUNCTIONS = ("symbolic", "python")
 
 
 def contact_period_s(params) -> float:
@@ -69,6 +72,7 @@ class ExudynSettings:
     newton_relative_tolerance: float = 1e-6
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
     span_outputs: bool = False     # deflection and moment at every span station (models/span.py)
+    tire_function: str = "symbolic"  # the released tire law as an exudyn.symbolic function, or "python"
 
     def __post_init__(self):
         check_positive("element_count", self.element_count, integer=True)
@@ -94,6 +98,8 @@ class ExudynSettings:
         if not 0 <= self.spectral_radius <= 1:
             raise ValueError(f"spectral_radius = {self.spectral_radius!r}: expected a number in [0, 1]")
         check_positive("newton_relative_tolerance", self.newton_relative_tolerance)
+        if self.tire_function not in TIRE_FUNCTIONS:
+            raise ValueError(f"tire_function = {self.tire_function!r}: expected one of {TIRE_FUNCTIONS}")
         if self.linear_solver not in LINEAR_SOLVERS:
             raise ValueError(f"linear_solver = {self.linear_solver!r}: expected one of {tuple(LINEAR_SOLVERS)}")
 
@@ -179,8 +185,28 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
     _solve_static(mbs, simulation)
     for tire in tires.values():
         tire.release()
+    compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
+        if settings.tire_function == "symbolic" else []
     _solve_dynamic(mbs, simulation, settings)
+    del compiled  # the symbolic functions live until the solve is done
     return _response(mbs, sensors, params, height_m, settings, step, beam, references)
+
+
+def _unilateral_law(mbs, t, item, displacement, velocity, stiffness, damping, offset):
+    """UnilateralTire's released law in arithmetic (exudyn.symbolic has no branches): the force k c - d u'
+    times (sign(c) + 1)(sign(force) + 1) / 4, one while compressed and compressive, else zero."""
+    compression = -displacement[1]
+    force = stiffness[1] * compression - damping[1] * velocity[1]
+    on = (esym.sign(compression) + 1.0) * (esym.sign(force) + 1.0) * 0.25
+    return [0.0, -force * on, 0.0]
+
+
+def symbolic_unilateral_tire(mbs, connector):
+    """The connector's tire law as an Exudyn symbolic user function (evaluated in C++: no Python call per
+    Newton iteration); returns it (it must outlive the solve)."""
+    function = CreateSymbolicUserFunction(mbs, _unilateral_law, "springForceUserFunction", connector)
+    mbs.SetObjectParameter(connector, "springForceUserFunction", function)
+    return function
 
 
 def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict) -> dict:
