@@ -3,7 +3,8 @@
 run_case never raises: a failure (an input the model refuses, an engine that fails) is a
 record with status "failed" and the message. A record holds the case's varied values
 (their parameter keys, units in the names), the derived groups and the model's result:
-its limit height (heights "limit") or its peak mid-span deflection and moment per height.
+its limit height (heights "limit") or its peak mid-span deflection and moment per height, and
+whether the linear tire holds there (at the limit: one more run of the model at h_lim).
 """
 
 import json
@@ -18,7 +19,8 @@ from models.scenario import Drop
 from .registry import model_entry
 
 COST_S = {"analytic": 0.03, "exudyn": 0.15, "mujoco": 0.8}  # s: one 2 s drop (engines), one limit search (analytic)
-ENGINE_LIMIT_EVALUATIONS = 6  # drops per engine limit search started near the method's limit (measured 5-7)
+ENGINE_LIMIT_EVALUATIONS = 7  # drops per engine limit search started near the method's limit (measured 5-7),
+#                               and one more at the limit for the tire-range check
 
 
 def case_parameters(case):
@@ -72,6 +74,12 @@ def _guess_m(entry, params, design_Nm: float) -> float | None:
     return guess.limit_height(params, design_Nm, guess.settings()).height_m
 
 
+def _tire_range(response, suffix: str) -> dict:
+    """Whether the linear tire holds in this run (models/contact.py flags), and the flags themselves."""
+    flags = response.contact.outside_linear_range()
+    return {f"linear_tire_holds{suffix}": not flags, f"tire_range_flags{suffix}": "; ".join(flags)}
+
+
 def run_case(case) -> dict:
     """The record of one case x model."""
     start = time.perf_counter()
@@ -90,11 +98,14 @@ def run_case(case) -> dict:
                           limit_evaluations=found.evaluations,
                           height_over_static_deflection=(found.height_m / groups["static_deflection_m"]
                                                          if found.height_m is not None else None))
+            if found.reached:
+                record.update(_tire_range(entry.run(params, Drop(found.height_m), settings), "_at_limit"))
         else:
             for h in case.heights:
                 response = entry.run(params, Drop(h), settings)
                 record[f"peak_deflection_m@{h!r}"] = response.peak_midspan_deflection_m
                 record[f"peak_moment_Nm@{h!r}"] = response.peak_midspan_moment_Nm
+                record.update(_tire_range(response, f"@{h!r}"))
         record["status"] = "ok"
     except Exception as error:  # a case that fails is a result of the sweep, not its end
         record.update(status="failed", error=f"{type(error).__name__}: {error}")

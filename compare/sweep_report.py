@@ -32,6 +32,9 @@ def summary_lines(spec, data) -> list[str]:
         fraction = result["within_10_percent_fraction"]
         lines.append(f"    within {WITHIN:.0%} of the verified model: "
                      + (f"{fraction:.0%} of {result['judged_rows']}" if fraction is not None else "not judged"))
+        if result.get("verified_limit_outside_linear_tire"):
+            lines.append(f"    {result['verified_limit_outside_linear_tire']} of these verified limits lie outside the "
+                         "linear tire's range (vehicle.tire_linear_*): read them as far, not as safe drops")
         if "rule_unconservative_fraction" in result:
             rule = result["rule_unconservative_fraction"]
             lines.append(f"    the {spec.reduction_factor:.0%} rule is unconservative (factor x method limit > "

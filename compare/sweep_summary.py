@@ -63,6 +63,7 @@ def _limit_errors(spec, method, verified) -> dict:
     row = {"limit_height_method_m": h_m, "limit_height_verified_m": h_v, "limit_status_method": method["limit_status"],
            "limit_status_verified": verified["limit_status"],
            "height_over_static_deflection": verified.get("height_over_static_deflection")}
+    row["verified_linear_tire_holds"] = verified.get("linear_tire_holds_at_limit")
     both = h_m is not None and h_v is not None and method["limit_status"] == verified["limit_status"] == "reached"
     row["limit_height_error"] = h_m / h_v - 1 if both else None
     row["rule_unconservative"] = (spec.reduction_factor * h_m > h_v) if both and spec.reduction_factor else None
@@ -117,6 +118,8 @@ def _reading_summary(spec, rows) -> dict:
     result["judged_rows"] = len(judged)
     result["within_10_percent_by_group"] = {g: _binned(rows, g) for g in varying_groups(rows)}
     if spec.heights == "limit":
+        outside = [row for row in rows if row.get("verified_linear_tire_holds") is False]
+        result["verified_limit_outside_linear_tire"] = len(outside)
         rule = [row["rule_unconservative"] for row in rows if row["rule_unconservative"] is not None]
         result["rule_unconservative_fraction"] = float(np.mean(rule)) if rule else None
         result["rule_judged_rows"] = len(rule)
