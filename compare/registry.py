@@ -72,7 +72,9 @@ def _mujoco() -> ModelEntry:
     from multibody.mujoco import MujocoSettings, simulate_drop
     from multibody.mujoco.crossing import simulate_crossing
 
-    return ModelEntry("mujoco", MujocoSettings, {"link_count": 20, "max_step_s": 2e-4, "duration_s": 1.5},
+    # quick (sweeps, --quick): 20 links at 0.2 ms without the hinge armature, the chain the sweep findings used
+    quick = {"link_count": 20, "max_step_s": 2e-4, "duration_s": 1.5, "hinge_armature_ratio": 0.0}
+    return ModelEntry("mujoco", MujocoSettings, quick,
                       simulate_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_crossing)
 
 

@@ -83,6 +83,9 @@ def test_phi_scales_the_moment_not_the_definition(section41):
     (dict(output_step_s=1.5e-4, step_s=1e-4), "multiple of step_s"),
     (dict(beam_damping="rayleigh"), "beam_damping"),
     (dict(front_tire="sticky"), "front_tire"),
+    (dict(hinge_armature_ratio=-1.0), "hinge_armature_ratio = -1.0"),
+    (dict(hinge_armature_ratio=float("nan")), "hinge_armature_ratio = nan"),
+    (dict(solver="CG"), "solver = 'CG'"),
 ])
 def test_bad_settings_are_refused(settings, message):
     with pytest.raises(ValueError, match=message):
@@ -90,7 +93,7 @@ def test_bad_settings_are_refused(settings, message):
 
 
 def test_unstable_given_step_is_an_engine_error(section41):
-    with pytest.raises(EngineError, match=r"mujoco: step_s = 0\.001 s is unstable for 30 links"):
+    with pytest.raises(EngineError, match=r"mujoco: step_s = 0\.001 s is unstable for 34 links"):
         simulate_drop(section41, 0.2, MujocoSettings(step_s=1e-3, duration_s=0.1, output_step_s=1e-3))
 
 
@@ -102,13 +105,14 @@ def test_undamped_chain_at_a_fine_step_passes_the_stability_check(section41):
 
 
 def test_short_stiff_undamped_girder_gets_a_stable_step(section41):
-    """12 m light girder, damping 0: 0.1 ms is unstable for 30 links; the model halves it and says so."""
+    """12 m light girder, damping 0: the default largest step (0.25 ms) is unstable for the default chain; the
+    model halves it and says so."""
     light = replaced(replaced(section41, "bridge", span_m=12.0, density_kg_m3=1000.0, damping_ratio=0.0),
                      "test", rear_axle_position_m=6.0)
     with pytest.raises(EngineError, match="unstable"):
-        simulate_drop(light, 0.2, MujocoSettings(step_s=1e-4, duration_s=0.01))
+        simulate_drop(light, 0.2, MujocoSettings(step_s=MujocoSettings().max_step_s, duration_s=0.01))
     response = simulate_drop(light, 0.2, MujocoSettings(duration_s=0.3))
-    assert response.settings["step_used_s"] < 1e-4
+    assert response.settings["step_used_s"] < MujocoSettings().max_step_s
     assert response.settings["transition_spectral_radius"] <= 1.0 + 1e-6
     assert response.peak_midspan_deflection_m > response.midspan_deflection_m[0]
 
@@ -147,10 +151,65 @@ def test_cli_json_summary():
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     assert summary["model"] == "mujoco" and summary["first_landing_s"] > 0
-    assert summary["settings"]["step_used_s"] == 1e-4
+    assert summary["settings"]["step_used_s"] == 2.5e-4  # the default largest step is stable on Sec. 4.1
     assert summary["peak_midspan_deflection_m"] > 0 and summary["peak_midspan_moment_Nm"] > 0
 
 
 def test_height_at_or_above_axle_spacing_is_refused_before_any_computation(section41):
     with pytest.raises(ValueError, match=r"bump height h = 4\.27 m.*vehicle\.axle_spacing_m"):
         simulate_drop(section41, 4.27)
+
+
+def test_hinge_armature_moves_the_low_modes_as_its_formula_says(section41):
+    """Selective mass scaling (mjcf.hinge_armature_kg_m2): mode n's frequency falls by half its kinetic-energy
+    share beta pi^4 n^4 / (12 N^4), i.e. 8e-6 on mode 1 and 5e-3 on mode 5 of the default chain; the bound is
+    10 % of that shift (the chain is not quite uniform: hinges at the axles)."""
+    undamped = replaced(section41, "bridge", damping_ratio=0.0)
+    fine = dict(max_step_s=5e-5)  # stable with and without the armature
+    beta, links = MujocoSettings().hinge_armature_ratio, MujocoSettings().link_count
+    plain = beam_natural_frequencies_hz(undamped, MujocoSettings(hinge_armature_ratio=0.0, **fine), 5)
+    scaled = beam_natural_frequencies_hz(undamped, MujocoSettings(**fine), 5)
+    modes = np.arange(1, 6)
+    predicted = -beta * math.pi**4 * modes**4 / (24 * links**4)
+    assert scaled / plain - 1 == pytest.approx(predicted, rel=0.1)
+
+
+def test_hinge_armature_makes_the_default_step_stable(section41):
+    """Without the armature the default chain is unstable at the default largest step (its zig-zag mode,
+    omega^2 = 48 EI / (m dx^4), needs omega dt < 2); with it (omega / sqrt(1 + 4 beta)) the step is stable."""
+    step = dict(step_s=MujocoSettings().max_step_s, duration_s=0.01)
+    with pytest.raises(EngineError, match="unstable"):
+        simulate_drop(section41, 0.2, MujocoSettings(hinge_armature_ratio=0.0, **step))
+    response = simulate_drop(section41, 0.2, MujocoSettings(**step))
+    assert response.settings["transition_spectral_radius"] <= 1.0 + 1e-6
+
+
+def test_pgs_and_newton_solvers_give_the_same_drop(section41):
+    """Pin and two frictionless contacts have one set of constraint forces: both solvers reach it to their
+    tolerance (1e-8), so the histories agree to 1e-6 of their peaks, lift-off included (h = 0.25 m)."""
+    pgs, newton = (simulate_drop(section41, 0.25, MujocoSettings(solver=solver, duration_s=1.0))
+                   for solver in ("PGS", "Newton"))
+    for name in ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_N", "rear_tire_force_N"):
+        a, b = getattr(pgs, name), getattr(newton, name)
+        assert np.max(np.abs(a - b)) < 1e-6 * np.max(np.abs(b)), name
+    assert pgs.contact.front.liftoffs_s == newton.contact.front.liftoffs_s
+
+
+def test_sampling_reuses_the_steps_forward_pass(section41):
+    """sampled_steps (the sample's forward evaluation is its first Euler step's) visits the states of plain
+    mj_step stepping, to round-off."""
+    from multibody.mujoco.model import sampled_steps, static_model
+
+    states = []
+    for sampled in (True, False):
+        bump, _ = static_model(section41, 0.2, MujocoSettings(duration_s=0.05))
+        bump.release()
+        m, d = bump.model, bump.data
+        if sampled:
+            states = [d.qpos.copy() for _ in sampled_steps(m, d, 20, 4)]
+        else:
+            plain = [d.qpos.copy()]
+            for _ in range(19):
+                mujoco.mj_step(m, d, nstep=4)
+                plain.append(d.qpos.copy())
+    assert np.max(np.abs(np.array(states) - np.array(plain))) < 1e-12

@@ -6,6 +6,7 @@ from pathlib import Path
 from models.cli import add_parameter_arguments, add_version_argument, fail, parameters_from_args, print_engine_summary
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
+from .mjcf import SOLVERS
 from .model import MujocoSettings, simulate_drop
 from .viewer import viewer_mjcf
 
@@ -21,7 +22,11 @@ def main(argv=None) -> None:
     defaults = MujocoSettings()
     parser.add_argument("--links", type=int, default=defaults.link_count, help="links in the beam chain")
     parser.add_argument("--step", type=float, default=None,
-                        help="time step [s] (default: the largest stable step up to 0.1 ms)")
+                        help=f"time step [s] (default: the largest stable step up to {defaults.max_step_s * 1e3:g} ms)")
+    parser.add_argument("--armature-ratio", type=float, default=defaults.hinge_armature_ratio, metavar="BETA",
+                        help="hinge armature as BETA x the link's rotational inertia (0: none; lowers the chain's "
+                             "highest mode so that a larger step is stable)")
+    parser.add_argument("--solver", choices=SOLVERS, default=defaults.solver, help="MuJoCo's constraint solver")
     parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
     parser.add_argument("--output-step", type=float, default=defaults.output_step_s, help="output interval [s]")
     parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
@@ -32,7 +37,8 @@ def main(argv=None) -> None:
     try:
         settings = MujocoSettings(link_count=args.links, step_s=args.step, duration_s=args.duration,
                                   output_step_s=args.output_step, beam_damping=args.beam_damping,
-                                  front_tire=args.front_tire)
+                                  front_tire=args.front_tire, hinge_armature_ratio=args.armature_ratio,
+                                  solver=args.solver)
         if args.export:
             Path(args.export).write_text(viewer_mjcf(params, args.height or 0.0, settings))
             print(f"wrote {args.export}")

@@ -22,8 +22,8 @@ def beam_model(params, settings):
     zeta = params.bridge.damping_ratio
     dampers = settings.beam_damping == "mass_proportional" and zeta > 0
     xml = f"""<mujoco>
-  <option timestep="{_n(step)}" integrator="Euler"/>
-  <worldbody>{beam_mjcf(params, layout, zeta, settings.beam_damping)}{damper_anchors_mjcf(layout) if dampers else ""}</worldbody>
+  <option timestep="{_n(step)}" integrator="Euler" solver="{settings.solver}"/>
+  <worldbody>{beam_mjcf(params, layout, zeta, settings.beam_damping, settings.hinge_armature_ratio)}{damper_anchors_mjcf(layout) if dampers else ""}</worldbody>
   <equality><connect body1="{body_name(0)}" anchor="{_n(-layout.lengths_m[0])} 0 0"
     solref="{_n(CONNECT_TIMECONST_STEPS * step)} 1" solimp="{NEAR_HARD_IMPEDANCE} {NEAR_HARD_IMPEDANCE} 0.001"/></equality>
   <tendon>{damper_tendons_mjcf(params, layout, zeta) if dampers else ""}</tendon>

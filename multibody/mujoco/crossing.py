@@ -21,8 +21,7 @@ from ..common import EngineError, equivalent_beam, stations_with_nodes_at, engin
 from .crossing_mjcf import FOOT_MASS_KG, crossing_mjcf
 from .mjcf import ChainLayout, body_name
 from .model import (
-    ENGINE, HEALTH_STRIDE, MIN_STEP_S, MujocoSettings, _check_health, solve_static,
-    transition_spectral_radius,
+    ENGINE, MIN_STEP_S, MujocoSettings, sampled_steps, solve_static, transition_spectral_radius,
 )
 
 TIRES = ("front", "rear")
@@ -38,7 +37,7 @@ class CrossingModel:
         self.params, self.crossing, self.settings, self.step_s = params, crossing, settings, step_s
         span = params.bridge.span_m
         self.layout = ChainLayout(stations_with_nodes_at(span, settings.link_count, [span / 2.0]))
-        self.xml = crossing_mjcf(params, self.layout, crossing, step_s, settings.beam_damping)
+        self.xml = crossing_mjcf(params, self.layout, crossing, step_s, settings)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -161,12 +160,7 @@ def _step_and_record(model: CrossingModel) -> dict[str, np.ndarray]:
     names = ("time", "deflection", "hinge", "carriage", *(f"{t}_{k}" for t in TIRES for k in ("force", "compression")))
     record = {name: np.empty(count) for name in names}
     carriage = model.carriage.qposadr[0]
-    for k in range(count):
-        if k:
-            mujoco.mj_step(m, d, nstep=per_output)
-        mujoco.mj_forward(m, d)
-        if k % HEALTH_STRIDE == 0 or k == count - 1:
-            _check_health(m, d)
+    for k in sampled_steps(m, d, count, per_output):
         record["time"][k] = k * s.output_step_s
         record["deflection"][k] = -d.xpos[model.midspan_body][2]
         record["hinge"][k] = d.qpos[model.midspan_hinge]

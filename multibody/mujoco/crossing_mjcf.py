@@ -144,10 +144,11 @@ def suspension_mjcf(params, crossing: Crossing) -> str:
                            ("rear", v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m)))
 
 
-def crossing_mjcf(params, layout: ChainLayout, crossing: Crossing, step_s: float, beam_damping: str) -> str:
-    """The whole MJCF document of the crossing."""
+def crossing_mjcf(params, layout: ChainLayout, crossing: Crossing, step_s: float, settings) -> str:
+    """The whole MJCF document of the crossing (settings: the MujocoSettings' chain and solver)."""
     zeta = params.bridge.damping_ratio
-    beam = beam_mjcf(params, layout, zeta, beam_damping)
+    beam_damping = settings.beam_damping
+    beam = beam_mjcf(params, layout, zeta, beam_damping, settings.hinge_armature_ratio)
     per_link, world = deck_geoms(layout, crossing, params.bridge.span_m)
     for link, extra in per_link.items():
         marker = f'<site name="{body_name(link)}_end" pos="0 0 0"/>'
@@ -158,7 +159,7 @@ def crossing_mjcf(params, layout: ChainLayout, crossing: Crossing, step_s: float
     contact = f'solref="{_n(FOOT_TIMECONST_STEPS * step_s)} 1" solimp="{FOOT_IMPEDANCE} {FOOT_IMPEDANCE} 0.001"'
     return f"""<mujoco model="vehicle crossing an obstacle">
   <compiler angle="radian"/>
-  <option timestep="{_n(step_s)}" integrator="Euler" gravity="0 0 {_n(-params.test.gravity_m_s2)}" cone="pyramidal"/>
+  <option timestep="{_n(step_s)}" integrator="Euler" solver="{settings.solver}" gravity="0 0 {_n(-params.test.gravity_m_s2)}" cone="pyramidal"/>
   <default><geom contype="0" conaffinity="0" {contact}/></default>
   <worldbody>
     {beam}

@@ -18,6 +18,11 @@ Plane x-z (x along the span from the pin, z up); every hinge turns about +y.
   tendons (two-sided): `obstacle` holds the rear tire on the obstacle of height h,
   `front_tire_static` the front tire on the deck; release turns them off and the
   contacts on. With front_tire = "two_sided" the front tire stays a tendon.
+- Hinge armature (hinge_armature_kg_m2): selective mass scaling of the curvature rate,
+  which lowers the chain's highest mode so that a larger step is stable.
+- Solver: PGS (SOLVER); with the pin and two frictionless contacts (5 rows) it reaches
+  the same forces as Newton (tests: histories within 1e-6) without Newton's dense
+  factorisation per step (-20 % per step).
 - Integrator "Euler": semi-implicit, joint (hinge) damping implicit. The chain's mass
   matrix is dense, so "implicitfast" with the dampers' tendon damping costs a dense
   factorisation per step (3x slower at 60 links) and gave a 0.06 % step error at
@@ -37,6 +42,7 @@ DECK_GEOM_HALF_SIZE_M = (0.05, 0.5, 0.05)
 CONNECT_TIMECONST_STEPS = 2.0  # equality solref time constant, in time steps (MuJoCo's minimum)
 NEAR_HARD_IMPEDANCE = 0.9999   # solimp of the pin: the equality is nearly hard
 DAMPER_ANCHOR_DEPTH_M = 10.0   # mass-proportional dampers: world anchors this far below the links
+SOLVERS = ("PGS", "Newton")
 
 
 @dataclass(frozen=True)
@@ -83,16 +89,35 @@ def body_name(link: int) -> str:
     return f"link{link}"
 
 
-def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: str) -> str:
+def hinge_armature_kg_m2(params, layout: ChainLayout, armature_ratio: float) -> np.ndarray:
+    """Selective mass scaling of each interior hinge: beta (m/phi) dx^3 / 12, dx the mean of its two links.
+
+    The inertia acts on the hinge's relative rotation only, i.e. on the chain's curvature
+    rate, not on its translation or its rigid rotation. On a uniform chain of N links it
+    adds to mode n's kinetic energy the share beta pi^4 n^4 / (12 N^4) (2e-5 beta for mode
+    1 of 30 links) and lowers the highest (zig-zag) mode, omega_max^2 = 48 EI / (m dx^4) at
+    beta = 0, by the factor sqrt(1 + 4 beta): the largest stable Euler step grows by that
+    factor.
+    """
+    mass_per_length, _ = equivalent_beam(params)
+    lengths = layout.lengths_m
+    mean = 0.5 * (lengths[:-1] + lengths[1:])
+    return armature_ratio * mass_per_length * mean ** 3 / 12.0
+
+
+def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: str,
+              armature_ratio: float = 0.0) -> str:
     """The chain: bodies nested from the roller (last link) down to the pinned first link.
 
     With "stiffness_proportional" the hinges carry d = 2 zeta k / omega_1, so mode 1 has
     the damping ratio zeta and mode n about zeta omega_n / omega_1; with
     "mass_proportional" the hinges are undamped (the dampers are in damper_tendons_mjcf)
-    and each link carries a site "damper{j}" at its mass centre.
+    and each link carries a site "damper{j}" at its mass centre. armature_ratio: beta of
+    hinge_armature_kg_m2 (0: none).
     """
     mass_per_length, bending = equivalent_beam(params)
     stiffness = layout.hinge_stiffness_Nm_rad(bending)
+    armature = hinge_armature_kg_m2(params, layout, armature_ratio)
     omega_1 = params.bridge.natural_frequency_rad_s(1)
     hinge_damping_ratio = damping_ratio if beam_damping == "stiffness_proportional" else 0.0
     lengths = layout.lengths_m
@@ -108,7 +133,7 @@ def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: s
             pos = f"{_n(-lengths[j + 1])} 0 0"
             k = stiffness[j]
             joints = (f'<joint name="hinge{j + 1}" type="hinge" axis="0 1 0" stiffness="{_n(k)}" '
-                      f'damping="{_n(2.0 * hinge_damping_ratio * k / omega_1)}"/>')
+                      f'damping="{_n(2.0 * hinge_damping_ratio * k / omega_1)}" armature="{_n(armature[j])}"/>')
         mass = mass_per_length * lengths[j]
         inertia = mass * lengths[j] ** 2 / 12.0
         parts.append(
@@ -203,14 +228,15 @@ def tendons_mjcf(params, height_m: float) -> str:
 
 
 def model_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, beam_damping: str,
-               front_tire: str = "compression_only", contact_solrefs=None, contact_impedance: float = 1e-3) -> str:
+               front_tire: str = "compression_only", contact_solrefs=None, contact_impedance: float = 1e-3,
+               armature_ratio: float = 0.0, solver: str = "PGS") -> str:
     """The whole MJCF document, with the sources of the values as comments.
 
     contact_solrefs: {"front": (-k', -b'), "rear": (-k', -b')}, the calibrated direct solrefs.
     With front_tire = "two_sided" there is no front contact pair (the tendon stays).
     """
     zeta = params.bridge.damping_ratio
-    beam = beam_mjcf(params, layout, zeta, beam_damping)
+    beam = beam_mjcf(params, layout, zeta, beam_damping, armature_ratio)
     for link, extra in deck_attachments_mjcf(params, layout).items():
         marker = f'<site name="{body_name(link)}_end" pos="0 0 0"/>'
         beam = beam.replace(marker, marker + extra, 1)
@@ -236,7 +262,7 @@ def model_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, beam
 {source_lines}
 Beam: m/phi and EI/phi (phi = distribution coefficient); girder moment = phi x hinge moment. -->
   <compiler angle="radian"/>
-  <option timestep="{_n(step_s)}" integrator="Euler" gravity="0 0 {_n(-g)}" cone="pyramidal"/>
+  <option timestep="{_n(step_s)}" integrator="Euler" solver="{solver}" gravity="0 0 {_n(-g)}" cone="pyramidal"/>
   <default><geom contype="0" conaffinity="0"/></default>
   <worldbody>
     {beam}

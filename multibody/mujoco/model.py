@@ -23,7 +23,7 @@ from ..common import (
     BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
     equivalent_beam,
 )
-from .mjcf import BODY_HEIGHT_M, WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
+from .mjcf import BODY_HEIGHT_M, SOLVERS, WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
 
 ENGINE = "mujoco"
 TIRES = ("front", "rear")
@@ -34,7 +34,8 @@ FD_STEP = 1e-7                # finite-difference step of the static Jacobian [m
 PROBE_PENETRATION_M = 1e-2
 PROBE_RATE_M_S = 1.0
 PROBE_LIFT_M = 0.2            # the other wheel is held this far above the deck while one tire is probed
-FIRST_STEP_S = 1e-4           # the automatic step starts at max_step_s (default this), or just below
+FIRST_STEP_S = 2.5e-4         # the automatic step starts at max_step_s (default this), or just below
+HINGE_ARMATURE_RATIO = 2.5    # beta of mjcf.hinge_armature_kg_m2: 34 links stable at 0.25 ms on Sec. 4.1
 MIN_STEP_S = 1e-7             # the automatic step gives up below this
 STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
 GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
@@ -51,7 +52,7 @@ class MujocoSettings:
     is not stable is refused with an EngineError.
     """
 
-    link_count: int = 30
+    link_count: int = 34
     step_s: float | None = None
     max_step_s: float = FIRST_STEP_S
     duration_s: float = 2.0
@@ -60,6 +61,8 @@ class MujocoSettings:
     front_tire: str = "compression_only"
     acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
     span_outputs: bool = False  # deflection and moment at every span station (models/span.py), linear between hinges
+    hinge_armature_ratio: float = HINGE_ARMATURE_RATIO  # selective mass scaling (mjcf.hinge_armature_kg_m2); 0: none
+    solver: str = "PGS"         # MuJoCo's constraint solver: "PGS" or "Newton" (the same forces, tests)
 
     def __post_init__(self):
         check_positive("link_count", self.link_count, integer=True)
@@ -76,6 +79,10 @@ class MujocoSettings:
                 raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
         if self.beam_damping not in BEAM_DAMPING:
             raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
+        if not (math.isfinite(self.hinge_armature_ratio) and self.hinge_armature_ratio >= 0):
+            raise ValueError(f"hinge_armature_ratio = {self.hinge_armature_ratio}: expected a finite number >= 0")
+        if self.solver not in SOLVERS:
+            raise ValueError(f"solver = {self.solver!r}: expected one of {SOLVERS}")
         if self.front_tire not in TIRE_LAWS:
             raise ValueError(f"front_tire = {self.front_tire!r}: expected one of {TIRE_LAWS}")
 
@@ -94,6 +101,14 @@ class MujocoSettings:
         return int(round(self.duration_s / self.output_step_s))
 
 
+def bump_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, settings: MujocoSettings,
+              contact_solrefs=None) -> str:
+    """The drop's MJCF document under these settings (contact_solrefs: calibrated ones, else placeholders)."""
+    return model_mjcf(params, layout, height_m, step_s, settings.beam_damping, settings.front_tire,
+                      contact_solrefs=contact_solrefs, contact_impedance=CONTACT_IMPEDANCE,
+                      armature_ratio=settings.hinge_armature_ratio, solver=settings.solver)
+
+
 class BumpModel:
     """A compiled MJCF model of one parameter set at one height and step, with its named parts."""
 
@@ -104,8 +119,7 @@ class BumpModel:
         self.settings = settings
         self.step_s = step_s or settings.first_step_s
         self.layout: ChainLayout = chain_layout(params, settings.link_count, settings.acceleration_stations_m)
-        self.xml = model_mjcf(params, self.layout, self.height_m, self.step_s, settings.beam_damping,
-                              settings.front_tire, contact_impedance=CONTACT_IMPEDANCE)
+        self.xml = bump_mjcf(params, self.layout, self.height_m, self.step_s, settings)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         midspan_station = self.layout.station(params.bridge.span_m / 2.0)
@@ -299,12 +313,7 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     record |= {f"z {x!r}": np.empty(count) for x in bump.station_bodies}
     nodes_z, hinge_angles = np.empty((count, len(bump.node_bodies))), np.empty((count, len(bump.hinges)))
     vehicle_z = np.empty((count, len(VEHICLE_POINTS)))
-    for k in range(count):
-        if k:
-            mujoco.mj_step(m, d, nstep=steps_per_output)
-        mujoco.mj_forward(m, d)
-        if k % HEALTH_STRIDE == 0 or k == count - 1:
-            _check_health(m, d)  # reading MuJoCo's warnings costs ~0.1 ms: not at every sample
+    for k in sampled_steps(m, d, count, steps_per_output):
         record["time"][k] = k * s.output_step_s
         record["deflection"][k] = -d.xpos[bump.midspan_body][2]
         record["hinge"][k] = d.qpos[bump.midspan_hinge]
@@ -321,6 +330,27 @@ def _step_and_record(bump: BumpModel) -> dict[str, np.ndarray]:
     if s.span_outputs:
         record["nodes_z"], record["hinge_angles"], record["vehicle_z"] = nodes_z, hinge_angles, vehicle_z
     return record
+
+
+def sampled_steps(m, d, count: int, steps_per_sample: int):
+    """Yield k = 0 .. count - 1 with the state at sample k and its forward dynamics computed (positions,
+    velocities, constraint forces of that instant); between samples, steps_per_sample Euler steps.
+
+    The sample's forward evaluation is its first step's (mj_Euler integrates from it), so
+    sampling costs no evaluation of its own; the health check runs every HEALTH_STRIDE
+    samples and at the last.
+    """
+    if m.opt.integrator != mujoco.mjtIntegrator.mjINT_EULER:
+        raise EngineError(ENGINE, d.time, "sampled_steps integrates with mj_Euler: the model's integrator must be Euler")
+    for k in range(count):
+        if k and steps_per_sample > 1:
+            mujoco.mj_step(m, d, nstep=steps_per_sample - 1)
+        mujoco.mj_forward(m, d)
+        if k % HEALTH_STRIDE == 0 or k == count - 1:
+            _check_health(m, d)  # reading MuJoCo's warnings costs ~0.1 ms: not at every sample
+        yield k
+        if k < count - 1:
+            mujoco.mj_Euler(m, d)
 
 
 def span_histories(bump: BumpModel, record: dict) -> SpanHistories:

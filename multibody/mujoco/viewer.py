@@ -3,7 +3,7 @@
     python -m multibody.mujoco --export bump.xml --height 0.2
     python -m mujoco.viewer --mjcf bump.xml     # then: Control panel, obstacle -> 0
 
-The simulated document (mjcf.model_mjcf, tires calibrated) with, through mujoco.MjSpec:
+The simulated document (model.bump_mjcf, tires calibrated) with, through mujoco.MjSpec:
 - visual geoms (group 1, no contact, no mass): the deck on every link, the supports, the
   obstacle under the rear wheel, the truck's body; coloured wheels; a light, a side camera;
 - the obstacle as an actuator `obstacle` on the tendon that holds the rear tire on it: its
@@ -17,8 +17,8 @@ The simulated document (mjcf.model_mjcf, tires calibrated) with, through mujoco.
 import mujoco
 import numpy as np
 
-from .mjcf import BODY_HEIGHT_M, WHEEL_HEIGHT_M, body_name, model_mjcf
-from .model import CONTACT_IMPEDANCE, MujocoSettings, static_model
+from .mjcf import BODY_HEIGHT_M, WHEEL_HEIGHT_M, body_name
+from .model import MujocoSettings, bump_mjcf, static_model
 
 KEYFRAME = "static_on_obstacle"
 DECK_RGBA = [0.62, 0.62, 0.6, 1.0]
@@ -42,8 +42,7 @@ def viewer_mjcf(params, height_m: float, settings: MujocoSettings = MujocoSettin
     bump, _ = static_model(params, height_m, settings)
     solrefs = {tire: tuple(bump.model.pair_solref[bump.pair[tire]]) for tire in bump.contact_tires}
     solrefs.setdefault("front", (-1.0, -0.0))
-    xml = model_mjcf(params, bump.layout, bump.height_m, bump.step_s, settings.beam_damping, settings.front_tire,
-                     contact_solrefs=solrefs, contact_impedance=CONTACT_IMPEDANCE)
+    xml = bump_mjcf(params, bump.layout, bump.height_m, bump.step_s, settings, contact_solrefs=solrefs)
     spec = mujoco.MjSpec.from_string(xml)
     _add_scene(spec, params, bump)
     _obstacle_as_actuator(spec, params, bump)
