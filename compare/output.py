@@ -67,18 +67,21 @@ class ReportSet:
         (self.staging / MANIFEST).write_text(json.dumps({"files": entries}, indent=2))
         if not self.final.exists():
             os.rename(self.staging, self.final)
+            self.committed = True
         elif _exchange(self.staging, self.final):
+            self.committed = True  # the new set is in place: what follows only removes the old one
             shutil.rmtree(self.staging)  # now the old set
         else:
             old = self.staging.with_suffix(".old")
             os.rename(self.final, old)
             os.rename(self.staging, self.final)
+            self.committed = True
             shutil.rmtree(old)
-        self.committed = True
 
     def __exit__(self, *exc) -> None:
+        """Remove the staging folder: the partial new set, or after the exchange the rest of the old one."""
         try:
-            if not self.committed and self.staging is not None and self.staging.exists():
+            if self.staging is not None and self.staging.exists():
                 shutil.rmtree(self.staging)
         finally:
             if self._lock is not None:

@@ -361,11 +361,11 @@ def _checked_run(argv) -> int:
                       "crossing": run_crossing_job}[job.study]
             code = runner(job, files, argv, progress)
             files.commit()
-    except KeyboardInterrupt:
+            progress(f"wrote {job.out / job.name}/ (PDF, JSON, CSV, manifest)")
+    except KeyboardInterrupt:  # a signal after the commit leaves the new set and the run's own exit code
         if not report.committed:
             print(f"interrupted: nothing written; {job.out / job.name} is as it was", file=sys.stderr)
             return INTERRUPTED
-    progress(f"wrote {job.out / job.name}/ (PDF, JSON, CSV, manifest)")
     return code
 
 

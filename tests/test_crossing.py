@@ -94,14 +94,16 @@ def test_a_slow_crossing_of_a_drop_edge_is_the_stationary_drop(section41, slow_e
     assert crossed == pytest.approx(dropped, rel=SLOW_LIMIT)
 
 
-def test_the_engines_agree_on_a_crossing_of_the_report(section41):
-    """h = 0.2 m block (ramp 0.6 m, top 0.3 m, vertical edge at c) at 10 km/h: peaks within 1 %, the front
-    wheel's lift-offs within 5 ms."""
+@pytest.mark.parametrize("height_m, speed_km_h", [(0.2, 10), (0.25, 20)])
+def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, speed_km_h):
+    """The report's block (ramp 0.6 m, top 0.3 m, vertical edge at c) at 10 km/h, and the fastest drop off its
+    edge that the foot's step rule was measured on (0.25 m at 20 km/h): peak deflections within 1 %, the
+    front wheel's lift-offs within 5 ms."""
     from compare.crossing_study import crossing_case
 
     params = dataclasses.replace(section41, test=dataclasses.replace(
         section41.test, obstacle_up_ramp_m=0.6, obstacle_top_m=0.3, obstacle_down_ramp_m=0.0))
-    crossing = crossing_case(params, 0.2, 10 / 3.6)
+    crossing = crossing_case(params, height_m, speed_km_h / 3.6)
     responses = {name: _run(name, params, crossing) for name in CROSSING_MODELS}
     reference = responses["exudyn"]
     for name in ("mujoco", "modal"):
@@ -109,6 +111,15 @@ def test_the_engines_agree_on_a_crossing_of_the_report(section41):
                                                                         rel=ENGINES_AGREE)
         first = reference.contact.front.liftoffs_s[0]
         assert responses[name].contact.front.liftoffs_s[0] == pytest.approx(first, abs=5e-3)
+
+
+def test_a_crossing_step_beyond_the_foot_rule_is_refused(section41):
+    """20 km/h: the foot may travel 0.7 mm a step, so 0.25 ms (1.4 mm, +25 % in peak moment) is refused."""
+    from multibody.mujoco import MujocoSettings
+    from multibody.mujoco.crossing import simulate_crossing
+
+    with pytest.raises(ValueError, match=r"step_s = 0\.00025 s: expected at most 0\.000126 s"):
+        simulate_crossing(section41, Crossing(20 / 3.6, 0.5, 1.0), MujocoSettings(step_s=2.5e-4))
 
 
 @pytest.mark.parametrize("make, message", [

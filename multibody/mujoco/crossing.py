@@ -4,8 +4,8 @@
 
 The document is crossing_mjcf.py's. Procedure: the static state at the start (Newton on
 qacc = 0 over every degree of freedom but the carriage's, with the feet in contact), the
-step chosen as for the drop (the largest output_step / (n 2^k) <= max_step_s whose
-one-step transition is stable there), then the carriage gets the speed and the system
+step chosen as for the drop (the largest output_step / (n 2^k) <= max_step_s, and at
+most crossing_largest_step_s, whose one-step transition is stable there), then the carriage gets the speed and the system
 is stepped in blocks, one block per output sample.
 """
 
@@ -28,6 +28,11 @@ TIRES = ("front", "rear")
 START_PENETRATION_M = 1e-5
 CONTACT_STATIC_TOLERANCE_M = 1e-9  # a foot on two link boxes leaves finite-difference noise near 1e-11 m
 CONTACT_STABILITY_TOLERANCE = 1e-4 # a foot over a hinge (two link boxes) shows a radius of 1 + 2e-5
+CROSSING_MAX_STEP_S = 1e-3 / 6  # the crossing's step, at most (the foot contact's time constant is 8 steps):
+                                # 10 km/h over the h = 0.25 m block: +0.07 % in peak moment against 0.1 ms, +0.9 %
+                                # at 0.25 ms
+FOOT_TRAVEL_PER_STEP_M = 7e-4   # and at most this far a step (a third of the 2 mm foot): 20 km/h over the block
+                                # +0.3 % at 0.69 mm (0.125 ms), +6 % at 1.1 mm, +25 % at 1.4 mm
 
 
 class CrossingModel:
@@ -111,6 +116,18 @@ class CrossingModel:
         return float(min(distances))
 
 
+def crossing_largest_step_s(crossing: Crossing) -> float:
+    """The largest step the foot contact is validated at [s]: min(CROSSING_MAX_STEP_S, FOOT_TRAVEL_PER_STEP_M / v).
+
+    Measured on the Section 4.1 block crossings (h = 0.25 m, vertical edge): the step
+    that resolves the foot's contact in time (its solref time constant is 8 steps) and
+    its passage over the edge and the link boxes' joints in space. Below about 0.06 ms a
+    foot on a tire spring is unstable (transition radius 1.009): at 30 km/h (0.083 ms)
+    it is not.
+    """
+    return min(CROSSING_MAX_STEP_S, FOOT_TRAVEL_PER_STEP_M / crossing.speed_m_s)
+
+
 def static_crossing(params, crossing: Crossing, settings: MujocoSettings) -> tuple[CrossingModel, float]:
     """The model in its static start at a stable step; and the transition's spectral radius."""
     step = settings.first_step_s
@@ -134,7 +151,12 @@ def static_crossing(params, crossing: Crossing, settings: MujocoSettings) -> tup
 def simulate_crossing(params, crossing: Crossing, settings: MujocoSettings = MujocoSettings()) -> Response:
     """The crossing; the shared Response (for a one-point verification load, the front tire stays empty)."""
     crossing.check_start(params)
-    settings = dataclasses.replace(settings, duration_s=crossing.duration_s)
+    largest = crossing_largest_step_s(crossing)
+    if settings.step_s is not None and settings.step_s > largest * (1 + 1e-9):
+        raise ValueError(f"step_s = {settings.step_s} s: expected at most {largest:.4g} s for a crossing at "
+                         f"{crossing.speed_m_s} m/s (multibody/mujoco/crossing.py, crossing_largest_step_s)")
+    settings = dataclasses.replace(settings, duration_s=crossing.duration_s,
+                                   max_step_s=min(settings.max_step_s, largest))
     model, radius = static_crossing(params, crossing, settings)
     m, d = model.model, model.data
     d.qvel[model.carriage.dofadr[0]] = crossing.speed_m_s

@@ -40,7 +40,6 @@ MIN_STEP_S = 1e-7             # the automatic step gives up below this
 STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
 GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
 VEHICLE_POINTS = ("front_wheel", "rear_wheel", "body_front", "body_rear")  # sites of the span outputs' vehicle
-HEALTH_STRIDE = 25            # MuJoCo's warnings are checked every this many output samples (and at the end)
 
 
 @dataclass(frozen=True)
@@ -337,8 +336,7 @@ def sampled_steps(m, d, count: int, steps_per_sample: int):
     velocities, constraint forces of that instant); between samples, steps_per_sample Euler steps.
 
     The sample's forward evaluation is its first step's (mj_Euler integrates from it), so
-    sampling costs no evaluation of its own; the health check runs every HEALTH_STRIDE
-    samples and at the last.
+    sampling costs no evaluation of its own; the health check runs at every sample.
     """
     if m.opt.integrator != mujoco.mjtIntegrator.mjINT_EULER:
         raise EngineError(ENGINE, d.time, "sampled_steps integrates with mj_Euler: the model's integrator must be Euler")
@@ -346,8 +344,7 @@ def sampled_steps(m, d, count: int, steps_per_sample: int):
         if k and steps_per_sample > 1:
             mujoco.mj_step(m, d, nstep=steps_per_sample - 1)
         mujoco.mj_forward(m, d)
-        if k % HEALTH_STRIDE == 0 or k == count - 1:
-            _check_health(m, d)  # reading MuJoCo's warnings costs ~0.1 ms: not at every sample
+        _check_health(m, d)
         yield k
         if k < count - 1:
             mujoco.mj_Euler(m, d)
@@ -372,13 +369,13 @@ def span_histories(bump: BumpModel, record: dict) -> SpanHistories:
 
 def _check_health(m, d) -> None:
     """An EngineError on a non-finite state or on any MuJoCo warning so far (MuJoCo resets the state on a
-    bad acceleration and only warns: a warning is a failure, caught within HEALTH_STRIDE samples)."""
+    bad acceleration and only warns: a warning is a failure, caught at the sample it happened before)."""
     if not np.all(np.isfinite(d.qpos)):
         raise EngineError(ENGINE, d.time, "the state became non-finite (unstable step?)")
-    for kind, warning in enumerate(d.warning):
-        if warning.number:
-            name = mujoco.mjtWarning(kind).name
-            raise EngineError(ENGINE, d.time, f"MuJoCo warning {name} (count {warning.number})")
+    counts = d.warning.number  # one array read (~1 us; a loop over the warnings costs ~0.1 ms)
+    if counts.any():
+        kind = int(np.flatnonzero(counts)[0])
+        raise EngineError(ENGINE, d.time, f"MuJoCo warning {mujoco.mjtWarning(kind).name} (count {counts[kind]})")
 
 
 def _response(bump: BumpModel, record: dict, spectral_radius: float) -> Response:
