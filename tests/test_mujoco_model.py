@@ -213,3 +213,17 @@ def test_sampling_reuses_the_steps_forward_pass(section41):
                 mujoco.mj_step(m, d, nstep=4)
                 plain.append(d.qpos.copy())
     assert np.max(np.abs(np.array(states) - np.array(plain))) < 1e-12
+
+
+def test_the_static_state_is_solved_exactly_whatever_the_stepping_solver(section41):
+    """A 30 m girder with a 39 t truck (a shipped-sweep case): with PGS's tolerance in its finite differences
+    the static Newton did not converge; the static phases use MuJoCo's Newton solver, so both stepping solvers
+    start from the same state (1e-9)."""
+    heavy = replaced(replaced(section41, "bridge", span_m=30.48, cross_section_area_m2=1.6157,
+                              second_moment_of_area_m4=0.1334, damping_ratio=0.0279),
+                     "vehicle", body_mass_kg=39339.0)
+    heavy = replaced(heavy, "test", rear_axle_position_m=15.24)
+    pgs, newton = (simulate_drop(heavy, 0.1, MujocoSettings(solver=solver, duration_s=0.05))
+                   for solver in ("PGS", "Newton"))
+    assert pgs.midspan_deflection_m[0] == pytest.approx(newton.midspan_deflection_m[0], rel=1e-9)
+    assert pgs.peak_midspan_deflection_m == pytest.approx(newton.peak_midspan_deflection_m, rel=1e-6)

@@ -10,6 +10,7 @@ off, contacts on) and the system is stepped in blocks, one block per output samp
 """
 
 import math
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 
 import mujoco
@@ -193,14 +194,36 @@ class BumpModel:
         return compressions
 
 
+@contextmanager
+def exact_constraint_solver(m):
+    """MuJoCo's Newton solver inside the block (exact for these few constraint rows), the model's own after.
+
+    The static state, the tire calibration and the stability check difference forces at
+    steps of 1e-7 .. 1e-6: PGS's iteration tolerance would be noise there (the static
+    Newton on a 30 m girder with a 39 t truck did not converge), while in the stepping
+    it only moves the histories by 1e-6 of their peaks (tests).
+    """
+    saved = m.opt.solver
+    m.opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    try:
+        yield
+    finally:
+        m.opt.solver = saved
+
+
 def calibrate_tires(bump: BumpModel) -> dict[str, tuple[float, float]]:
     """Direct solref (-k', -b') per contact tire whose force is k_a penetration + c_a rate [N].
 
     The contact force is linear in solref's stiffness and damping entries (the solver's
     a0 term cancels in differences), so two probes per tire each give the force per unit
-    entry at the actual inverse mass and impedance of the contact. The other wheel is
-    lifted clear of the deck while one tire is probed.
+    entry at the actual inverse mass and impedance of the contact (Newton's exact forces).
+    The other wheel is lifted clear of the deck while one tire is probed.
     """
+    with exact_constraint_solver(bump.model):
+        return _probed_solrefs(bump)
+
+
+def _probed_solrefs(bump: BumpModel) -> dict[str, tuple[float, float]]:
     m, d = bump.model, bump.data
     saved_qpos, saved_flags = d.qpos.copy(), m.opt.disableflags
     saved_stiffness = m.tendon_stiffness.copy()
@@ -245,6 +268,11 @@ def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE) -> int:
     """
     d.qvel[:] = 0.0
     dofs = np.arange(m.nv) if dofs is None else np.asarray(dofs)
+    with exact_constraint_solver(m):
+        return _newton_static(m, d, dofs, tolerance_m)
+
+
+def _newton_static(m, d, dofs, tolerance_m: float) -> int:
     for iteration in range(1, STATIC_MAX_ITERATIONS + 1):
         mujoco.mj_forward(m, d)
         residual = d.qacc[dofs].copy()
@@ -267,7 +295,8 @@ def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE) -> int:
 def transition_spectral_radius(m, d) -> float:
     """Largest |eigenvalue| of the one-step transition matrix at the current state (> 1: unstable)."""
     transition = np.zeros((2 * m.nv, 2 * m.nv))
-    mujoco.mjd_transitionFD(m, d, 1e-6, True, transition, None, None, None)
+    with exact_constraint_solver(m):
+        mujoco.mjd_transitionFD(m, d, 1e-6, True, transition, None, None, None)
     return float(np.max(np.abs(np.linalg.eigvals(transition))))
 
 
