@@ -114,12 +114,13 @@ def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, spee
 
 
 def test_a_crossing_step_beyond_the_foot_rule_is_refused(section41):
-    """20 km/h: the foot may travel 0.7 mm a step, so 0.25 ms (1.4 mm, +25 % in peak moment) is refused."""
+    """30 km/h: the foot may travel 0.7 mm a step, so 0.1 ms (0.83 mm; at 20 km/h 1.1 mm cost +6 % in peak
+    moment) is refused before any computation, with the largest step allowed."""
     from multibody.mujoco import MujocoSettings
     from multibody.mujoco.crossing import simulate_crossing
 
-    with pytest.raises(ValueError, match=r"step_s = 0\.00025 s: expected at most 0\.000126 s"):
-        simulate_crossing(section41, Crossing(20 / 3.6, 0.5, 1.0), MujocoSettings(step_s=2.5e-4))
+    with pytest.raises(ValueError, match=r"step_s = 0\.0001 s: expected at most 8\.4e-05 s for a crossing at 8\.333"):
+        simulate_crossing(section41, Crossing(8.333, 0.5, 1.0), MujocoSettings(step_s=1e-4))
 
 
 @pytest.mark.parametrize("make, message", [

@@ -28,10 +28,10 @@ TIRES = ("front", "rear")
 START_PENETRATION_M = 1e-5
 CONTACT_STATIC_TOLERANCE_M = 1e-9  # a foot on two link boxes leaves finite-difference noise near 1e-11 m
 CONTACT_STABILITY_TOLERANCE = 1e-4 # a foot over a hinge (two link boxes) shows a radius of 1 + 2e-5
-CROSSING_MAX_STEP_S = 1e-3 / 6  # the crossing's step, at most (the foot contact's time constant is 8 steps):
-                                # 10 km/h over the h = 0.25 m block: +0.07 % in peak moment against 0.1 ms, +0.9 %
-                                # at 0.25 ms
-FOOT_TRAVEL_PER_STEP_M = 7e-4   # and at most this far a step (a third of the 2 mm foot): 20 km/h over the block
+CROSSING_MAX_STEP_S = 1e-3 / 8  # the crossing's step, at most: the step converged against 0.1 ms (the foot
+                                # contact's time constant is 8 steps): a sprung mass at 10 km/h +0.39 % at 1/6 ms,
+                                # -0.01 % at 1/8 ms; the block at 10 km/h (h = 0.25 m) +0.9 % in moment at 0.25 ms
+FOOT_TRAVEL_PER_STEP_M = 7e-4   # and at most this far a step (about a third of the 2 mm foot): 20 km/h over the block
                                 # +0.3 % at 0.69 mm (0.125 ms), +6 % at 1.1 mm, +25 % at 1.4 mm
 
 
@@ -119,7 +119,7 @@ class CrossingModel:
 def crossing_largest_step_s(crossing: Crossing) -> float:
     """The largest step the foot contact is validated at [s]: min(CROSSING_MAX_STEP_S, FOOT_TRAVEL_PER_STEP_M / v).
 
-    Measured on the Section 4.1 block crossings (h = 0.25 m, vertical edge): the step
+    Measured on the Section 4.1 block crossings (h = 0.25 m, vertical edge) and a sprung mass: the step
     that resolves the foot's contact in time (its solref time constant is 8 steps) and
     its passage over the edge and the link boxes' joints in space. Below about 0.06 ms a
     foot on a tire spring is unstable (transition radius 1.009): at 30 km/h (0.083 ms)
