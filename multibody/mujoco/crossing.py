@@ -88,16 +88,17 @@ class CrossingModel:
             self.data.xfrc_applied[body, 2] = -(load.force_N - FOOT_MASS_KG * self.params.test.gravity_m_s2)
 
     def tire_forces_N(self) -> dict[str, float]:
-        """Vertical force of each foot on the road (its contact normal forces' vertical parts)."""
-        m, d = self.model, self.data
-        forces = {t: 0.0 for t in TIRES}
+        """Vertical force of each foot on the road: its contacts' normal forces (frictionless, condim 1: one
+        constraint row each, efc_force) times the normal's vertical component."""
+        d = self.data
         owner = {geom: tire for tire, geom in self.feet.items()}
-        wrench = np.zeros(6)
+        forces = {t: 0.0 for t in TIRES}
         for i in range(d.ncon):
-            tire = next((owner[g] for g in d.contact.geom[i] if g in owner), None)
-            if tire is not None:
-                mujoco.mj_contactForce(m, d, i, wrench)
-                forces[tire] += wrench[0] * abs(d.contact.frame[i][2])
+            contact = d.contact[i]
+            first, second = contact.geom
+            tire = owner.get(first) or owner.get(second)
+            if tire:
+                forces[tire] += float(d.efc_force[contact.efc_address]) * abs(float(contact.frame[2]))
         return forces
 
     def tire_compressions_m(self, forces) -> dict[str, float]:
