@@ -109,16 +109,16 @@ def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     N^-2) and the two-sided front tire; the reference is 60 links at 25 us without armature (Newton)."""
     from multibody.mujoco import MujocoSettings, simulate_drop
 
-    reference = simulate_drop(params, 0.25, MujocoSettings(link_count=60, max_step_s=2.5e-5, hinge_armature_ratio=0.0,
+    reference = simulate_drop(params, 0.25, MujocoSettings(link_count=60, max_step_s=2.5e-5, curvature_armature_ratio=0.0,
                                                            solver="Newton"))
-    previous = dict(link_count=30, hinge_armature_ratio=0.0, solver="Newton", max_step_s=1e-4)
+    previous = dict(link_count=30, curvature_armature_ratio=0.0, solver="Newton", max_step_s=1e-4)
     rows = []
     for label, settings in (("default (34 links, armature 2.5, PGS)", MujocoSettings()),
                             ("previous default (30 links, no armature, Newton)", MujocoSettings(**previous)),
                             ("default with the Newton solver", MujocoSettings(solver="Newton")),
-                            ("default without armature (its own stable step)", MujocoSettings(hinge_armature_ratio=0.0)),
+                            ("default without armature (its own stable step)", MujocoSettings(curvature_armature_ratio=0.0)),
                             ("20 links, no armature, max step 0.5 ms", MujocoSettings(link_count=20, max_step_s=5e-4,
-                                                                                     hinge_armature_ratio=0.0)),
+                                                                                     curvature_armature_ratio=0.0)),
                             ("front tire two-sided", MujocoSettings(front_tire="two_sided"))):
         seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
         response = simulate_drop(params, 0.25, settings)

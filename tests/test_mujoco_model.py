@@ -83,8 +83,8 @@ def test_phi_scales_the_moment_not_the_definition(section41):
     (dict(output_step_s=1.5e-4, step_s=1e-4), "multiple of step_s"),
     (dict(beam_damping="rayleigh"), "beam_damping"),
     (dict(front_tire="sticky"), "front_tire"),
-    (dict(hinge_armature_ratio=-1.0), "hinge_armature_ratio = -1.0"),
-    (dict(hinge_armature_ratio=float("nan")), "hinge_armature_ratio = nan"),
+    (dict(curvature_armature_ratio=-1.0), "curvature_armature_ratio = -1.0"),
+    (dict(curvature_armature_ratio=float("nan")), "curvature_armature_ratio = nan"),
     (dict(solver="CG"), "solver = 'CG'"),
 ])
 def test_bad_settings_are_refused(settings, message):
@@ -160,26 +160,29 @@ def test_height_at_or_above_axle_spacing_is_refused_before_any_computation(secti
         simulate_drop(section41, 4.27)
 
 
-def test_hinge_armature_moves_the_low_modes_as_its_formula_says(section41):
-    """Selective mass scaling (mjcf.hinge_armature_kg_m2): mode n's frequency falls by half its kinetic-energy
-    share beta pi^4 n^4 / (12 N^4), i.e. 8e-6 on mode 1 and 5e-3 on mode 5 of the default chain; the bound is
-    10 % of that shift (the chain is not quite uniform: hinges at the axles)."""
+def test_curvature_armature_moves_the_low_modes_as_its_formula_says(section41):
+    """Selective mass scaling (mjcf.curvature_armature_mjcf): mode n's frequency falls by half its kinetic-energy
+    share beta pi^4 n^4 / (12 N^4) (2 sin(n pi / (2 N)))^4: 4e-5 on mode 5, 4e-3 on mode 9 of the default chain.
+    Bound: 10 % of that shift on modes 3-9 (below mode 3 the shift, < 1e-6, is finite-difference noise); modes
+    1-2 move by less than 1e-6."""
     undamped = replaced(section41, "bridge", damping_ratio=0.0)
     fine = dict(max_step_s=5e-5)  # stable with and without the armature
-    beta, links = MujocoSettings().hinge_armature_ratio, MujocoSettings().link_count
-    plain = beam_natural_frequencies_hz(undamped, MujocoSettings(hinge_armature_ratio=0.0, **fine), 5)
-    scaled = beam_natural_frequencies_hz(undamped, MujocoSettings(**fine), 5)
-    modes = np.arange(1, 6)
-    predicted = -beta * math.pi**4 * modes**4 / (24 * links**4)
-    assert scaled / plain - 1 == pytest.approx(predicted, rel=0.1)
+    beta, links = MujocoSettings().curvature_armature_ratio, MujocoSettings().link_count
+    plain = beam_natural_frequencies_hz(undamped, MujocoSettings(curvature_armature_ratio=0.0, **fine), 9)
+    scaled = beam_natural_frequencies_hz(undamped, MujocoSettings(**fine), 9)
+    modes = np.arange(1, 10)
+    predicted = -beta * math.pi**4 * modes**4 / (24 * links**4) * (2 * np.sin(modes * math.pi / (2 * links)))**4
+    shift = scaled / plain - 1
+    assert shift[2:] == pytest.approx(predicted[2:], rel=0.1)
+    assert np.all(np.abs(shift[:2]) < 1e-6)
 
 
-def test_hinge_armature_makes_the_default_step_stable(section41):
+def test_curvature_armature_makes_the_default_step_stable(section41):
     """Without the armature the default chain is unstable at the default largest step (its zig-zag mode,
-    omega^2 = 48 EI / (m dx^4), needs omega dt < 2); with it (omega / sqrt(1 + 4 beta)) the step is stable."""
+    omega^2 = 48 EI / (m dx^4), needs omega dt < 2); with it the step is stable."""
     step = dict(step_s=MujocoSettings().max_step_s, duration_s=0.01)
     with pytest.raises(EngineError, match="unstable"):
-        simulate_drop(section41, 0.2, MujocoSettings(hinge_armature_ratio=0.0, **step))
+        simulate_drop(section41, 0.2, MujocoSettings(curvature_armature_ratio=0.0, **step))
     response = simulate_drop(section41, 0.2, MujocoSettings(**step))
     assert response.settings["transition_spectral_radius"] <= 1.0 + 1e-6
 

@@ -23,7 +23,7 @@ def main(argv=None) -> None:
     parser.add_argument("--links", type=int, default=defaults.link_count, help="links in the beam chain")
     parser.add_argument("--step", type=float, default=None,
                         help=f"time step [s] (default: the largest stable step up to {defaults.max_step_s * 1e3:g} ms)")
-    parser.add_argument("--armature-ratio", type=float, default=defaults.hinge_armature_ratio, metavar="BETA",
+    parser.add_argument("--armature-ratio", type=float, default=defaults.curvature_armature_ratio, metavar="BETA",
                         help="hinge armature as BETA x the link's rotational inertia (0: none; lowers the chain's "
                              "highest mode so that a larger step is stable)")
     parser.add_argument("--solver", choices=SOLVERS, default=defaults.solver, help="MuJoCo's constraint solver")
@@ -37,7 +37,7 @@ def main(argv=None) -> None:
     try:
         settings = MujocoSettings(link_count=args.links, step_s=args.step, duration_s=args.duration,
                                   output_step_s=args.output_step, beam_damping=args.beam_damping,
-                                  front_tire=args.front_tire, hinge_armature_ratio=args.armature_ratio,
+                                  front_tire=args.front_tire, curvature_armature_ratio=args.armature_ratio,
                                   solver=args.solver)
         if args.export:
             Path(args.export).write_text(viewer_mjcf(params, args.height or 0.0, settings))

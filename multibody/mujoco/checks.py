@@ -4,8 +4,8 @@ import mujoco
 import numpy as np
 
 from .mjcf import (
-    CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n, beam_mjcf, body_name, chain_layout, damper_anchors_mjcf,
-    damper_tendons_mjcf,
+    CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n, beam_mjcf, body_name, chain_layout, curvature_armature_mjcf,
+    damper_anchors_mjcf, damper_tendons_mjcf,
 )
 from .model import solve_static
 
@@ -23,10 +23,11 @@ def beam_model(params, settings):
     dampers = settings.beam_damping == "mass_proportional" and zeta > 0
     xml = f"""<mujoco>
   <option timestep="{_n(step)}" integrator="Euler" solver="{settings.solver}"/>
-  <worldbody>{beam_mjcf(params, layout, zeta, settings.beam_damping, settings.hinge_armature_ratio)}{damper_anchors_mjcf(layout) if dampers else ""}</worldbody>
+  <worldbody>{beam_mjcf(params, layout, zeta, settings.beam_damping)}{damper_anchors_mjcf(layout) if dampers else ""}</worldbody>
   <equality><connect body1="{body_name(0)}" anchor="{_n(-layout.lengths_m[0])} 0 0"
     solref="{_n(CONNECT_TIMECONST_STEPS * step)} 1" solimp="{NEAR_HARD_IMPEDANCE} {NEAR_HARD_IMPEDANCE} 0.001"/></equality>
-  <tendon>{damper_tendons_mjcf(params, layout, zeta) if dampers else ""}</tendon>
+  <tendon>{damper_tendons_mjcf(params, layout, zeta) if dampers else ""}
+    {curvature_armature_mjcf(params, layout, settings.curvature_armature_ratio)}</tendon>
 </mujoco>"""
     model = mujoco.MjModel.from_xml_string(xml)
     return model, mujoco.MjData(model), layout

@@ -25,6 +25,7 @@ from models.scenario import Crossing, MovingForce, SprungMass
 
 from .mjcf import (
     BODY_HEIGHT_M, CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, WHEEL_HEIGHT_M, ChainLayout, _n, beam_mjcf,
+    curvature_armature_mjcf,
     body_name, damper_anchors_mjcf, damper_tendons_mjcf,
 )
 
@@ -148,7 +149,7 @@ def crossing_mjcf(params, layout: ChainLayout, crossing: Crossing, step_s: float
     """The whole MJCF document of the crossing (settings: the MujocoSettings' chain and solver)."""
     zeta = params.bridge.damping_ratio
     beam_damping = settings.beam_damping
-    beam = beam_mjcf(params, layout, zeta, beam_damping, settings.hinge_armature_ratio)
+    beam = beam_mjcf(params, layout, zeta, beam_damping)
     per_link, world = deck_geoms(layout, crossing, params.bridge.span_m)
     for link, extra in per_link.items():
         marker = f'<site name="{body_name(link)}_end" pos="0 0 0"/>'
@@ -177,6 +178,7 @@ def crossing_mjcf(params, layout: ChainLayout, crossing: Crossing, step_s: float
   <tendon>
     {suspension_mjcf(params, crossing)}
     {damper_tendons_mjcf(params, layout, zeta) if mass_dampers else ""}
+    {curvature_armature_mjcf(params, layout, settings.curvature_armature_ratio)}
   </tendon>
   <actuator>
     <velocity name="drive" joint="carriage_x" kv="{_n(KV_PER_MASS * max(moving_mass, _on_carriage(params, crossing) + 1.0))}"/>

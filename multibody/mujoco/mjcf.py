@@ -18,8 +18,8 @@ Plane x-z (x along the span from the pin, z up); every hinge turns about +y.
   tendons (two-sided): `obstacle` holds the rear tire on the obstacle of height h,
   `front_tire_static` the front tire on the deck; release turns them off and the
   contacts on. With front_tire = "two_sided" the front tire stays a tendon.
-- Hinge armature (hinge_armature_kg_m2): selective mass scaling of the curvature rate,
-  which lowers the chain's highest mode so that a larger step is stable.
+- Curvature armature (curvature_armature_mjcf): selective mass scaling of the chain's
+  shortest waves, which caps its highest modes so that a larger step is stable.
 - Solver: PGS (SOLVER); with the pin and two frictionless contacts (5 rows) it reaches
   the same forces as Newton (tests: histories within 1e-6) without Newton's dense
   factorisation per step (-20 % per step).
@@ -89,35 +89,44 @@ def body_name(link: int) -> str:
     return f"link{link}"
 
 
-def hinge_armature_kg_m2(params, layout: ChainLayout, armature_ratio: float) -> np.ndarray:
-    """Selective mass scaling of each interior hinge: beta (m/phi) dx^3 / 12, dx the mean of its two links.
+def curvature_armature_mjcf(params, layout: ChainLayout, armature_ratio: float) -> str:
+    """Selective mass scaling: fixed tendons on the second difference of the hinge angles,
+    q_{i-1} - 2 q_i + q_{i+1} (i = 2 .. N-2), each with armature beta (m/phi) dx^3 / 12
+    (dx the mean of hinge i's two links); "" for beta = 0.
 
-    The inertia acts on the hinge's relative rotation only, i.e. on the chain's curvature
-    rate, not on its translation or its rigid rotation. On a uniform chain of N links it
-    adds to mode n's kinetic energy the share beta pi^4 n^4 / (12 N^4) (2e-5 beta for mode
-    1 of 30 links) and lowers the highest (zig-zag) mode, omega_max^2 = 48 EI / (m dx^4) at
-    beta = 0, by the factor sqrt(1 + 4 beta): the largest stable Euler step grows by that
-    factor.
+    The inertia acts on how fast the curvature's second difference changes: nothing on
+    the chain's translation, its rigid rotation or a uniform curvature. On a uniform
+    chain of N links mode n (hinge angles ~ sin(n pi i / N)) gains the kinetic-energy
+    share beta pi^4 n^4 / (12 N^4) (2 sin(n pi / (2 N)))^4, so its frequency falls by half
+    that: 4e-5 on mode 5, 1e-3 on mode 8 of 34 links at beta = 0.5; the zig-zag mode
+    (omega^2 = 48 EI / (m dx^4) without it) and its neighbours are capped, so a larger
+    Euler step is stable. (An armature on the hinges themselves, the share without the
+    sine factor, moved mode 5 by 0.5 % and the undamped peak moment by -0.7 %.)
     """
+    if armature_ratio == 0.0:
+        return ""
     mass_per_length, _ = equivalent_beam(params)
     lengths = layout.lengths_m
-    mean = 0.5 * (lengths[:-1] + lengths[1:])
-    return armature_ratio * mass_per_length * mean ** 3 / 12.0
+    count = len(lengths)
+    tendons = []
+    for i in range(2, count - 1):
+        dx = 0.5 * (lengths[i - 1] + lengths[i])
+        inertia = armature_ratio * mass_per_length * dx ** 3 / 12.0
+        tendons.append(f'<fixed name="curvature{i}" armature="{_n(inertia)}"><joint joint="hinge{i - 1}" coef="1"/>'
+                       f'<joint joint="hinge{i}" coef="-2"/><joint joint="hinge{i + 1}" coef="1"/></fixed>')
+    return "\n    ".join(tendons)
 
 
-def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: str,
-              armature_ratio: float = 0.0) -> str:
+def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: str) -> str:
     """The chain: bodies nested from the roller (last link) down to the pinned first link.
 
     With "stiffness_proportional" the hinges carry d = 2 zeta k / omega_1, so mode 1 has
     the damping ratio zeta and mode n about zeta omega_n / omega_1; with
     "mass_proportional" the hinges are undamped (the dampers are in damper_tendons_mjcf)
-    and each link carries a site "damper{j}" at its mass centre. armature_ratio: beta of
-    hinge_armature_kg_m2 (0: none).
+    and each link carries a site "damper{j}" at its mass centre.
     """
     mass_per_length, bending = equivalent_beam(params)
     stiffness = layout.hinge_stiffness_Nm_rad(bending)
-    armature = hinge_armature_kg_m2(params, layout, armature_ratio)
     omega_1 = params.bridge.natural_frequency_rad_s(1)
     hinge_damping_ratio = damping_ratio if beam_damping == "stiffness_proportional" else 0.0
     lengths = layout.lengths_m
@@ -133,7 +142,7 @@ def beam_mjcf(params, layout: ChainLayout, damping_ratio: float, beam_damping: s
             pos = f"{_n(-lengths[j + 1])} 0 0"
             k = stiffness[j]
             joints = (f'<joint name="hinge{j + 1}" type="hinge" axis="0 1 0" stiffness="{_n(k)}" '
-                      f'damping="{_n(2.0 * hinge_damping_ratio * k / omega_1)}" armature="{_n(armature[j])}"/>')
+                      f'damping="{_n(2.0 * hinge_damping_ratio * k / omega_1)}"/>')
         mass = mass_per_length * lengths[j]
         inertia = mass * lengths[j] ** 2 / 12.0
         parts.append(
@@ -236,7 +245,7 @@ def model_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, beam
     With front_tire = "two_sided" there is no front contact pair (the tendon stays).
     """
     zeta = params.bridge.damping_ratio
-    beam = beam_mjcf(params, layout, zeta, beam_damping, armature_ratio)
+    beam = beam_mjcf(params, layout, zeta, beam_damping)
     for link, extra in deck_attachments_mjcf(params, layout).items():
         marker = f'<site name="{body_name(link)}_end" pos="0 0 0"/>'
         beam = beam.replace(marker, marker + extra, 1)
@@ -277,6 +286,7 @@ Beam: m/phi and EI/phi (phi = distribution coefficient); girder moment = phi x h
   <tendon>
     {tendons_mjcf(params, height_m)}
     {dampers}
+    {curvature_armature_mjcf(params, layout, armature_ratio)}
   </tendon>
   <contact>
     {pair("front", "front tire k_a1, c_a1") if front_tire == "compression_only" else ""}

@@ -36,7 +36,7 @@ PROBE_PENETRATION_M = 1e-2
 PROBE_RATE_M_S = 1.0
 PROBE_LIFT_M = 0.2            # the other wheel is held this far above the deck while one tire is probed
 FIRST_STEP_S = 2.5e-4         # the automatic step starts at max_step_s (default this), or just below
-HINGE_ARMATURE_RATIO = 2.5    # beta of mjcf.hinge_armature_kg_m2: 34 links stable at 0.25 ms on Sec. 4.1
+CURVATURE_ARMATURE_RATIO = 0.5  # beta of mjcf.curvature_armature_mjcf: 34 links at 0.25 ms on Sec. 4.1 (from 0.3)
 MIN_STEP_S = 1e-7             # the automatic step gives up below this
 STABILITY_TOLERANCE = 1e-6    # an undamped system's spectral radius is 1 up to finite-difference round-off
 GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire gap
@@ -61,7 +61,7 @@ class MujocoSettings:
     front_tire: str = "compression_only"
     acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
     span_outputs: bool = False  # deflection and moment at every span station (models/span.py), linear between hinges
-    hinge_armature_ratio: float = HINGE_ARMATURE_RATIO  # selective mass scaling (mjcf.hinge_armature_kg_m2); 0: none
+    curvature_armature_ratio: float = CURVATURE_ARMATURE_RATIO  # mass scaling (mjcf.curvature_armature_mjcf); 0: none
     solver: str = "PGS"         # MuJoCo's constraint solver: "PGS" or "Newton" (the same forces, tests)
 
     def __post_init__(self):
@@ -79,8 +79,8 @@ class MujocoSettings:
                 raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
         if self.beam_damping not in BEAM_DAMPING:
             raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
-        if not (math.isfinite(self.hinge_armature_ratio) and self.hinge_armature_ratio >= 0):
-            raise ValueError(f"hinge_armature_ratio = {self.hinge_armature_ratio}: expected a finite number >= 0")
+        if not (math.isfinite(self.curvature_armature_ratio) and self.curvature_armature_ratio >= 0):
+            raise ValueError(f"curvature_armature_ratio = {self.curvature_armature_ratio}: expected a finite number >= 0")
         if self.solver not in SOLVERS:
             raise ValueError(f"solver = {self.solver!r}: expected one of {SOLVERS}")
         if self.front_tire not in TIRE_LAWS:
@@ -106,7 +106,7 @@ def bump_mjcf(params, layout: ChainLayout, height_m: float, step_s: float, setti
     """The drop's MJCF document under these settings (contact_solrefs: calibrated ones, else placeholders)."""
     return model_mjcf(params, layout, height_m, step_s, settings.beam_damping, settings.front_tire,
                       contact_solrefs=contact_solrefs, contact_impedance=CONTACT_IMPEDANCE,
-                      armature_ratio=settings.hinge_armature_ratio, solver=settings.solver)
+                      armature_ratio=settings.curvature_armature_ratio, solver=settings.solver)
 
 
 class BumpModel:
