@@ -104,7 +104,7 @@ def _exudyn_fast_s(repeats: int) -> float:
 
 
 def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
-    """MuJoCo: the default (34 links, hinge armature, PGS, the largest stable step <= 0.25 ms) against the
+    """MuJoCo: the default (34 links, curvature armature, PGS, the largest stable step <= 0.25 ms) against the
     previous default, each speed measure alone, 20 links at its own stable step (the chain's error falls as
     N^-2) and the two-sided front tire; the reference is 60 links at 25 us without armature (Newton)."""
     from multibody.mujoco import MujocoSettings, simulate_drop
@@ -113,7 +113,7 @@ def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
                                                            solver="Newton"))
     previous = dict(link_count=30, curvature_armature_ratio=0.0, solver="Newton", max_step_s=1e-4)
     rows = []
-    for label, settings in (("default (34 links, armature 2.5, PGS)", MujocoSettings()),
+    for label, settings in (("default (34 links, curvature armature 0.5, PGS)", MujocoSettings()),
                             ("previous default (30 links, no armature, Newton)", MujocoSettings(**previous)),
                             ("default with the Newton solver", MujocoSettings(solver="Newton")),
                             ("default without armature (its own stable step)", MujocoSettings(curvature_armature_ratio=0.0)),

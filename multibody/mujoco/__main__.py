@@ -24,8 +24,8 @@ def main(argv=None) -> None:
     parser.add_argument("--step", type=float, default=None,
                         help=f"time step [s] (default: the largest stable step up to {defaults.max_step_s * 1e3:g} ms)")
     parser.add_argument("--armature-ratio", type=float, default=defaults.curvature_armature_ratio, metavar="BETA",
-                        help="hinge armature as BETA x the link's rotational inertia (0: none; lowers the chain's "
-                             "highest mode so that a larger step is stable)")
+                        help="armature on the hinge angles' second differences, BETA x a link's rotational inertia "
+                             "(0: none; caps the chain's highest modes so that a larger step is stable)")
     parser.add_argument("--solver", choices=SOLVERS, default=defaults.solver, help="MuJoCo's constraint solver")
     parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
     parser.add_argument("--output-step", type=float, default=defaults.output_step_s, help="output interval [s]")
