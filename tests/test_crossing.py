@@ -19,7 +19,7 @@ from models.errors import ParameterError
 from models.scenario import Crossing, Drop, MovingForce, Obstacle, SprungMass
 
 FORCE_N = 1e5
-CLOSED_FORM_DAF = 2e-3    # the engines' discretisations (40 elements, 30 links, 10-20 modes) on the amplification
+CLOSED_FORM_DAF = 2e-3    # the engines' discretisations (40 elements, 34 links, 10-20 modes) on the amplification
 SLOW_SPEED_M_S = 0.02
 SLOW_LIMIT = 3e-3         # the creep (0.02 m/s over the 1 s to the peak) and a 2 mm foot radius in MuJoCo
 ENGINES_AGREE = 1e-2      # the issue's bound on the engines' peak deflection in the report's crossings
