@@ -29,6 +29,10 @@ ASSUMPTIONS = (  # what the code assumes for every bridge (case-specific assumpt
      "default); stiffness-proportional shown as a sensitivity on the damping page"),
     ("Engine tires", "Eq. 2", "both tires compression-only in both engines (a force only while compressed and "
      "compressive: a wheel can leave the deck); the method's attached readings keep both on (tension flagged)"),
+    ("MuJoCo mass scaling", "-", "an armature on the chain's curvature second differences (curvature_armature_ratio "
+     "in the engine's settings) makes its step 2.5-4 x larger: mode n falls by beta pi^4 n^4 / (24 N^4) "
+     "(2 sin(n pi / 2N))^4 (4e-5 on mode 5 of 34 links at beta 0.5); the sampled peak moment scatters by a few "
+     "tenths of a per cent with any change of links, step or beta (undamped high modes)"),
 )
 
 

@@ -103,6 +103,7 @@ def test_quick_report_end_to_end(quick_report):
     for key in ("peaks", "errors", "claims", "limit", "modal_convergence", "energy_audit", "correction_ladder",
                 "damping", "damping_law", "contact", "flags", "audit", "parameters", "verdict"):
         assert data[key], key
+    assert "MuJoCo mass scaling" in [row["what"] for row in data["assumptions"]]  # the engine's numerical choice
     manifest = json.loads((folder / "manifest.json").read_text())["files"]
     assert set(manifest) == {p.name for p in folder.iterdir()} - {"manifest.json"}
 
