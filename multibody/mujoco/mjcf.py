@@ -20,9 +20,10 @@ Plane x-z (x along the span from the pin, z up); every hinge turns about +y.
   contacts on. With front_tire = "two_sided" the front tire stays a tendon.
 - Curvature armature (curvature_armature_mjcf): selective mass scaling of the chain's
   shortest waves, which caps its highest modes so that a larger step is stable.
-- Solver: PGS (SOLVER); with the pin and two frictionless contacts (5 rows) it reaches
-  the same forces as Newton (tests: histories within 1e-6) without Newton's dense
-  factorisation per step (-20 % per step).
+- Solver: PGS by default (SOLVERS; MujocoSettings.solver); with the pin and two
+  frictionless contacts (5 rows) it reaches the same forces as Newton (tests: histories
+  within 1e-6) without Newton's dense factorisation per step (-20 % per step). The
+  static phases use Newton (model.exact_constraint_solver).
 - Integrator "Euler": semi-implicit, joint (hinge) damping implicit. The chain's mass
   matrix is dense, so "implicitfast" with the dampers' tendon damping costs a dense
   factorisation per step (3x slower at 60 links) and gave a 0.06 % step error at
