@@ -12,13 +12,20 @@ def _heights(section) -> list[str]:
     return list(dict.fromkeys(h for by_height in section["models"].values() for h in by_height))
 
 
-def shapes_page(figure, data, _histories):
+def _span_section(figure, data):
+    """(the span section, its stations [m], its heights), or None with the page saying that no model gave any."""
     section = data["span"]
     if not section["models"]:
         text_block(figure, ["No model gave span outputs."], y=0.9)
+        return None
+    return section, np.array(section["stations_m"]), _heights(section)
+
+
+def shapes_page(figure, data, _histories):
+    found = _span_section(figure, data)
+    if found is None:
         return
-    stations = np.array(section["stations_m"])
-    heights = _heights(section)
+    section, stations, heights = found
     grid = figure.add_gridspec(2, len(heights), top=0.86, bottom=0.09, left=0.07, right=0.98, hspace=0.35, wspace=0.2)
     for column, h in enumerate(heights):
         top, bottom = figure.add_subplot(grid[0, column]), figure.add_subplot(grid[1, column])
@@ -43,12 +50,10 @@ def shapes_page(figure, data, _histories):
 
 
 def envelope_page(figure, data, _histories):
-    section = data["span"]
-    if not section["models"]:
-        text_block(figure, ["No model gave span outputs."], y=0.9)
+    found = _span_section(figure, data)
+    if found is None:
         return
-    stations = np.array(section["stations_m"])
-    heights = _heights(section)
+    section, stations, heights = found
     grid = figure.add_gridspec(1, len(heights), top=0.8, bottom=0.1, left=0.07, right=0.98, wspace=0.2)
     design = section["design_moment_Nm"]
     for column, h in enumerate(heights):

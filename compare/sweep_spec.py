@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import ParameterError
+from models.errors import ParameterError, check_known_keys
 from models.files import read_toml, resolve_named_file, sha256_of
 from models.loading import load_parameters
 from models.schema import KEYS_BY_PATH
@@ -176,9 +176,7 @@ def _flat(table: dict, prefix: str = "") -> dict:
 def _known(path, table, keys, where):
     if not isinstance(table, dict):
         raise ParameterError(f"{path}: [{where}] must be a table")
-    unknown = sorted(set(table) - set(keys))
-    if unknown:
-        raise ParameterError(f"{path}: unknown key {where}.{unknown[0]}; expected some of {', '.join(keys)}")
+    check_known_keys(path, table, keys, where)
 
 
 def _names(path, table, key, default) -> tuple[str, ...]:

@@ -15,7 +15,7 @@ another does not inherit the base's claims (they belong to the case that states 
 import math
 from dataclasses import dataclass
 
-from .errors import ParameterError
+from .errors import ParameterError, check_known_keys
 
 FIGURE_KEYS = ("deflection_histories", "modal_convergence")
 REFERENCE_KEYS = ("peak_deflection_engine_excess", "reduction_factor", "figures")
@@ -53,9 +53,7 @@ def parse_reference(path, table) -> Reference:
     """The [reference] table of `path`, validated; a ParameterError names the key and the value."""
     if not isinstance(table, dict):
         raise ParameterError(f"{path}: [reference] must be a table, got {table!r}")
-    unknown = sorted(set(table) - set(REFERENCE_KEYS))
-    if unknown:
-        raise ParameterError(f"{path}: unknown key reference.{unknown[0]}; expected some of {', '.join(REFERENCE_KEYS)}")
+    check_known_keys(path, table, REFERENCE_KEYS, "reference")
     claims = tuple(_claim(path, i, item) for i, item in enumerate(_list(path, table.get("peak_deflection_engine_excess", []))))
     factor, factor_source = None, ""
     if "reduction_factor" in table:
@@ -66,9 +64,7 @@ def parse_reference(path, table) -> Reference:
     figures = table.get("figures", {})
     if not isinstance(figures, dict) or not all(isinstance(v, str) for v in figures.values()):
         raise ParameterError(f"{path}: reference.figures = {figures!r}: expected a table of figure names (text)")
-    unknown = sorted(set(figures) - set(FIGURE_KEYS))
-    if unknown:
-        raise ParameterError(f"{path}: unknown key reference.figures.{unknown[0]}; expected some of {', '.join(FIGURE_KEYS)}")
+    check_known_keys(path, figures, FIGURE_KEYS, "reference.figures")
     return Reference(claims, factor, factor_source, tuple(sorted(figures.items())))
 
 

@@ -7,6 +7,7 @@ and what was expected, raised before any computation.
 from pathlib import Path
 
 from .distribution import PHI_DEFINITIONS
+from .errors import check_known_keys
 from .files import read_toml, resolve_named_file, sha256_of
 from .loading import check_number, unpack_entry
 from .schema import NON_NEGATIVE, POSITIVE, SHARE
@@ -35,9 +36,7 @@ class _Reader:
     def known(self, table, keys, where):
         if not isinstance(table, dict):
             raise SlabBridgeError(f"{self.path}: {where} = {table!r}: expected a table")
-        unknown = sorted(set(table) - set(keys))
-        if unknown:
-            raise SlabBridgeError(f"{self.path}: unknown key {where}.{unknown[0]}; expected some of {', '.join(keys)}")
+        check_known_keys(self.path, table, keys, where, SlabBridgeError)
 
     def raw(self, table, key, where):
         if key not in table:
