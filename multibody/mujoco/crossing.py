@@ -4,9 +4,10 @@
 
 The document is crossing_mjcf.py's. Procedure: the static state at the start (Newton on
 qacc = 0 over every degree of freedom but the carriage's, with the feet in contact), the
-step chosen as for the drop (the largest output_step / (n 2^k) <= max_step_s, and at
-most crossing_largest_step_s, whose one-step transition is stable there), then the carriage gets the speed and the system
-is stepped in blocks, one block per output sample.
+step chosen as for the drop (model.at_stable_step: the largest output_step / (n 2^k) <=
+max_step_s, and at most crossing_largest_step_s, whose one-step transition is stable
+there), then the carriage gets the speed and the system is stepped in blocks, one block
+per output sample.
 """
 
 import dataclasses
@@ -17,11 +18,11 @@ import numpy as np
 from models.response import Response
 from models.scenario import Crossing, MovingForce
 
-from ..common import EngineError, equivalent_beam, stations_with_nodes_at, engine_response
+from ..common import engine_response, equivalent_beam, stations_with_nodes_at
 from .crossing_mjcf import FOOT_MASS_KG, crossing_mjcf
 from .mjcf import ChainLayout, body_name
 from .model import (
-    ENGINE, MIN_STEP_S, MujocoSettings, sampled_steps, solve_static, transition_spectral_radius,
+    ENGINE, MujocoSettings, at_stable_step, sampled_steps, solve_static,
 )
 
 TIRES = ("front", "rear")
@@ -54,6 +55,7 @@ class CrossingModel:
         self.carriage = m.joint("carriage_x")
         self.tires = [t for t in TIRES if t in crossing.axle_offsets_m(params)]
         self.feet = {t: m.geom(f"{t}_foot").id for t in self.tires}
+        self.foot_tires = {geom: tire for tire, geom in self.feet.items()}
         self.tire_joints = {} if isinstance(crossing.load, MovingForce) else {t: m.joint(f"{t}_tire") for t in self.tires}
 
     def initial_pose(self) -> None:
@@ -90,8 +92,7 @@ class CrossingModel:
     def tire_forces_N(self) -> dict[str, float]:
         """Vertical force of each foot on the road: its contacts' normal forces (frictionless, condim 1: one
         constraint row each, efc_force) times the normal's vertical component."""
-        d = self.data
-        owner = {geom: tire for tire, geom in self.feet.items()}
+        d, owner = self.data, self.foot_tires
         forces = {t: 0.0 for t in TIRES}
         for i in range(d.ncon):
             contact = d.contact[i]
@@ -131,22 +132,16 @@ def crossing_largest_step_s(crossing: Crossing) -> float:
 
 def static_crossing(params, crossing: Crossing, settings: MujocoSettings) -> tuple[CrossingModel, float]:
     """The model in its static start at a stable step; and the transition's spectral radius."""
-    step = settings.first_step_s
-    while True:
+    def static(step):
         model = CrossingModel(params, crossing, settings, step)
         model.initial_pose()
         model.apply_load()
         dofs = [j for j in range(model.model.nv) if j != model.carriage.dofadr[0]]
         solve_static(model.model, model.data, dofs, CONTACT_STATIC_TOLERANCE_M)
-        radius = transition_spectral_radius(model.model, model.data)
-        if radius <= 1.0 + CONTACT_STABILITY_TOLERANCE:
-            return model, radius
-        if settings.step_s is not None:
-            raise EngineError(ENGINE, 0.0, f"step_s = {step} s is unstable for the crossing with "
-                              f"{settings.link_count} links (transition spectral radius {radius:.6f} > 1)")
-        step /= 2.0
-        if step < MIN_STEP_S:
-            raise EngineError(ENGINE, 0.0, f"no stable step down to {MIN_STEP_S} s for the crossing")
+        return model
+
+    what = f"the crossing with {settings.link_count} links"
+    return at_stable_step(static, settings, CONTACT_STABILITY_TOLERANCE, what)
 
 
 def simulate_crossing(params, crossing: Crossing, settings: MujocoSettings = MujocoSettings()) -> Response:

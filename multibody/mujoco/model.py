@@ -80,7 +80,8 @@ class MujocoSettings:
         if self.beam_damping not in BEAM_DAMPING:
             raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
         if not (math.isfinite(self.curvature_armature_ratio) and self.curvature_armature_ratio >= 0):
-            raise ValueError(f"curvature_armature_ratio = {self.curvature_armature_ratio}: expected a finite number >= 0")
+            raise ValueError(f"curvature_armature_ratio = {self.curvature_armature_ratio}: "
+                             "expected a finite number >= 0")
         if self.solver not in SOLVERS:
             raise ValueError(f"solver = {self.solver!r}: expected one of {SOLVERS}")
         if self.front_tire not in TIRE_LAWS:
@@ -305,23 +306,35 @@ def static_model(params, height_m: float, settings: MujocoSettings) -> tuple[Bum
 
     A given step that is unstable is an EngineError; the automatic step halves until stable.
     """
-    step = settings.first_step_s
-    while True:
+    def static(step):
         bump = BumpModel(params, height_m, settings, step)
         calibrate_tires(bump)
         bump.set_contact(False)
         bump.initial_pose()
         solve_static(bump.model, bump.data)
-        radius = transition_spectral_radius(bump.model, bump.data)
-        if radius <= 1.0 + STABILITY_TOLERANCE:
-            return bump, radius
+        return bump
+
+    return at_stable_step(static, settings, STABILITY_TOLERANCE, f"{settings.link_count} links")
+
+
+def at_stable_step(static, settings: MujocoSettings, tolerance: float, what: str):
+    """(static(step), its transition spectral radius) at the settings' step, or the first of first_step_s / 2^k
+    whose radius is <= 1 + tolerance; static(step) -> a model in its static state (.model, .data).
+
+    A given step that is unstable is an EngineError, as is no stable step down to MIN_STEP_S.
+    """
+    step = settings.first_step_s
+    while True:
+        built = static(step)
+        radius = transition_spectral_radius(built.model, built.data)
+        if radius <= 1.0 + tolerance:
+            return built, radius
         if settings.step_s is not None:
-            raise EngineError(ENGINE, 0.0, f"step_s = {step} s is unstable for {settings.link_count} links "
-                              f"(transition spectral radius {radius:.6f} > 1): use a smaller step, fewer links, "
-                              "or leave the step to the model")
+            raise EngineError(ENGINE, 0.0, f"step_s = {step} s is unstable for {what} (transition spectral radius "
+                              f"{radius:.6f} > 1): use a smaller step, fewer links, or leave the step to the model")
         step /= 2.0
         if step < MIN_STEP_S:
-            raise EngineError(ENGINE, 0.0, f"no stable step down to {MIN_STEP_S} s for {settings.link_count} links")
+            raise EngineError(ENGINE, 0.0, f"no stable step down to {MIN_STEP_S} s for {what}")
 
 
 def simulate_drop(params, height_m: float, settings: MujocoSettings = MujocoSettings()) -> Response:
@@ -368,7 +381,7 @@ def sampled_steps(m, d, count: int, steps_per_sample: int):
     sampling costs no evaluation of its own; the health check runs at every sample.
     """
     if m.opt.integrator != mujoco.mjtIntegrator.mjINT_EULER:
-        raise EngineError(ENGINE, d.time, "sampled_steps integrates with mj_Euler: the model's integrator must be Euler")
+        raise EngineError(ENGINE, d.time, "sampled_steps integrates with mj_Euler: the integrator must be Euler")
     for k in range(count):
         if k and steps_per_sample > 1:
             mujoco.mj_step(m, d, nstep=steps_per_sample - 1)
