@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from models.contact import ContactEvents, TireEvents, negative_intervals
+from models.height_bound import height_bound
 from models.sensors import check_stations, sensor_columns
 from models.span import SpanHistories, span_stations_m
 from models.parameters import ParameterSet
@@ -196,11 +197,11 @@ class AnalyticModel:
         solution, values = self._samples(height_m, self.midspan_m, ("moment",))
         return self._peak(solution, "moment", values[0])
 
-    def limit_height(self, design_moment_Nm: float, max_height_m: float | None = None):
-        """Eq. 18 for this model: the h whose peak mid-span moment is the design moment (searched up to
-        max_height_m, default just below the axle spacing)."""
-        return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm,
-                            max_height_m=max_height_m or self.params.vehicle.axle_spacing_m)
+    def limit_height(self, design_moment_Nm: float, bound=None):
+        """Eq. 18 for this model: the first height whose peak mid-span moment reaches the design moment, and
+        every interval where it is exceeded, scanned up to `bound` (a HeightBound; default the models' range,
+        models/height_bound.py)."""
+        return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm, bound or height_bound(self.params))
 
     def _peak(self, solution, name: str, samples) -> float:
         """Largest value of a mid-span output; refined between samples by the exact solution."""

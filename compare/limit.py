@@ -11,12 +11,12 @@ import argparse
 import json
 import sys
 
-from analytic import PRESETS, AnalyticModel, reading as build_reading
-from analytic.limit import limit_height
+from analytic import PRESETS, reading as build_reading
 from models.cli import add_parameter_arguments, add_version_argument, fail, json_default, parameters_from_args
 from models.errors import ParameterError
+from models.height_bound import height_bound
 
-from .registry import ENGINE_NAMES, check_engine_inputs, engine_runner
+from .registry import ENGINE_NAMES, check_engine_inputs, method_guide, model_entry
 
 DEFAULT_MODELS = ("paper", "mechanics", *ENGINE_NAMES)
 
@@ -32,7 +32,8 @@ def parse_args(argv):
                         f"({', '.join(ENGINE_NAMES)}) or a reading of the method (a preset of {', '.join(PRESETS)}, "
                         "optionally with choices, e.g. consistent,eq16_impact=continuous)")
     parser.add_argument("--max-height", type=float, default=None, metavar="H",
-                        help="upper end of the search [m] (default: just below the axle spacing)")
+                        help="upper end of the search [m] (default and largest: the models' range, a sin(0.245 rad), "
+                        "where the initial pitch leaves the linear half-car)")
     parser.add_argument("--quick", action="store_true", help="coarse engine settings")
     parser.add_argument("--json", action="store_true", help="print JSON instead of the table")
     return parser.parse_args(argv)
@@ -47,8 +48,7 @@ def check_inputs(args):
                              "--design-moment (N m, the girder's design live-load moment)")
     if not 0 < design < float("inf"):
         raise ParameterError(f"--design-moment {design}: expected a finite moment > 0 N m")
-    if args.max_height is not None:
-        params.check_bump_height(args.max_height)
+    height_bound(params, args.max_height)
     models = tuple(args.models or DEFAULT_MODELS)
     if len(set(models)) != len(models):
         raise ParameterError(f"--model: {list(models)} names a model twice")
@@ -61,26 +61,34 @@ def check_inputs(args):
 
 
 def limits(params, design: float, models, quick: bool = False, max_height_m=None) -> dict:
-    """{model: LimitHeight summary}."""
-    top = max_height_m or params.vehicle.axle_spacing_m
+    """{model: LimitHeight summary}: each model's first crossing and every interval above M_s; the engines
+    guided by the corrected method's scan (computed once)."""
+    bound = height_bound(params, max_height_m)
+    guide = method_guide(params, design, bound) if any(m in ENGINE_NAMES for m in models) else None
     result = {}
     for model in models:
-        if model in ENGINE_NAMES:
-            run = engine_runner(model, quick)
-            found = limit_height(lambda h: run(params, h).peak_midspan_moment_Nm, design, max_height_m=top)
-            result[model] = found.summary()
-        else:
-            result[f"analytic[{model}]"] = AnalyticModel(params, model).limit_height(design, top).summary()
+        name = model if model in ENGINE_NAMES else f"analytic[{model}]"
+        entry = model_entry(name)
+        result[name] = entry.limit_height(params, design, entry.settings(quick), bound, guide).summary()
     return result
 
 
 def table(found: dict, design: float) -> str:
-    lines = [f"limit bump height for M_s = {design / 1e3:.1f} kN m (Eq. 18)",
-             f"{'model':<40} {'h_lim':>28} {'dM/dh [kN m/m]':>15} {'1 % of M_s [cm]':>16}"]
+    lines = [f"limit bump height for M_s = {design / 1e3:.1f} kN m (Eq. 18: the first height that reaches it)",
+             f"{'model':<40} {'h_lim':>28} {'dM/dh [kN m/m]':>15} {'1 % of M_s [cm]':>16} {'runs':>5}"]
     for model, row in found.items():
         slope = f"{row['moment_slope_Nm_per_m'] / 1e3:.0f}" if row["moment_slope_Nm_per_m"] else "-"
         percent = f"{100 * row['height_per_percent_m']:.2f}" if row["height_per_percent_m"] else "-"
-        lines.append(f"{model:<40} {row['text']:>28} {slope:>15} {percent:>16}")
+        lines.append(f"{model:<40} {row['text']:>28} {slope:>15} {percent:>16} {row['evaluations']:>5}")
+    lines.append("")
+    for model, row in found.items():
+        flag = "  NON-MONOTONIC MOMENT" if row["non_monotonic"] else ""
+        below = (f"; largest M/M_s below: {row['largest_ratio_below']:.3f} ({row['evaluations_below']} runs)"
+                 if row["largest_ratio_below"] is not None else "")
+        lines.append(f"{model}: {row['intervals_text']}{below}{flag}")
+    bound = next(iter(found.values()), None)
+    if bound:
+        lines.append(f"searched up to h = {bound['searched_up_to_m']:.3g} m: {bound['bound_reason']}")
     return "\n".join(lines)
 
 

@@ -9,25 +9,33 @@ limit height is computed and the report says so; nothing is invented.
 
 import numpy as np
 
-from analytic.limit import limit_height
+from analytic.limit import Guide, limit_height
 from analytic.readings import DEFAULT_READING
 from multibody.common import EngineError
+
+from .registry import GUIDE_MODEL, method_guide
 
 CURVE_POINTS = 11  # the method's peak moment against h: 0 .. the largest run height x CURVE_SPAN
 CURVE_SPAN = 2.0
 
 
 def limit_heights(study) -> dict:
-    """{model: LimitHeight summary} for every method reading and engine (engine: None if it failed)."""
-    design = study.inputs.design_moment_Nm
-    top = study.inputs.search_up_to_m
-    result = {f"analytic[{name}]": model.limit_height(design, top).summary() for name, model in study.method.items()}
+    """{model: LimitHeight summary} for every method reading and engine (engine: None if it failed); every
+    engine's search is guided by the corrected method's scan of the same case."""
+    design, bound = study.inputs.design_moment_Nm, study.inputs.bound
+    scans = {f"analytic[{name}]": model.limit_height(design, bound) for name, model in study.method.items()}
+    result = {name: found.summary() for name, found in scans.items()}
+    guide = None
+    if study.engines:
+        corrected = scans.get(GUIDE_MODEL)
+        guide = (Guide(GUIDE_MODEL, study.method["mechanics"].peak_midspan_moment_Nm, corrected) if corrected
+                 else method_guide(study.params, design, bound))
     for engine in study.engines:
-        result[engine] = engine_limit_height(study, engine, design, top)
+        result[engine] = engine_limit_height(study, engine, design, bound, guide)
     return result
 
 
-def engine_limit_height(study, engine: str, design_Nm: float, top_m: float):
+def engine_limit_height(study, engine: str, design_Nm: float, bound, guide):
     """The engine's LimitHeight summary, with the linear-tire flags of the run nearest the limit."""
     tire_flags = {}
 
@@ -39,7 +47,7 @@ def engine_limit_height(study, engine: str, design_Nm: float, top_m: float):
         return response.peak_midspan_moment_Nm
 
     try:
-        found = limit_height(peak, design_Nm, max_height_m=top_m)
+        found = limit_height(peak, design_Nm, bound, guide)
     except EngineError as error:
         study.failures.append({"engine": engine, "height_m": None, "purpose": "limit-height search", "error": str(error)})
         return None
@@ -84,7 +92,7 @@ def recommendation(limits: dict, engines) -> dict | None:
 def moment_curves(study) -> dict:
     """Peak mid-span moment against h: every method reading on a grid, every engine at its run heights."""
     grid = np.linspace(0.0, CURVE_SPAN * max(study.heights), CURVE_POINTS)
-    grid = grid[grid < study.inputs.search_up_to_m]
+    grid = grid[grid <= study.inputs.bound.height_m]
     curves = {f"analytic[{name}]": [[float(h), model.peak_midspan_moment_Nm(float(h))] for h in grid]
               for name, model in study.method.items()}
     for engine in study.engines:

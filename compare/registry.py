@@ -11,9 +11,9 @@ the entry "analytic[<reading>]" for any reading in the one reading syntax
 simulate says so. compare/ asks the registry, never an if-chain of names.
 """
 
-import dataclasses
 from dataclasses import dataclass
 
+from models.height_bound import height_bound
 from models.scenario import Crossing, Drop
 
 ENGINE_NAMES = ("exudyn", "mujoco")
@@ -29,7 +29,7 @@ class ModelEntry:
     quick_settings: dict
     simulate: object            # (params, height_m, settings) -> Response; None: no drop
     check: object               # (params, settings) -> None or a ValueError
-    limit: object = None        # (params, design_Nm, settings, max_height_m) -> LimitHeight; None: the generic search
+    limit: object = None        # (params, design_Nm, settings, bound) -> LimitHeight; None: the guided search
     cross: object = None        # (params, crossing, settings) -> Response; None: no crossing
 
     def settings(self, quick: bool = False, **overrides):
@@ -47,17 +47,31 @@ class ModelEntry:
             raise ValueError(f"{self.name}: scenario {type(scenario).__name__}: expected one of {', '.join(offered)}")
         return runner()
 
-    def limit_height(self, params, design_Nm: float, settings, max_height_m: float | None = None,
-                     guess_m: float | None = None):
-        """Eq. 18 for this model (analytic/limit.py), searched up to max_height_m (default: below the axle
-        spacing); guess_m (e.g. the corrected method's limit) starts a slow model's bracket near the root."""
-        top = max_height_m or params.vehicle.axle_spacing_m
-        if self.limit is not None:
-            return self.limit(params, design_Nm, settings, top)
+    def limit_height(self, params, design_Nm: float, settings, bound=None, guide=None):
+        """Eq. 18 for this model (analytic/limit.py): the first height that reaches design_Nm and every interval
+        where it is exceeded, searched up to `bound` (a HeightBound; default the models' range). A model with its
+        own search (a reading of the method) scans its curve; any other is guided by `guide` (default the
+        corrected method's scan of the same case) and confirms every crossing with its own runs."""
         from analytic.limit import limit_height
 
-        return limit_height(lambda h: self.simulate(params, h, settings).peak_midspan_moment_Nm, design_Nm,
-                            max_height_m=top, guess_m=guess_m)
+        bound = bound or height_bound(params)
+        if self.limit is not None:
+            return self.limit(params, design_Nm, settings, bound)
+        guide = guide or method_guide(params, design_Nm, bound)
+        return limit_height(lambda h: self.simulate(params, h, settings).peak_midspan_moment_Nm, design_Nm, bound,
+                            guide)
+
+
+GUIDE_MODEL = "analytic[mechanics]"
+
+
+def method_guide(params, design_Nm: float, bound=None, settings=None):
+    """The corrected method's scan of M(h) for this case, as the guide of a slow model's limit search."""
+    from analytic import AnalyticModel
+    from analytic.limit import Guide
+
+    model = AnalyticModel(params, "mechanics", *([settings] if settings is not None else []))
+    return Guide(GUIDE_MODEL, model.peak_midspan_moment_Nm, model.limit_height(design_Nm, bound or height_bound(params)))
 
 
 def _exudyn() -> ModelEntry:
@@ -97,8 +111,8 @@ def _analytic(reading: str) -> ModelEntry:
     def check(params, settings):
         AnalyticModel(params, reading, settings)
 
-    def limit(params, design_Nm, settings, top_m):
-        return AnalyticModel(params, reading, settings).limit_height(design_Nm, top_m)
+    def limit(params, design_Nm, settings, bound):
+        return AnalyticModel(params, reading, settings).limit_height(design_Nm, bound)
 
     return ModelEntry(f"analytic[{reading}]", MethodSettings, {}, simulate, check, limit)
 
@@ -141,5 +155,6 @@ class _Runner:
     def __call__(self, params, height_m):
         return self.entry.run(params, Drop(height_m), self.settings)
 
-    def with_settings(self, **changes) -> "_Runner":
-        return dataclasses.replace(self, settings=dataclasses.replace(self.settings, **changes))
+    def limit_height(self, params, design_Nm: float, bound=None, guide=None):
+        """The entry's limit search (ModelEntry.limit_height) with this runner's settings."""
+        return self.entry.limit_height(params, design_Nm, self.settings, bound, guide)

@@ -8,7 +8,7 @@ only a mid-span M_s (the envelope "midspan") mid-span governs, as in the paper.
 
 import numpy as np
 
-from analytic.limit import limit_height
+from analytic.limit import Guide, limit_height
 from models.span import design_moments_Nm, envelope_kind
 
 
@@ -69,9 +69,10 @@ def span_section(responses: dict, params, midspan_design_Nm: float | None) -> di
     return result
 
 
-def critical_limit(run, params, midspan_design_Nm: float | None, max_height_m: float, guess_m=None) -> dict | None:
-    """Eq. 18 at every section: the h at which the largest M_max / M_d reaches 1, and where; run(h) -> Response
-    with span outputs. None when only mid-span is judged (or there is no design moment to scale)."""
+def critical_limit(run, params, midspan_design_Nm: float | None, bound, guide=None, name: str = "") -> dict | None:
+    """Eq. 18 at every section: the first h at which the largest M_max / M_d reaches 1, and where; run(h) ->
+    Response with span outputs. None when only mid-span is judged (or there is no design moment to scale).
+    guide: another model's result (its "_guide"), which places a slow model's runs (analytic/limit.py)."""
     if design_moments_Nm(params, [0.5 * params.bridge.span_m], midspan_design_Nm) is None:
         return None
     responses = {}
@@ -80,9 +81,12 @@ def critical_limit(run, params, midspan_design_Nm: float | None, max_height_m: f
         responses[h] = run(h)
         return critical_section(responses[h], params, midspan_design_Nm)["ratio"]
 
-    found = limit_height(ratio, 1.0, max_height_m=max_height_m, guess_m=guess_m)
+    found = limit_height(ratio, 1.0, bound, guide)
     result = {"status": found.status, "height_m": found.height_m, "text": found.text(),
-              "searched_up_to_m": found.searched_up_to_m, "evaluations": found.evaluations}
+              "searched_up_to_m": found.searched_up_to_m, "evaluations": found.evaluations,
+              "exceeded_intervals_m": [list(i) for i in found.exceeded_m], "non_monotonic": found.non_monotonic,
+              "intervals_text": found.intervals_text().replace("M_s", "the design envelope"),
+              "_guide": Guide(name, ratio, found)}
     if found.reached:
         at = critical_section(responses.get(found.height_m) or run(found.height_m), params, midspan_design_Nm)
         result.update(critical_x_m=at["x_m"], ratio_at_midspan=at["midspan_ratio"])

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from analytic import AnalyticModel, MethodSettings
 from analytic.readings import DEFAULT_READING
+from models.height_bound import height_bound
 from multibody.common import EngineError
 
 from .registry import check_engine_inputs, engine_runner
@@ -54,7 +55,7 @@ class StudyInputs:
     quick: bool = False
     design_moment_Nm: float | None = None
     design_moment_source: str = ""
-    max_height_m: float | None = None  # the limit search's upper end (None: just below the axle spacing)
+    max_height_m: float | None = None  # the limit search's upper end (None: the models' range, models/height_bound.py)
 
     def check(self) -> "StudyInputs":
         """The inputs as they are, or a ValueError naming the first bad one."""
@@ -64,13 +65,13 @@ class StudyInputs:
             raise ValueError(f"heights {list(self.heights_m)}: each height once, please")
         for name in self.engines:
             check_engine_inputs(name, self.params, self.quick)
-        if self.max_height_m is not None:
-            self.params.check_bump_height(self.max_height_m)
+        height_bound(self.params, self.max_height_m)
         return self
 
     @property
-    def search_up_to_m(self) -> float:
-        return self.max_height_m or self.params.vehicle.axle_spacing_m
+    def bound(self):
+        """The limit search's upper end and why (a HeightBound)."""
+        return height_bound(self.params, self.max_height_m)
 
 
 def with_damping(params, damping_ratio: float):
@@ -206,7 +207,8 @@ def limit_section(study: Study) -> dict:
     """Eq. 18 by every model when a design moment is given; otherwise what is missing, said plainly."""
     inputs = study.inputs
     section = {"design_moment_Nm": inputs.design_moment_Nm, "design_moment_source": inputs.design_moment_source,
-               "searched_up_to_m": inputs.search_up_to_m, "moment_curves": moment_curves(study)}
+               "searched_up_to_m": inputs.bound.height_m, "search_bound": inputs.bound.summary(),
+               "moment_curves": moment_curves(study)}
     if inputs.design_moment_Nm is None:
         section["missing"] = ("Limit heights need a design moment M_s (bridge.design_moment_Nm in the parameter file or "
                               "--design-moment): none is given, so none is computed; the peak moments against h are shown.")
@@ -221,24 +223,29 @@ def limit_section(study: Study) -> dict:
 
 def whole_span(study: Study) -> dict:
     """Envelopes, shapes and the critical section of every run; Eq. 18 at every section when the design
-    envelope is more than a mid-span moment (the method's readings, then each engine started near `mechanics`)."""
+    envelope is more than a mid-span moment (the method's readings, then each engine guided by `mechanics`)."""
     inputs = study.inputs
     section = span_section(study.responses(), study.params, inputs.design_moment_Nm)
     limits = {}
-    top = inputs.search_up_to_m
     for name, model in study.method.items():
-        found = critical_limit(model.run, study.params, inputs.design_moment_Nm, top)
+        found = critical_limit(model.run, study.params, inputs.design_moment_Nm, inputs.bound, name=f"analytic[{name}]")
         if found is None:
             break
         limits[f"analytic[{name}]"] = found
-    guess = limits.get("analytic[mechanics]", {}).get("height_m")
+    guide = limits.get("analytic[mechanics]", {}).get("_guide")
+    if limits and guide is None and study.engines:  # the engines' guide, when the readings leave mechanics out
+        corrected = AnalyticModel(study.params, "mechanics", MethodSettings(span_outputs=True))
+        guide = critical_limit(corrected.run, study.params, inputs.design_moment_Nm, inputs.bound,
+                               name="analytic[mechanics]")["_guide"]
     for engine in study.engines if limits else ():
         study.progress(f"{engine}: Eq. 18 at every section")
         try:
             limits[engine] = critical_limit(lambda h: study.runners[engine](study.params, h), study.params,
-                                            inputs.design_moment_Nm, top, guess)
+                                            inputs.design_moment_Nm, inputs.bound, guide, engine)
         except EngineError as error:
             study.failures.append({"engine": engine, "height_m": None, "purpose": "critical section", "error": str(error)})
+    for found in limits.values():
+        found.pop("_guide")
     section["critical_limits"] = limits
     return section
 
