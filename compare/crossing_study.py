@@ -180,8 +180,10 @@ def crossing_verdict(results: dict, params) -> list[str]:
     if limits["design_moment_Nm"] is None:
         lines.append(limits["text"])
     else:
-        lines.append(f"Stationary limit height (corrected method, M_s = {limits['design_moment_Nm']:.4g} N m): "
-                     f"{limits['analytic[mechanics]']['text']}.")
+        found = limits["analytic[mechanics]"]
+        lines.append(f"Stationary limit height (corrected method, M_s = {limits['design_moment_Nm']:.4g} N m; the "
+                     f"first height that reaches it): {found['text']}; {found['intervals_text']}"
+                     + (" (NON-MONOTONIC MOMENT)." if found["non_monotonic"] else "."))
     for failure in results["failures"]:
         lines.append(f"FAILED: {failure['engine']} at h = {failure['height_m']} m, v = {failure['speed_m_s']} m/s: "
                      f"{failure['error'][:150]}")

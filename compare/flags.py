@@ -1,4 +1,5 @@
-"""Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged, engine failed."""
+"""Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged, engine failed,
+non-monotonic moment."""
 
 from .method_audit import CONVERGED
 
@@ -40,3 +41,10 @@ def convergence_flags(convergence: dict) -> list[dict]:
 def failure_flags(failures: list[dict]) -> list[dict]:
     return [{"model": f["engine"], "height_m": f.get("height_m"), "kind": "engine failed",
              "text": f"{f.get('purpose', '')}: {f['error']}"} for f in failures]
+
+
+def limit_flags(limits: dict | None) -> list[dict]:
+    """A model whose M(h) falls back below M_s inside the search bound: its limit height is the first of several
+    crossings, and a height above it may be safe or not (every interval where M_s is exceeded is named)."""
+    return [{"model": model, "height_m": None, "kind": "non-monotonic moment", "text": found["intervals_text"]}
+            for model, found in (limits or {}).items() if found and found.get("non_monotonic")]

@@ -84,9 +84,12 @@ def recommendation(limits: dict, engines) -> dict | None:
         return None
     engine = min(found, key=lambda e: found[e]["height_m"])
     heights = [f["height_m"] for f in found.values()]
-    return {"height_m": found[engine]["height_m"], "engine": engine, "engines_spread_m": max(heights) - min(heights),
-            "height_per_percent_m": found[engine]["height_per_percent_m"], "engines": len(found),
-            "tire_flags": found[engine].get("tire_flags_near_limit", [])}
+    chosen = found[engine]
+    return {"height_m": chosen["height_m"], "engine": engine, "engines_spread_m": max(heights) - min(heights),
+            "height_per_percent_m": chosen["height_per_percent_m"], "engines": len(found),
+            "tire_flags": chosen.get("tire_flags_near_limit", []), "non_monotonic": chosen["non_monotonic"],
+            "intervals_text": chosen["intervals_text"], "largest_ratio_below": chosen["largest_ratio_below"],
+            "evaluations_below": chosen["evaluations_below"]}
 
 
 def moment_curves(study) -> dict:

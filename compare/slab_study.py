@@ -18,9 +18,10 @@ from analytic import AnalyticModel, practical_limit_height_m
 from analytic.limit import limit_height
 from analytic.readings import DEFAULT_READING
 from models.distribution import PHI_DEFINITIONS
+from models.height_bound import height_bound
 from models.slab_bridge import influence_matrix
 
-from .registry import check_engine_inputs, engine_runner
+from .registry import check_engine_inputs, engine_runner, method_guide
 from .section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
@@ -73,10 +74,12 @@ def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
         return responses[h]
 
     try:
+        bound = height_bound(params)
         for h in CURVE_HEIGHTS_M:
-            response(h)
-        found = limit_height(lambda h: response(h).peak_midspan_moment_Nm, design_Nm,
-                             max_height_m=params.vehicle.axle_spacing_m)
+            if h <= bound.height_m:
+                response(h)
+        found = limit_height(lambda h: response(h).peak_midspan_moment_Nm, design_Nm, bound,
+                             method_guide(params, design_Nm, bound))
         at_limit = run(params, found.height_m) if found.reached else None
     except Exception as error:  # an engine or search failure is reported, not raised
         return {"error": f"{engine}: {error}"}

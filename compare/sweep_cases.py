@@ -63,18 +63,6 @@ def design_moment_Nm(case, params) -> float:
     return params.bridge.design_moment_Nm
 
 
-GUESS_MODEL = "analytic[mechanics]"
-
-
-def _guess_m(entry, params, design_Nm: float) -> float | None:
-    """Where a slow model's limit search starts: the corrected method's limit (within 1-2 % of the engines
-    where verified); None for a fast model or when the method has no limit."""
-    if entry.limit is not None:
-        return None
-    guess = model_entry(GUESS_MODEL)
-    return guess.limit_height(params, design_Nm, guess.settings()).height_m
-
-
 def _tire_range(response, suffix: str) -> dict:
     """Whether the linear tire holds in this run (models/contact.py flags), and the flags themselves."""
     flags = response.contact.outside_linear_range()
@@ -94,9 +82,11 @@ def run_case(case) -> dict:
         entry.check_inputs(params, settings)
         if case.heights == "limit":
             design = design_moment_Nm(case, params)
-            found = entry.limit_height(params, design, settings, guess_m=_guess_m(entry, params, design))
+            found = entry.limit_height(params, design, settings)  # an engine: guided by the corrected method
             record.update(design_moment_Nm=design, limit_height_m=found.height_m, limit_status=found.status,
-                          limit_evaluations=found.evaluations,
+                          limit_evaluations=found.evaluations, limit_crossings=len(found.crossings_m),
+                          limit_non_monotonic=found.non_monotonic, limit_intervals=found.intervals_text(),
+                          limit_largest_ratio_below=found.largest_ratio_below,
                           height_over_static_deflection=(found.height_m / groups["static_deflection_m"]
                                                          if found.height_m is not None else None))
             if found.reached:

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from analytic import AnalyticModel, MethodSettings
+from models.height_bound import height_bound
 
 from .coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
 from .sensing import ANTI_ALIAS_FRACTION
@@ -29,6 +30,7 @@ from .sensing import Criterion, SensorModel
 IMPACT_SKIP_S = 0.1      # the identification window starts this long after the first landing
 SEARCH_LOW_M = 1e-3      # h_min is searched between this and the window's top (log bisection)
 SEARCH_STEPS = 6      # h_min to about 10 %
+NO_LIMIT_SEARCH_M = 0.5  # without a limit height (no design moment, or none reached) h_min is sought up to 0.5 m
 ERA_ORDER = 24
 FINAL_REALISATIONS = 20  # SSI-cov and ERA realisations at the test height
 NATIVE_RATE_FACTOR = 4   # the method's record is computed at 4 fs, with the girder modes below fs
@@ -144,7 +146,8 @@ def run_test_plan(inputs: PlanInputs, limit_height_m: float | None, progress) ->
     bare = bare_bridge_modes(params)
     coupled = coupled_modes(params)
     target = bridge_mode(coupled, bare[0]["frequency_Hz"])
-    top = min(limit_height_m * inputs.margin, 0.999 * params.vehicle.axle_spacing_m) if limit_height_m else 0.5
+    bound = height_bound(params).height_m  # h_min is searched below the window's top, never beyond the models' range
+    top = min(limit_height_m * inputs.margin, bound) if limit_height_m else min(NO_LIMIT_SEARCH_M, bound)
     progress(f"test plan: h_min search ({inputs.criterion.realisations} noise realisations per height, ERA)")
     h_min = lowest_usable_height(inputs, target["frequency_Hz"], top)
     window_m = [h_min, limit_height_m * inputs.margin] if (h_min and limit_height_m and h_min <= top) else None

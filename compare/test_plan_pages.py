@@ -79,17 +79,27 @@ def tornado_page(figure, data, _histories):
         text_block(figure, ["The tornado of h_lim needs a design moment (bridge.design_moment_Nm or --design-moment)."])
         return
     bars = [b for b in spread["bars"] if b["swing_m"] is not None]
-    axes = figure.add_axes([0.3, 0.1, 0.65, 0.75])
+    if spread["base_m"] is None or not bars:
+        text_block(figure, ["No tornado: the corrected method's limit height is not reached (or not reached at the "
+                            "ends of the ranges) for the given design moment."])
+        return
+    axes = figure.add_axes([0.3, 0.12, 0.65, 0.73])
     base = 100 * spread["base_m"]
     for row, bar in enumerate(reversed(bars)):
-        low, high = 100 * bar["h_low_m"], 100 * bar["h_high_m"]
-        axes.barh(row, low - base, left=base, color="tab:blue", label="low end" if row == 0 else None)
-        axes.barh(row, high - base, left=base, color="tab:orange", label="high end" if row == 0 else None)
-    axes.set_yticks(range(len(bars)), [f"{b['input']} x{b['low']:g} / x{b['high']:g}" for b in reversed(bars)],
-                    fontsize=TEXT_PT)
+        for end, colour, label in ((0, "tab:blue", "low end"), (1, "tab:orange", "high end")):
+            value = 100 * (bar["h_low_m"], bar["h_high_m"])[end]
+            jumped = bar.get("moved_branch", [False, False])[end]
+            axes.barh(row, value - base, left=base, color=colour, hatch="//" if jumped else None,
+                      edgecolor="k" if jumped else colour, label=label if row == 0 else None)
+    labels = [f"{b['input']} x{b['low']:g} / x{b['high']:g}" + (" (branch jump)" if any(b.get("moved_branch", ()))
+                                                                 else "") for b in reversed(bars)]
+    axes.set_yticks(range(len(bars)), labels, fontsize=TEXT_PT)
     axes.axvline(base, color="k", lw=1)
-    axes.set(xlabel="limit bump height [cm] (corrected method)", title="Sensitivity of h_lim (tornado)")
+    axes.set(xlabel="limit bump height [cm] (corrected method; first crossing)", title="Sensitivity of h_lim (tornado)")
     axes.legend(fontsize=TEXT_PT)
+    if any(any(b.get("moved_branch", ())) for b in bars):
+        figure.text(0.05, 0.04, "Hatched: the end's first crossing lies on another branch of a non-monotonic M(h) "
+                    "(the limit jumped, it did not move smoothly).", fontsize=TEXT_PT)
 
 
 def sensors_note() -> str:

@@ -1,9 +1,6 @@
 """The test-plan study end to end: the limit height, the window, what the test identifies, the tornado."""
 
-from analytic import AnalyticModel
-from analytic.limit import limit_height
-
-from .registry import engine_runner
+from .registry import engine_runner, method_guide
 from .test_plan import run_test_plan
 from .tornado import tornado
 
@@ -13,11 +10,10 @@ def verified_limit(inputs, progress) -> dict:
     design = inputs.design_moment_Nm
     if design is None:
         return {"height_m": None, "by": None, "text": "no design moment: the window has no upper end"}
-    method = AnalyticModel(inputs.params, "mechanics").limit_height(design)
-    progress(f"test plan: {inputs.engine} limit-height search")
-    run = engine_runner(inputs.engine, inputs.quick)
-    engine = limit_height(lambda h: run(inputs.params, h).peak_midspan_moment_Nm, design,
-                          max_height_m=inputs.params.vehicle.axle_spacing_m)
+    guide = method_guide(inputs.params, design)
+    method = guide.scan
+    progress(f"test plan: {inputs.engine} limit-height search (guided by the corrected method)")
+    engine = engine_runner(inputs.engine, inputs.quick).limit_height(inputs.params, design, guide=guide)
     chosen = engine if engine.reached else method
     return {"height_m": chosen.height_m, "by": inputs.engine if engine.reached else "analytic[mechanics]",
             "mechanics": method.summary(), "engine": engine.summary(), "text": chosen.text()}

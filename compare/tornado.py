@@ -9,7 +9,6 @@ before a test, not data of any bridge: (low, high) multipliers of the input's va
 import dataclasses
 
 from analytic import AnalyticModel
-from analytic.limit import limit_height
 
 from .registry import engine_runner
 
@@ -37,34 +36,54 @@ def varied(params, key: str, factor: float):
 
 
 def tornado(params, design_Nm: float, engine: str | None = None, quick: bool = False) -> dict:
-    """{"bars": [{input, low, high, h_low, h_high, swing}], "base_m", "confirmation"}; widest bar first."""
-    base = AnalyticModel(params, "mechanics").limit_height(design_Nm).height_m
+    """{"bars": [{input, low, high, h_low, h_high, swing, moved_branch}], "base_m", "confirmation"}; widest first.
+
+    Every end is the first crossing of its case (analytic/limit.py). An end whose first crossing is not the
+    continuation of the base case's (the varied curve's crossing nearest the base limit) moved to another branch
+    of a non-monotonic M(h): its bar is flagged, since its swing is a jump, not a sensitivity.
+    """
+    base_scan = AnalyticModel(params, "mechanics").limit_height(design_Nm)
+    base = base_scan.height_m
     bars = []
     for key, (low, high) in RANGES.items():
-        ends = []
+        ends, moved = [], []
         for factor in (low, high):
-            if key == "design moment":
-                found = AnalyticModel(params, "mechanics").limit_height(design_Nm * factor)
-            else:
-                found = AnalyticModel(varied(params, key, factor), "mechanics").limit_height(design_Nm)
+            case, moment = _case(params, design_Nm, key, factor)
+            found = AnalyticModel(case, "mechanics").limit_height(moment)
             ends.append(found.height_m)
+            moved.append(moved_branch(base, found))
         swing = None if None in ends else abs(ends[1] - ends[0])
-        bars.append({"input": key, "low": low, "high": high, "h_low_m": ends[0], "h_high_m": ends[1], "swing_m": swing})
+        bars.append({"input": key, "low": low, "high": high, "h_low_m": ends[0], "h_high_m": ends[1], "swing_m": swing,
+                     "moved_branch": moved})
     bars.sort(key=lambda bar: -(bar["swing_m"] or 0.0))
-    result = {"base_m": base, "bars": bars, "ranges": {k: list(v) for k, v in RANGES.items()}, "confirmation": None}
+    result = {"base_m": base, "base_intervals": base_scan.intervals_text(), "base_non_monotonic": base_scan.non_monotonic,
+              "bars": bars, "ranges": {k: list(v) for k, v in RANGES.items()}, "confirmation": None}
     if engine is not None and bars and bars[0]["swing_m"] is not None:
         result["confirmation"] = confirm(params, design_Nm, bars[0], engine, quick)
     return result
 
 
+def _case(params, design_Nm: float, key: str, factor: float):
+    """(parameters, design moment) of one bar end."""
+    if key == "design moment":
+        return params, design_Nm * factor
+    return varied(params, key, factor), design_Nm
+
+
+def moved_branch(base_m: float | None, found) -> bool:
+    """True when the first crossing of `found` is not the up-crossing nearest base_m (the base limit's branch)."""
+    if base_m is None or not found.reached:
+        return False
+    ups = [start for start, _ in found.exceeded_m if start > 0]
+    nearest = min(ups, key=lambda h: abs(h - base_m))
+    return nearest != found.height_m
+
+
 def confirm(params, design_Nm: float, bar: dict, engine: str, quick: bool) -> dict:
-    """The widest bar's two ends by an engine's limit-height search."""
+    """The widest bar's two ends by an engine's limit search (guided by the corrected method)."""
     run = engine_runner(engine, quick)
     ends = []
     for factor in (bar["low"], bar["high"]):
-        case = params if bar["input"] == "design moment" else varied(params, bar["input"], factor)
-        moment = design_Nm * factor if bar["input"] == "design moment" else design_Nm
-        found = limit_height(lambda h: run(case, h).peak_midspan_moment_Nm, moment,
-                             max_height_m=case.vehicle.axle_spacing_m)
-        ends.append(found.height_m)
+        case, moment = _case(params, design_Nm, bar["input"], factor)
+        ends.append(run.limit_height(case, moment).height_m)
     return {"engine": engine, "input": bar["input"], "h_low_m": ends[0], "h_high_m": ends[1]}

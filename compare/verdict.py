@@ -74,8 +74,12 @@ def _limit_lines(limit: dict, engines) -> list[str]:
             lines.append(f"  {model:<22} FAILED (see the flags)")
             continue
         extra = (f"; 1 % of M_s moves it by {100 * found['height_per_percent_m']:.2f} cm"
-                 if found["status"] == "reached" else "")
+                 if found["status"] == "reached" and found["height_per_percent_m"] else "")
         lines.append(f"  {model:<22} {found['text']}{extra}")
+        if found["non_monotonic"]:
+            lines.append(f"  {'':<22} NON-MONOTONIC MOMENT: {found['intervals_text']}")
+    bound = limit["search_bound"]
+    lines.append(f"  Searched up to h = {bound['height_m']:.3g} m ({bound['reason']}).")
     for reading, ratios in limit["reduction_factor"].items():
         lines.append(f"  Reduction the engines imply, h_lim(engine) / h_lim({reading}): "
                      + ", ".join(f"{ratio:.1%} ({engine})" for engine, ratio in ratios.items()))
@@ -93,10 +97,16 @@ def _recommendation_line(recommended, engines) -> str:
     if recommended is None:
         return ("Recommended maximum bump height: none; no engine reached the design moment "
                 f"(engines: {', '.join(engines) or 'none run'}).")
-    line = (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit "
-            f"({recommended['engine']}; {recommended['engines']} engine(s) within "
-            f"{100 * recommended['engines_spread_m']:.1f} cm of each other; 1 % of M_s moves it by "
-            f"{100 * recommended['height_per_percent_m']:.2f} cm).")
+    percent = recommended["height_per_percent_m"]
+    line = (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit, "
+            f"the first height that reaches M_s ({recommended['engine']}; {recommended['engines']} engine(s) within "
+            f"{100 * recommended['engines_spread_m']:.1f} cm of each other"
+            + (f"; 1 % of M_s moves it by {100 * percent:.2f} cm" if percent else "")
+            + f"; below it the engine's largest M/M_s is {recommended['largest_ratio_below']:.3f} in "
+            f"{recommended['evaluations_below']} runs).")
+    if recommended["non_monotonic"]:
+        line += (f" NON-MONOTONIC MOMENT: {recommended['intervals_text']}; the heights between those intervals stay "
+                 "below M_s in the models only, the recommendation is the first crossing.")
     if recommended["tire_flags"]:
         line += (" There the linear tire is outside its range (" + "; ".join(recommended["tire_flags"])
                  + "): the limit is beyond what the models can vouch for; test below the heights at which the "

@@ -1,4 +1,4 @@
-"""Eq. 18 by root-finding, Eq. 19, settings errors, and the analytic command line."""
+"""Eq. 18 on the method's own curves, Eq. 19, settings errors, and the analytic command line."""
 
 import json
 import math
@@ -10,6 +10,7 @@ import pytest
 
 from analytic import AnalyticModel, MethodSettings, practical_limit_height_m, reading
 from analytic.limit import limit_height
+from models.height_bound import SMALL_PITCH_RAD, HeightBound
 
 
 def test_limit_height_matches_square_root_law(section41):
@@ -20,9 +21,9 @@ def test_limit_height_matches_square_root_law(section41):
     design = 1.3e6
     found = model.limit_height(design)
     closed = ((design - static) / dynamic_per_root_metre) ** 2
-    assert abs(found.height_m - closed) < 1e-3
-    assert found.peak_moment_Nm == pytest.approx(design, rel=5e-3)
-    assert found.bracket_m[0] <= found.height_m <= found.bracket_m[1]
+    assert closed - 1e-3 <= found.height_m <= closed  # the largest height known below M_s, within 1 mm
+    assert found.peak_moment_Nm < design and found.peak_moment_Nm == pytest.approx(design, rel=5e-3)
+    assert found.crossings_m == (found.height_m,) and not found.non_monotonic
 
 
 def test_limit_height_of_the_moment_at_quarter_metre_is_quarter_metre(section41):
@@ -37,11 +38,12 @@ def test_unreachable_design_moments_are_results_not_errors(section41):
     at_rest = model.limit_height(0.9 * static)
     assert at_rest.status == "exceeded at rest" and at_rest.height_m is None
     assert at_rest.peak_moment_Nm == pytest.approx(static, rel=1e-12)
-    never = limit_height(lambda h: 1.0, 2.0, max_height_m=0.3)
+    never = limit_height(lambda h: 1.0, 2.0, HeightBound(0.3, "a test bound"))
     assert never.status == "not reached" and never.searched_up_to_m == pytest.approx(0.3)
-    assert never.text() == "not reached up to h = 0.3 m"
-    bounded = model.limit_height(1e9)  # far above any moment: searched up to just below the axle spacing
-    assert bounded.status == "not reached" and bounded.searched_up_to_m == pytest.approx(4.27, rel=1e-6)
+    assert never.text() == "not reached up to h = 0.3 m" and never.bound_reason == "a test bound"
+    bounded = model.limit_height(1e9)  # far above any moment: searched up to the models' range, a sin(0.245 rad)
+    assert bounded.status == "not reached"
+    assert bounded.searched_up_to_m == pytest.approx(4.27 * math.sin(SMALL_PITCH_RAD), rel=1e-12)
     with pytest.raises(ValueError, match="design_moment_Nm"):
         model.limit_height(-1.0)
 
