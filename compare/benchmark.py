@@ -1,8 +1,10 @@
 """python -m compare.benchmark: speed figures, measured in one run (not a test).
 
-Targets: the paper reading <= 1 ms for a 2 s response with 10 modes, one limit height
-search <= 10 ms; the corrected method (`mechanics`, 20 modes, piecewise-exact) <= 5 ms
-per response and <= 50 ms per limit search; a 2 s drop at today's accuracy <= 0.15 s in
+Targets: the paper reading <= 1 ms for a 2 s response with 10 modes; the corrected method
+(`mechanics`, 20 modes, piecewise-exact) <= 5 ms per response; a limit-height search (the
+first crossing, analytic/limit.py) <= 0.5 s per case for a reading's full scan, and for an
+engine at most 2 x the runs of the previous bracket-by-doubling search (which assumed a
+monotonic M(h)) on the shipped cases; a 2 s drop at today's accuracy <= 0.15 s in
 Exudyn and <= 0.3 s in MuJoCo, each speed measure shown with its time and its peaks
 against a finer reference; one crossing of the 20 m span at 10 km/h (about 10 s simulated)
 <= 3 s per engine, beside its drop; the whole default run of compare.run <= 30 s. Each figure is
@@ -35,13 +37,14 @@ def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     run_s = best_time_s(lambda: exact.run(0.25), repeats)
     build_s = best_time_s(lambda: AnalyticModel(params, settings=settings).run(0.25), repeats)
     rk4_s = best_time_s(lambda: rk4.run(0.25), max(1, repeats // 10))
-    limit_s = best_time_s(lambda: exact.limit_height(design), repeats)
+    limit_s = best_time_s(lambda: exact.limit_height(design), max(1, repeats // 10))
     samples = len(settings.times_s)
     return [
         (f"paper reading, 2 s response, 10 modes, {samples} samples", run_s, "target <= 1 ms (exact solver)"),
         ("model build + first response (assembly, eigendecomposition)", build_s, ""),
         ("RK4 at 0.1 ms step, same response", rk4_s, f"RK4 / exact = {rk4_s / run_s:.0f}x"),
-        ("one limit-height search (Eq. 18, to 1 mm)", limit_s, "target <= 10 ms"),
+        ("one limit-height search (Eq. 18: the first crossing, scanned to the bound)", limit_s,
+         "target <= 0.5 s per case (the full scan)"),
     ]
 
 
@@ -58,7 +61,8 @@ def engine_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     mechanics = mechanics_times_s(params, 5 * repeats)
     rows = [("mechanics reading (the corrected method), 2 s response, 20 modes", mechanics["response"],
              "target <= 5 ms"),
-            ("mechanics reading, one limit-height search", mechanics["limit"], "target <= 50 ms")]
+            ("mechanics reading, one limit-height search (the full first-crossing scan)", mechanics["limit"],
+             "target <= 0.5 s")]
     return rows + exudyn_rows(params, repeats) + mujoco_rows(params, repeats)
 
 
@@ -127,6 +131,61 @@ def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     return rows
 
 
+LIMIT_CASES = (("tan2017_section41", 1155932.0), ("tests/cases/nonmonotonic_deck.toml", None))
+
+
+def limit_rows() -> list[tuple[str, float, str]]:
+    """Each shipped case's limit search: the corrected method's scan (time, runs) and every engine's guided
+    search (runs) against the previous bracket-by-doubling search's runs on the same engine."""
+    from compare.registry import ENGINE_NAMES, method_guide, model_entry
+    from models.height_bound import height_bound
+
+    rows = []
+    for name, design in LIMIT_CASES:
+        params = load_parameters(builtin_parameter_file(name) if "/" not in name else name)
+        design = design or params.bridge.design_moment_Nm
+        bound = height_bound(params)
+        start = time.perf_counter()
+        guide = method_guide(params, design, bound)
+        scan_s = time.perf_counter() - start
+        label = name.split("/")[-1].removesuffix(".toml")
+        rows.append((f"limit scan, corrected method, {label}", scan_s,
+                     f"{guide.scan.evaluations} runs, {guide.scan.text()}; target <= 0.5 s"))
+        for engine in ENGINE_NAMES:
+            entry = model_entry(engine)
+            settings = entry.settings()
+            moment = lambda h: entry.simulate(params, h, settings).peak_midspan_moment_Nm
+            start = time.perf_counter()
+            found = entry.limit_height(params, design, settings, bound, guide)
+            seconds = time.perf_counter() - start
+            previous = _doubling_search_runs(moment, design, bound.height_m)
+            rows.append((f"  {engine} limit search, {label}", seconds,
+                         f"{found.evaluations} runs ({found.text()}) against {previous} for the previous search: "
+                         f"{found.evaluations / previous:.2f} x; target <= 2 x"))
+    return rows
+
+
+def _doubling_search_runs(moment, design_Nm: float, top_m: float) -> int:
+    """The runs of the previous search: h = 0, then 5, 10, 20 ... cm until M >= M_s, then Brent in sqrt(h) to
+    1 mm (the search the first-crossing scan replaced; kept here only to count its runs)."""
+    from scipy.optimize import brentq
+
+    seen = {}
+
+    def excess(h):
+        if h not in seen:
+            seen[h] = moment(h) - design_Nm
+        return seen[h]
+
+    low, high = 0.0, min(0.05, top_m)
+    excess(low)
+    while excess(high) < 0 and high < top_m:
+        low, high = high, min(2.0 * high, top_m)
+    if excess(high) >= 0:
+        brentq(lambda s: excess(s * s), low ** 0.5, high ** 0.5, xtol=1e-3 / (4.0 * high ** 0.5))
+    return len(seen)
+
+
 def crossing_rows(params) -> list[tuple[str, float, str]]:
     """One crossing of the span at 10 km/h over a smooth deck (about 10 s simulated, the truck from the
     approach slab to past the far support) per crossing model, beside the same model's 2 s drop."""
@@ -186,7 +245,8 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     print(f"{'what':<62} {'time':>10}  note")
-    rows = analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25)) + crossing_rows(params)
+    rows = (analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25)) + limit_rows()
+            + crossing_rows(params))
     if not args.skip_default_run:
         rows += default_run_rows()
     for what, seconds, note in rows:

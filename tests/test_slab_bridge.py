@@ -140,8 +140,11 @@ def test_slab_study_report_quick(tmp_path):
     assert [c["name"] for c in slab["cases"]] == ["case 1", "case 2", "case 3"]
     for index, case in enumerate(slab["cases"]):
         for model, result in slab["results"][case["name"]].items():
-            assert result["moment_at_limit_Nm"] == pytest.approx(slab["design_moment_Nm"], rel=5e-3), model
             assert data["limit_heights_m"]["wheel_lines"][model][index] == result["limit_height_m"]
+            if result["limit"]["status"] == "not reached":  # beyond the models' range: no limit, nothing judged
+                assert result["limit_height_m"] is None and f"{case['name']}, {model}" not in slab["eq19_safe"]
+                continue
+            assert result["moment_at_limit_Nm"] == pytest.approx(slab["design_moment_Nm"], rel=5e-3), model
             # Eq. 19 (the slab file's coefficient) is judged against each model's limit height
             safe = case["eq19_height_m"] <= result["limit_height_m"]
             assert slab["eq19_safe"][f"{case['name']}, {model}"] is safe

@@ -12,10 +12,12 @@ from compare.animation import write_animation
 from compare.registry import ENGINE_NAMES, model_entry
 from compare.span_results import critical_limit, critical_section
 from models.errors import ParameterError
+from models.height_bound import HeightBound
 from models.loading import load_parameters
 from models.scenario import Drop
 from models.span import SpanHistories, design_moments_Nm, span_stations_m
 
+TEST_BOUND = HeightBound(1.0, "a test bound")
 AT_REST = 2e-3  # the engines' static state against the closed form (their contact calibration and meshes)
 
 
@@ -82,11 +84,11 @@ def test_eq18_at_every_section_finds_the_hand_computed_height(section41):
     stations, _, moment = closed_form_span(section41)
     params = with_bridge(section41, design_moment_envelope="constant")
     design = 1.5 * moment.max()
-    found = critical_limit(lambda h: fake_response(stations, moment * (1 + h / 0.1)), params, design, 1.0)
+    found = critical_limit(lambda h: fake_response(stations, moment * (1 + h / 0.1)), params, design, TEST_BOUND)
     assert found["status"] == "reached"
     assert found["height_m"] == pytest.approx(0.05, abs=1e-3)
     assert found["critical_x_m"] == stations[np.argmax(moment)]
-    assert critical_limit(lambda h: None, with_bridge(section41), design, 1.0) is None  # mid-span only
+    assert critical_limit(lambda h: None, with_bridge(section41), design, TEST_BOUND) is None  # mid-span only
 
 
 def test_the_parabolic_envelope_is_not_judged_at_the_supports(section41):

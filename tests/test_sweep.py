@@ -165,10 +165,11 @@ def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch):
     assert (folder / "sweep.pdf").read_bytes().startswith(b"%PDF")
 
 
-@pytest.mark.parametrize("budget, holds", [(1.3, True), (6.0, False)])
+@pytest.mark.parametrize("budget, holds", [(1.3, True), (3.0, False)])
 def test_each_limit_says_whether_the_linear_tire_holds_there(tmp_path, budget, holds):
     """A design moment 1.3 x the static vehicle moment is reached by a low drop, within the linear tire (the
-    rear tire's peak force stays below 3 x its static load); 6 x needs a drop that takes the tire past it."""
+    rear tire's peak force stays below 3 x its static load); 3 x needs a drop (about 25 cm) that takes the tire
+    past it."""
     spec = load_spec(write_spec(tmp_path, sampling='plan = "grid"'))
     spec = dataclasses.replace(spec, models=("analytic[mechanics]",), design_moment_over_static=budget)
     record = run_case(case_specs(spec)[0])
