@@ -14,6 +14,7 @@ conservative at a speed when the drop's peak moment is at least the crossing's (
 from dataclasses import dataclass
 
 from analytic import AnalyticModel
+from models import interrupts
 from models.errors import ParameterError
 from models.scenario import Crossing, Drop, Obstacle
 from multibody.common import EngineError
@@ -112,6 +113,7 @@ def _run(name, params, scenario, quick, failures, where):
     try:
         return entry.run(params, scenario, entry.settings(quick))
     except (EngineError, RuntimeError) as error:  # a failing model is a result: shown as failed, the rest goes on
+        interrupts.raise_if_requested(error)
         failures.append({"engine": name, **where, "error": f"{type(error).__name__}: {error}"})
         return None
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from analytic.limit import Guide, limit_height
 from analytic.readings import DEFAULT_READING
+from models import interrupts
 from multibody.common import EngineError
 
 from .registry import GUIDE_MODEL, method_guide
@@ -49,6 +50,7 @@ def engine_limit_height(study, engine: str, design_Nm: float, bound, guide):
     try:
         found = limit_height(peak, design_Nm, bound, guide)
     except EngineError as error:
+        interrupts.raise_if_requested(error)
         study.failures.append({"engine": engine, "height_m": None, "purpose": "limit-height search", "error": str(error)})
         return None
     nearest = min(tire_flags, key=lambda h: abs(h - (found.height_m or found.searched_up_to_m)))

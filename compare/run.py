@@ -11,13 +11,13 @@ written), 130 when interrupted (the previous set is left as it was).
 import argparse
 import os
 import shlex
-import signal
 import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 from analytic import PRESETS, reading as build_reading
+from models import interrupts
 from models.cli import (
     DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, fail, parameters_from_args,
 )
@@ -330,20 +330,16 @@ def write_histories(files: ReportSet, histories: dict) -> list[str]:
     return names
 
 
-def _interrupt(signum, _frame):
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    previous = signal.signal(signal.SIGTERM, _interrupt)
+    restore = interrupts.install()
     try:
         return _checked_run(argv)
     except KeyboardInterrupt:
         print("interrupted: nothing written", file=sys.stderr)
         return INTERRUPTED
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        restore()
 
 
 def _checked_run(argv) -> int:

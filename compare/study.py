@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from analytic import AnalyticModel, MethodSettings
 from analytic.readings import DEFAULT_READING
+from models import interrupts
 from models.height_bound import height_bound
 from multibody.common import EngineError
 
@@ -100,6 +101,7 @@ class Study:
         try:
             return (runner or self.runners[name])(params, height_m)
         except EngineError as error:
+            interrupts.raise_if_requested()  # a signal inside the solver is an interrupt, not a failure
             self.failures.append({"engine": name, "height_m": height_m, "purpose": purpose, "error": str(error)})
             self.progress(f"{name}: FAILED at h = {height_m:.4g} m: {error}")
             return None
@@ -243,6 +245,7 @@ def whole_span(study: Study) -> dict:
             limits[engine] = critical_limit(lambda h: study.runners[engine](study.params, h), study.params,
                                             inputs.design_moment_Nm, inputs.bound, guide, engine)
         except EngineError as error:
+            interrupts.raise_if_requested(error)
             study.failures.append({"engine": engine, "height_m": None, "purpose": "critical section", "error": str(error)})
     for found in limits.values():
         found.pop("_guide")

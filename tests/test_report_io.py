@@ -233,3 +233,33 @@ def test_sigterm_ends_the_slab_study_workers(tmp_path):
              and "Z" not in Path(f"/proc/{pid}/stat").read_text().split()[2]]
     assert alive == []
     assert [p.name for p in tmp_path.iterdir()] == []  # nothing written
+
+
+SOLVER_INTERRUPT = """
+import os, signal, sys, threading, time
+from models import builtin_parameter_file, interrupts, load_parameters
+from compare.registry import model_entry
+from models.scenario import Drop
+interrupts.install()
+entry = model_entry(sys.argv[1])
+settings = entry.settings(duration_s=60.0)  # a solve far longer than the delay
+params = load_parameters(builtin_parameter_file("tan2017_section41"))
+threading.Timer(float(sys.argv[2]), os.kill, (os.getpid(), signal.SIGTERM)).start()
+start = time.perf_counter()
+try:
+    entry.run(params, Drop(0.2), settings)
+except KeyboardInterrupt:
+    print(time.perf_counter() - start)
+    sys.exit(130)
+"""
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "mujoco"])
+def test_a_signal_inside_the_engines_solver_is_an_interrupt_not_an_engine_failure(engine):
+    """SIGTERM while the engine integrates a 60 s drop: a KeyboardInterrupt within SIGNAL_EXIT_S of the signal,
+    never an EngineError (Exudyn used to report 'SolveSystem returned a result with an exception set')."""
+    delay_s = 1.5
+    done = subprocess.run([sys.executable, "-c", SOLVER_INTERRUPT, engine, str(delay_s)], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 130, done.stderr[-2000:]
+    assert float(done.stdout.split()[-1]) < delay_s + SIGNAL_EXIT_S

@@ -20,6 +20,7 @@ from exudyn.itemInterface import (
     NodePoint2D, NodeRigidBody2D, ObjectRigidBody2D, SensorMarker, SensorObject,
 )
 
+from models import interrupts
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
 from models.span import span_stations_m
@@ -295,8 +296,10 @@ def _engine_error(time_s: float, what: str, error: Exception) -> Exception:
     Exudyn wraps an exception raised in a Python user function into its own error, whose
     text names the original type.
     """
-    if "KeyboardInterrupt" in str(error):
-        return KeyboardInterrupt(str(error).splitlines()[0])
+    try:
+        interrupts.raise_if_requested(error)
+    except KeyboardInterrupt as interrupt:
+        return interrupt
     return EngineError(ENGINE, time_s, f"{what}: {error}")
 
 
@@ -309,7 +312,14 @@ def _solve_static(mbs, simulation) -> None:
         raise EngineError(ENGINE, 0.0, "static solve did not converge")
 
 
+def _let_signals_in(_mbs, _time_s) -> bool:
+    """A pre-step user function that does nothing: a call into Python per step, where a pending signal's handler
+    runs (without it a solve in C++ alone meets a SIGTERM only when it ends; about 1 us a step)."""
+    return True
+
+
 def _solve_dynamic(mbs, simulation, settings: ExudynSettings) -> None:
+    mbs.SetPreStepUserFunction(_let_signals_in)
     try:
         finished = mbs.SolveDynamic(simulation)
     except Exception as error:

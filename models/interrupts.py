@@ -1,0 +1,39 @@
+"""An interrupt (SIGINT, SIGTERM) as one process-wide state, remembered before it is raised.
+
+A signal becomes a KeyboardInterrupt in the main thread; but a solver that calls back into
+Python (Exudyn's user functions) may catch it and report its own error instead ("returned a
+result with an exception set"). The handler therefore records the request first, and every
+place that turns an engine's exception into an EngineError asks `requested()`: an interrupt
+is never disguised as an engine failure.
+"""
+
+import signal
+
+_state = {"requested": None}
+
+
+def requested() -> str | None:
+    """The signal that interrupted this process ('signal 15'), or None."""
+    return _state["requested"]
+
+
+def _handler(signum, _frame):
+    _state["requested"] = f"signal {signum}"
+    raise KeyboardInterrupt(_state["requested"])
+
+
+def install():
+    """Handle SIGINT and SIGTERM with the recording handler; returns a function that restores the previous ones."""
+    previous = {number: signal.signal(number, _handler) for number in (signal.SIGINT, signal.SIGTERM)}
+
+    def restore():
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+
+    return restore
+
+
+def raise_if_requested(error: BaseException | None = None) -> None:
+    """A KeyboardInterrupt if a signal arrived (e.g. inside an engine's solver, whose error is `error`)."""
+    if _state["requested"] is not None or (error is not None and "KeyboardInterrupt" in str(error)):
+        raise KeyboardInterrupt(_state["requested"] or str(error).splitlines()[0]) from error
