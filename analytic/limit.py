@@ -9,17 +9,20 @@ result lists every interval where M(h) >= M_s, the first crossing being the limi
 
 Two ways to place the samples, one search (`limit_height`):
 
-* **Scan** (a fast model: a reading of the method, milliseconds per height). A base grid of
-  every BASE_STEP_M of h and BASE_ROOT_POINTS + 1 heights uniform in s = sqrt(h) (finer near
-  h = 0, where the drop momentum, going as sqrt(h), makes dM/dh steepest); then every pair of
-  neighbouring samples on the same side of M_s is certified by the chord bound: with
-  K = CURVATURE_SAFETY x the largest |d2M/ds2| of the three-point stencils that touch the
-  pair, M between them stays within K ds^2 / 8 of the chord, so a pair whose bound reaches
-  M_s is halved, down to pairs HEIGHT_TOLERANCE_M apart. The second differences include the
-  sample-to-sample roughness of M(h) (the few-mm wiggles that a change of which wheel meets
-  which phase of the girder's vibration makes), so a rise above M_s between two samples is
-  missed only where M(h) bends more than CURVATURE_SAFETY times as sharply as it does on the
-  neighbouring samples, or on a scale finer than the base grid with no trace on it.
+* **Scan** (a fast model: a reading of the method, milliseconds per height). Base samples
+  from h = 0: BASE_ROOT_POINTS + 1 heights uniform in s = sqrt(h) near h = 0 (where the drop
+  momentum, going as sqrt(h), makes dM/dh steepest) until their spacing reaches BASE_STEP_M,
+  then steps of BASE_STEP_M (2 cm), longer only where the slope of the last two samples
+  would need more than SLOPE_SAFETY steps to cover the margin |M - M_s| (at most
+  MAX_STEP_M). Then every pair of neighbouring samples on the same side of M_s is
+  certified by the chord bound: with K = CURVATURE_SAFETY x the largest |d2M/ds2| of the
+  three-point stencils that touch the pair, M between them stays within K ds^2 / 8 of the
+  chord, so a pair whose bound reaches M_s is halved, down to pairs HEIGHT_TOLERANCE_M
+  apart. The second differences include the sample-to-sample roughness of M(h) (the
+  few-mm wiggles that a change of which wheel meets which phase of the girder's vibration
+  makes), so a rise above M_s between two samples is missed only where M(h) bends more than
+  CURVATURE_SAFETY times as sharply as it does on the neighbouring samples, or on a scale
+  finer than 2 cm with no trace on them.
 * **Guided** (a slow model, an engine: a guide, the fast model, says where to look). The
   engine runs at h = 0, at CHECK_FRACTIONS of the guide's first crossing (of the bound when
   the guide does not reach M_s, and at the bound itself), and at each guide crossing
@@ -44,8 +47,10 @@ import numpy as np
 from models.height_bound import HeightBound
 
 HEIGHT_TOLERANCE_M = 1e-3
-BASE_STEP_M = 0.02         # the scan's base grid: every 2 cm of h ...
-BASE_ROOT_POINTS = 16      # ... and 17 heights uniform in sqrt(h), finer near h = 0 where dM/dh is steepest
+BASE_STEP_M = 0.02         # the scan's base step: 2 cm of h wherever M(h) may come near M_s ...
+MAX_STEP_M = 0.10          # ... up to 10 cm where the local slope keeps it far away
+SLOPE_SAFETY = 2.0         # a step's linear extrapolation covers at most half the margin |M - M_s|
+BASE_ROOT_POINTS = 16      # below the first 2 cm step: heights uniform in sqrt(h), where dM/dh is steepest
 CURVATURE_SAFETY = 3.0     # K = 3 x the sharpest neighbouring curvature
 CHECK_FRACTIONS = (0.25, 0.5, 0.75)
 CROSSING_SPAN = 0.03       # an engine brackets the guide's crossing c by c (1 -+ 3 %) first
@@ -147,7 +152,7 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, bound: HeightBound, gu
         raise ValueError(f"design_moment_Nm = {design_moment_Nm!r}: expected a finite moment > 0 N m")
     search = _Search(peak_moment_Nm, design_moment_Nm, bound.height_m, tolerance_m)
     if guide is None:
-        search.evaluate(base_grid_m(bound.height_m))
+        search.march()
         refine = search.curvature_probes
     else:
         guided = _Guided(search, guide)
@@ -160,15 +165,6 @@ def limit_height(peak_moment_Nm, design_moment_Nm: float, bound: HeightBound, gu
         if not new:
             return search.result(bound.reason, guide.name if guide else None)
         search.evaluate(new)
-
-
-def base_grid_m(top_m: float) -> np.ndarray:
-    """The scan's first heights: every BASE_STEP_M from 0 to top_m, and BASE_ROOT_POINTS + 1 uniform in sqrt(h)."""
-    steps = max(1, math.ceil(top_m / BASE_STEP_M))
-    uniform = np.linspace(0.0, top_m, steps + 1)
-    root = np.linspace(0.0, math.sqrt(top_m), BASE_ROOT_POINTS + 1) ** 2
-    root[-1] = top_m
-    return np.unique(np.concatenate([uniform, root]))
 
 
 class _Search:
@@ -190,6 +186,24 @@ class _Search:
             if not math.isfinite(value):
                 raise ValueError(f"limit search: the peak moment at h = {h:.6g} m is {value} (not finite)")
             self.values[h] = value
+
+    def march(self) -> None:
+        """The scan's base samples: BASE_ROOT_POINTS + 1 uniform in sqrt(h) up to where their spacing reaches
+        BASE_STEP_M, then steps of BASE_STEP_M, longer (up to MAX_STEP_M) where the slope of the last two samples
+        would cover less than 1 / SLOPE_SAFETY of the margin to M_s."""
+        root = np.linspace(0.0, math.sqrt(self.top), BASE_ROOT_POINTS + 1) ** 2
+        spacing = np.diff(root, prepend=0.0)
+        self.evaluate(root[(spacing <= BASE_STEP_M) & (root < self.top)])
+        while True:
+            heights, moments = self.sorted()
+            if heights[-1] >= self.top:
+                return
+            step = BASE_STEP_M
+            if len(heights) >= 2:
+                slope = abs(moments[-1] - moments[-2]) / (heights[-1] - heights[-2])
+                margin = abs(moments[-1] - self.design)
+                step = min(MAX_STEP_M, max(BASE_STEP_M, margin / (SLOPE_SAFETY * slope) if slope > 0 else MAX_STEP_M))
+            self.evaluate([min(heights[-1] + step, self.top)])
 
     def sorted(self) -> tuple[np.ndarray, np.ndarray]:
         heights = np.array(sorted(self.values))

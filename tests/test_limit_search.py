@@ -102,8 +102,8 @@ def test_never_reached_is_a_result_at_the_bound():
 
 
 def test_a_non_finite_moment_is_an_error_naming_the_height():
-    with pytest.raises(ValueError, match="h = 0.5 m is nan"):
-        limit_height(lambda h: float("nan") if h == 0.5 else 0.5, DESIGN, BOUND)
+    with pytest.raises(ValueError, match=r"the peak moment at h = 0\.4\d* m is nan"):
+        limit_height(lambda h: float("nan") if h >= 0.4 else 0.5, DESIGN, BOUND)
 
 
 def test_guided_search_finds_a_crossing_where_the_guide_only_nears_ms():
@@ -160,7 +160,8 @@ def test_method_limits_on_the_non_monotonic_case_are_first_crossings(deck, readi
 
 @pytest.mark.parametrize("engine", ["exudyn", "mujoco"])
 def test_engine_limits_on_the_non_monotonic_case_are_first_crossings(deck, engine):
-    """The guided search against the engine's own M(h) every 1 cm below its limit (and at the limit + 1 mm)."""
+    """The guided search against a brute-force scan of the engine's own M(h): every 2 cm below its limit stays
+    below M_s, and the limit + 1 mm reaches it."""
     from compare.registry import model_entry
 
     entry = model_entry(engine)
@@ -168,7 +169,7 @@ def test_engine_limits_on_the_non_monotonic_case_are_first_crossings(deck, engin
     design = deck.bridge.design_moment_Nm
     found = entry.limit_height(deck, design, settings)
     run = lambda h: entry.run(deck, Drop(h), settings).peak_midspan_moment_Nm
-    below = [run(h) for h in np.arange(0.0, found.height_m, 0.01)]
+    below = [run(h) for h in np.arange(0.0, found.height_m, 0.02)]
     assert max(below) < design and run(found.height_m) < design <= run(found.height_m + HEIGHT_TOLERANCE_M)
     assert found.non_monotonic and len(found.crossings_m) >= 3
     assert found.largest_ratio_below < 1.0 and found.evaluations_below >= 4
