@@ -156,6 +156,9 @@ class StalledSystem:
         def GetTime():
             return 0.37
 
+    def SetPreStepUserFunction(self, function):
+        self.pre_step = function
+
     def SolveDynamic(self, simulation):
         return False
 
