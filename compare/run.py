@@ -78,7 +78,8 @@ def parse_args(argv):
                         help="design moment M_s [N m] of Eq. 18, the girder's design live-load moment (overrides "
                         "bridge.design_moment_Nm); without one no limit height is computed")
     parser.add_argument("--max-height", type=float, default=None, metavar="H",
-                        help="upper end of the limit-height search [m] (default: just below the axle spacing)")
+                        help="upper end of the limit-height search [m] (default and largest: the models' range, "
+                        "a sin(0.245 rad), where the initial pitch leaves the linear half-car)")
     plan = parser.add_argument_group("--study test-plan")
     plan.add_argument("--sensor", choices=tuple(SENSORS), default=None,
                       help="accelerometer type for its typical noise density (default piezoelectric; compare/sensing.py)")

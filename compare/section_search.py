@@ -10,8 +10,9 @@ section's I and A and the `paper` reading's limit heights of every case are comp
 the best section is the one closest (RMS) to the source's limit heights.
 
 The paper reading's peak moment is exactly M_0 + D sqrt(h) (stage I's momentum goes as
-sqrt(h), stages II-III are linear), so h_lim = ((M_s - M_0) / D)^2 from one response: the
-same number the bracketing search finds (a test checks it), three orders faster.
+sqrt(h), stages II-III are linear), monotonic in h with a single crossing, so
+h_lim = ((M_s - M_0) / D)^2 from one response: the same number the first-crossing search
+finds (a test checks it), three orders faster.
 """
 
 import dataclasses
