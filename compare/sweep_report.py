@@ -44,6 +44,10 @@ def summary_lines(spec, data) -> list[str]:
         lines.append("No method reading could be compared with a verified model.")
     lines += ["", "Results per model: " + "; ".join(f"{m} {c['ok']} ok, {c['failed']} failed"
                                                     for m, c in data["models"].items())]
+    non_monotonic = {m: c["non_monotonic"] for m, c in data["models"].items() if c.get("non_monotonic")}
+    if non_monotonic:
+        lines.append("NON-MONOTONIC MOMENT (M(h) falls back below M_s inside the bound; each limit is the first "
+                     "crossing): " + "; ".join(f"{m} in {n} cases" for m, n in non_monotonic.items()))
     for failure in data["failures"][:12]:
         lines.append(f"FAILED case {failure['case']} {failure['model']}: {failure['error'][:140]}")
     if len(data["failures"]) > 12:

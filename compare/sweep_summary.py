@@ -97,6 +97,8 @@ def summary(spec, records, errors) -> dict:
     per_model = defaultdict(lambda: {"ok": 0, "failed": 0})
     for record in records:
         per_model[record["model"]][record["status"]] += 1
+        if record.get("limit_non_monotonic"):  # M(h) falls back below M_s inside the bound: limit = first crossing
+            per_model[record["model"]]["non_monotonic"] = per_model[record["model"]].get("non_monotonic", 0) + 1
     readings = {}
     for name in dict.fromkeys(row["reading"] for row in errors):
         rows = [row for row in errors if row["reading"] == name]

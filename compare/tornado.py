@@ -38,9 +38,9 @@ def varied(params, key: str, factor: float):
 def tornado(params, design_Nm: float, engine: str | None = None, quick: bool = False) -> dict:
     """{"bars": [{input, low, high, h_low, h_high, swing, moved_branch}], "base_m", "confirmation"}; widest first.
 
-    Every end is the first crossing of its case (analytic/limit.py). An end whose first crossing is not the
-    continuation of the base case's (the varied curve's crossing nearest the base limit) moved to another branch
-    of a non-monotonic M(h): its bar is flagged, since its swing is a jump, not a sensitivity.
+    Every end is the first crossing of its case (analytic/limit.py). An end whose first crossing and the base's
+    are not each other's nearest up-crossings moved to another branch of a non-monotonic M(h): its bar is
+    flagged (moved_branch), since its swing is a jump, not a sensitivity.
     """
     base_scan = AnalyticModel(params, "mechanics").limit_height(design_Nm)
     base = base_scan.height_m
@@ -51,7 +51,7 @@ def tornado(params, design_Nm: float, engine: str | None = None, quick: bool = F
             case, moment = _case(params, design_Nm, key, factor)
             found = AnalyticModel(case, "mechanics").limit_height(moment)
             ends.append(found.height_m)
-            moved.append(moved_branch(base, found))
+            moved.append(moved_branch(base_scan, found))
         swing = None if None in ends else abs(ends[1] - ends[0])
         bars.append({"input": key, "low": low, "high": high, "h_low_m": ends[0], "h_high_m": ends[1], "swing_m": swing,
                      "moved_branch": moved})
@@ -70,13 +70,15 @@ def _case(params, design_Nm: float, key: str, factor: float):
     return varied(params, key, factor), design_Nm
 
 
-def moved_branch(base_m: float | None, found) -> bool:
-    """True when the first crossing of `found` is not the up-crossing nearest base_m (the base limit's branch)."""
-    if base_m is None or not found.reached:
+def moved_branch(base, found) -> bool:
+    """True when the first crossings of `base` and `found` (LimitHeights) are not each other's nearest
+    up-crossings: the varied case's limit jumped to another branch of a non-monotonic M(h) (an interval of
+    exceedance appeared below the base limit, or the one the base limit opens vanished)."""
+    if not (base.reached and found.reached):
         return False
-    ups = [start for start, _ in found.exceeded_m if start > 0]
-    nearest = min(ups, key=lambda h: abs(h - base_m))
-    return nearest != found.height_m
+    ups = lambda result: [start for start, _ in result.exceeded_m if start > 0]
+    nearest = lambda heights, h: min(heights, key=lambda x: abs(x - h))
+    return nearest(ups(found), base.height_m) != found.height_m or nearest(ups(base), found.height_m) != base.height_m
 
 
 def confirm(params, design_Nm: float, bar: dict, engine: str, quick: bool) -> dict:

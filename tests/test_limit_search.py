@@ -216,3 +216,19 @@ def test_a_design_moment_never_reached_runs_no_engine_beyond_the_bound():
     assert done.returncode == 0, done.stderr
     method = json.loads(done.stdout)["limits"]["analytic[mechanics]"]
     assert method["text"] == f"not reached up to h = {bound.height_m:.3g} m" and "pitch" in method["bound_reason"]
+
+
+def test_a_tornado_end_on_another_branch_is_flagged():
+    """The base crosses at 16 cm (interval 16-22 cm, again from 27 cm): a varied case crossing at 17 cm stays on
+    the branch; one whose first interval vanished (first crossing 28 cm) or that gained an interval at 10 cm
+    jumped."""
+    from compare.tornado import moved_branch
+
+    def result(*intervals):
+        return limit_height(lambda h: DESIGN + 0.5 if any(a <= h < b for a, b in intervals) else DESIGN - 0.5,
+                            DESIGN, HeightBound(0.5, "test"))
+
+    base = result((0.16, 0.22), (0.27, 1.0))
+    assert not moved_branch(base, result((0.17, 0.22), (0.27, 1.0)))
+    assert moved_branch(base, result((0.28, 1.0)))
+    assert moved_branch(base, result((0.10, 0.12), (0.16, 0.22), (0.27, 1.0)))
