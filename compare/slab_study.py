@@ -155,7 +155,7 @@ def summarise(inputs: SlabInputs, phis: dict, results: dict, found: dict) -> dic
         "design_moment_Nm": design, "design_moment_source": inputs.design_moment_source,
         "phi_definitions": {d: PHI_DEFINITIONS[d] for d in inputs.phi_definitions}, "primary_definition": primary,
         "phi": {d: [phis[d][c] for c in names] for d in phis},
-        "limit_heights_m": limit_heights,
+        "limit_heights_m": limit_heights, "search_bound": height_bound(params).summary(),
         "gamma": bridge.gamma(params),
         "influence_matrix": influence_matrix(bridge.slab_count, bridge.gamma(params)),
         "slab": dataclasses.asdict(bridge.slab) | {"I_m4": bridge.slab.second_moment_of_area_m4,
@@ -214,6 +214,8 @@ def slab_verdict(summary: dict) -> list[str]:
         lines.append(f"  {definition} (phi = {phis}):")
         for model, heights in by_model.items():
             lines.append(f"    {model:<22} " + ", ".join("not reached" if h is None else f"{100 * h:.1f} cm" for h in heights))
+    bound = summary["search_bound"]
+    lines.append(f"  (not reached: not up to h = {bound['height_m']:.3g} m, {bound['reason']})")
     if any(h is not None for h in source):
         lines.append("  the source's limit heights: " + ", ".join("-" if h is None else f"{100 * h:.0f} cm" for h in source))
     lines += _search_lines(summary["section_search"]) + _eq19_lines(summary)
