@@ -12,7 +12,7 @@ import json
 import sys
 
 from analytic import PRESETS, reading as build_reading
-from models.cli import add_parameter_arguments, add_version_argument, fail, json_default, parameters_from_args
+from models.cli import add_parameter_arguments, add_version_argument, fail, given, json_default, parameters_from_args
 from models.errors import ParameterError
 from models.height_bound import height_bound
 
@@ -49,7 +49,7 @@ def check_inputs(args):
     if not 0 < design < float("inf"):
         raise ParameterError(f"--design-moment {design}: expected a finite moment > 0 N m")
     height_bound(params, args.max_height)
-    models = tuple(args.models or DEFAULT_MODELS)
+    models = tuple(given(args.models, DEFAULT_MODELS))
     if len(set(models)) != len(models):
         raise ParameterError(f"--model: {list(models)} names a model twice")
     for model in models:

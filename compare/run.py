@@ -19,7 +19,8 @@ from pathlib import Path
 from analytic import PRESETS, reading as build_reading
 from models import interrupts
 from models.cli import (
-    DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, fail, parameters_from_args,
+    DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, fail, given, parameters_from_args,
+    positive_option,
 )
 from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
@@ -160,9 +161,9 @@ def check_output_folder(out: Path) -> None:
 
 def prepare(args) -> Job:
     """Every input checked, in order, before any computation; a ParameterError names the first bad one."""
-    given = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions", "animate", *PLAN_OPTIONS)
-             if getattr(args, name) is not None}
-    ignored = sorted(given - STUDY_OPTIONS[args.study])
+    used = {name for name in ("heights", "readings", "max_height", "slabs", "phi_definitions", "animate", *PLAN_OPTIONS)
+            if getattr(args, name) is not None}
+    ignored = sorted(used - STUDY_OPTIONS[args.study])
     if ignored:
         raise ParameterError(f"--{ignored[0].replace('_', '-')} does not apply to --study {args.study}")
     check_output_folder(args.out)
@@ -174,35 +175,36 @@ def prepare(args) -> Job:
         return _prepare_test_plan(args)
     if args.study == "crossing":
         return _prepare_crossing(args)
-    args.params = args.params or DEFAULT_PARAMETER_SET
+    args.params = given(args.params, DEFAULT_PARAMETER_SET)
     params = parameters_from_args(args, exit_on_error=False)
-    readings = tuple(args.readings or PRESETS)
+    readings = tuple(given(args.readings, PRESETS))
     for spec in readings:
         build_reading(spec)
     design, source = _design_moment(args, params)
-    inputs = StudyInputs(params, args.heights or params.test.bump_heights_m, args.engines, readings, args.quick,
+    inputs = StudyInputs(params, given(args.heights, params.test.bump_heights_m), args.engines, readings, args.quick,
                          design, source, args.max_height).check()
     return Job("validation", params, inputs, args.out, REPORT_NAME, params.files, bool(args.animate))
 
 
 def _prepare_slab_bridge(args) -> Job:
-    bridge = load_slab_bridge(args.slabs or DEFAULT_SLABS)
-    args.params = args.params or bridge.parameter_file
+    bridge = load_slab_bridge(given(args.slabs, DEFAULT_SLABS))
+    args.params = given(args.params, bridge.parameter_file)
     params = parameters_from_args(args, exit_on_error=False)
     design, source = _design_moment(args, params)
-    definitions = tuple(args.phi_definitions or ([bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
+    definitions = tuple(given(args.phi_definitions, [bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
     inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions).check()
     return Job("slab-bridge", params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
 
 
 def _prepare_test_plan(args) -> Job:
-    args.params = args.params or DEFAULT_PARAMETER_SET
+    args.params = given(args.params, DEFAULT_PARAMETER_SET)
     params = parameters_from_args(args, exit_on_error=False)
     design, source = _design_moment(args, params)
-    density = args.noise_density if args.noise_density is not None else SENSORS[args.sensor or "piezoelectric"]
-    sensor = SensorModel(density, args.sampling_rate or SensorModel.sampling_rate_Hz,
-                         args.record_length or SensorModel.record_length_s)
-    margin = 1.0 if args.margin is None else args.margin
+    density = given(args.noise_density, SENSORS[given(args.sensor, "piezoelectric")])
+    sensor = SensorModel(positive_option("--noise-density", density),
+                         positive_option("--sampling-rate", given(args.sampling_rate, SensorModel.sampling_rate_Hz)),
+                         positive_option("--record-length", given(args.record_length, SensorModel.record_length_s)))
+    margin = given(args.margin, 1.0)
     if not 0 < margin <= 1:
         raise ParameterError(f"--margin {margin}: expected a number in (0, 1]")
     check_engine_inputs(args.engines[0], params, args.quick)
@@ -212,7 +214,7 @@ def _prepare_test_plan(args) -> Job:
 
 
 def _prepare_crossing(args) -> Job:
-    args.params = args.params or DEFAULT_PARAMETER_SET
+    args.params = given(args.params, DEFAULT_PARAMETER_SET)
     params = parameters_from_args(args, exit_on_error=False)
     design, source = _design_moment(args, params)
     models = tuple(name for name in CROSSING_MODELS if name not in ENGINE_NAMES or name in args.engines)
@@ -261,8 +263,8 @@ def run_test_plan_job(job: Job, files: ReportSet, argv, progress) -> int:
 def _design_moment(args, params) -> tuple[float | None, str]:
     if args.design_moment is not None:
         return args.design_moment, "--design-moment"
-    given = params.bridge.design_moment_Nm
-    return given, (params.sources.get("bridge.design_moment_Nm", "") if given is not None else "")
+    in_file = params.bridge.design_moment_Nm
+    return in_file, (params.sources.get("bridge.design_moment_Nm", "") if in_file is not None else "")
 
 
 def meta(job: Job, argv, progress, quick: bool, engines) -> dict:

@@ -82,3 +82,16 @@ def json_default(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
     raise TypeError(f"cannot write {type(value).__name__} as JSON")
+
+
+def given(value, default):
+    """An option's value, or `default` when it was not given (None). Zero, an empty text and every other falsy
+    value stay as given, to be validated: `value or default` would replace them silently."""
+    return default if value is None else value
+
+
+def positive_option(option: str, value: float) -> float:
+    """value, or a ParameterError naming the option: a finite number > 0 was expected."""
+    if isinstance(value, bool) or not np.isfinite(value) or value <= 0:
+        raise ParameterError(f"{option} {value!r}: expected a finite number > 0")
+    return value

@@ -3,7 +3,8 @@
 import argparse
 from pathlib import Path
 
-from models.cli import add_parameter_arguments, add_version_argument, fail, parameters_from_args, print_engine_summary
+from models.cli import (add_parameter_arguments, add_version_argument, fail, given, parameters_from_args,
+                        print_engine_summary)
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
 from .mjcf import SOLVERS
@@ -40,7 +41,7 @@ def main(argv=None) -> None:
                                   front_tire=args.front_tire, curvature_armature_ratio=args.armature_ratio,
                                   solver=args.solver)
         if args.export:
-            Path(args.export).write_text(viewer_mjcf(params, args.height or 0.0, settings))
+            Path(args.export).write_text(viewer_mjcf(params, given(args.height, 0.0), settings))
             print(f"wrote {args.export}")
             return
         if args.height is None:
