@@ -18,10 +18,9 @@ from models.scenario import Drop
 
 from .registry import model_entry
 
-COST_S = {"analytic": 0.03, "exudyn": 0.18, "mujoco": 0.5}  # s: one drop (engines), one limit search (analytic); the
-                                                            # shipped sweep measured 1.25 s / 3.4 s per engine case
-ENGINE_LIMIT_EVALUATIONS = 7  # drops per engine limit search started near the method's limit (measured 5-7),
-#                               and one more at the limit for the tire-range check
+COST_S = {"analytic": 0.15, "exudyn": 0.18, "mujoco": 0.5}  # s: one drop (engines), one limit scan (analytic)
+ENGINE_LIMIT_EVALUATIONS = 11  # drops per engine limit search guided by the corrected method (the shipped sweep:
+#                                9 on average, 5-22), its guide's scan, and one more at the limit for the tire check
 
 
 def case_parameters(case):

@@ -54,8 +54,12 @@ def plan_verdict(data: dict, inputs) -> list[str]:
     h_min = plan["h_min_m"]
     lines.append(f"h_min (lowest usable bump): " + ("not found up to the window's top" if h_min is None
                                                     else f"{100 * h_min:.1f} cm"))
-    lines.append(f"h_lim (Eq. 18): {limit['text']}" + (f" by {limit['by']}" if limit["by"] else "")
-                 + f"; margin {plan['margin']:g}")
+    lines.append(f"h_lim (Eq. 18, the first height that reaches M_s): {limit['text']}"
+                 + (f" by {limit['by']}" if limit["by"] else "") + f"; margin {plan['margin']:g}")
+    chosen = limit.get("engine") if limit["by"] == inputs.engine else limit.get("mechanics")
+    if chosen:
+        lines.append(f"  {chosen['intervals_text']}" + ("; NON-MONOTONIC MOMENT: the window ends at the first crossing"
+                                                        if chosen["non_monotonic"] else ""))
     lines.append("Bump-height window: " + (f"{100 * window[0]:.1f} to {100 * window[1]:.1f} cm" if window
                                           else "EMPTY or undefined (see h_min and h_lim)"))
     lines += ["", f"What the test measures (at h = {100 * plan['test_height_m']:.1f} cm, the window's top or h_min):"]
@@ -93,6 +97,10 @@ def plan_verdict(data: dict, inputs) -> list[str]:
         top = data["tornado"]["bars"][0]
         lines += ["", f"h_lim is most sensitive to {top['input']} ({top['low']:g}x-{top['high']:g}x): "
                       f"{_cm(top['h_low_m'])} to {_cm(top['h_high_m'])} (corrected method)"]
+        jumped = [bar["input"] for bar in data["tornado"]["bars"] if any(bar.get("moved_branch", ()))]
+        if jumped:
+            lines.append("  NON-MONOTONIC MOMENT: the limit jumps to another branch of M(h) at an end of "
+                         + ", ".join(jumped) + " (hatched bars)")
         confirmation = data["tornado"]["confirmation"]
         if confirmation:
             lines.append(f"  {confirmation['engine']} at the same ends: {_cm(confirmation['h_low_m'])} to "

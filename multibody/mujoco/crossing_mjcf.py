@@ -4,8 +4,11 @@ obstacle as geometry, approach slabs, and the vehicle on a carriage driven at co
 - Deck: one box per link whose top is the link's centre line (z = 0 undeformed); the
   approach slabs are world boxes before x = 0 and after x = l, level with the supports.
 - Obstacle: boxes whose top faces are its profile (up-ramp, top, down-ramp; a vertical
-  drop edge is the top box's end), each fixed to the link under its centre (or to the
-  world off the span), so it rides on the deflecting deck.
+  drop edge is the top box's end), cut at the supports and at every link joint, each
+  piece fixed to the link under it (or to the world off the span): every part of the
+  road moves with, and loads, the link beneath it, whatever the faces' lengths, and
+  neighbouring pieces meet at the same profile point (a face fixed whole to one link
+  would carry a wheel on a rigid lever to that link and leave a step at its end).
 - Vehicle: a carriage on a slide in x, driven by a velocity actuator (kv = KV_PER_MASS
   times the vehicle mass: the speed holds within F_x / kv against the ramps' horizontal
   contact forces); on it the wheels (slides in z), the body (slide in z, pitch hinge),
@@ -20,6 +23,8 @@ obstacle as geometry, approach slabs, and the vehicle on a carriage driven at co
 """
 
 import math
+
+import numpy as np
 
 from models.scenario import Crossing, MovingForce, SprungMass
 
@@ -38,6 +43,7 @@ DECK_HALF_WIDTH_M = 0.5
 DECK_HALF_DEPTH_M = 0.05
 SLAB_LENGTH_M = 200.0
 OBSTACLE_HALF_THICKNESS_M = 0.02
+MIN_PIECE_M = 1e-6            # a profile piece shorter than this (a cut at a face's end) is left out
 SURFACE = 'contype="1" conaffinity="0" condim="1"'
 FOOT = 'contype="0" conaffinity="1" condim="1"'
 
@@ -66,8 +72,27 @@ def obstacle_pieces(crossing: Crossing) -> list[tuple[str, float, float, float, 
     return pieces
 
 
+def profile_pieces(layout: ChainLayout, crossing: Crossing, span_m: float) -> list[tuple[int | None, tuple]]:
+    """(link, (name, x0, z0, x1, z1)): every face of the obstacle cut at the supports and at every link joint,
+    each piece with the link under it (None: off the span, on the world). Neighbouring pieces meet at the same
+    point of the profile, so the road has no step or gap at a joint that the true profile does not have."""
+    cuts = np.concatenate([[-np.inf], layout.stations_m, [np.inf]])
+    pieces = []
+    for name, x0, z0, x1, z1 in obstacle_pieces(crossing):
+        inside = cuts[(cuts > x0) & (cuts < x1)]
+        edges = np.concatenate([[x0], inside, [x1]])
+        for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+            if b - a < MIN_PIECE_M:
+                continue
+            za, zb = (z0 + (z1 - z0) * (x - x0) / (x1 - x0) for x in (a, b))
+            middle = 0.5 * (a + b)
+            link = layout.link_containing(middle) if 0.0 < middle < span_m else None
+            pieces.append((link, (f"{name}{k}", float(a), float(za), float(b), float(zb))))
+    return pieces
+
+
 def deck_geoms(layout: ChainLayout, crossing: Crossing, span_m: float) -> tuple[dict[int, str], str]:
-    """({link: its deck box and obstacle faces}, world geoms: the approach slabs and any obstacle off the span)."""
+    """({link: its deck box and obstacle pieces}, world geoms: the approach slabs and any piece off the span)."""
     per_link = {}
     for j, length in enumerate(layout.lengths_m):
         per_link[j] = (f'<geom name="deck{j}" type="box" size="{_n(length / 2)} {DECK_HALF_WIDTH_M} '
@@ -76,13 +101,11 @@ def deck_geoms(layout: ChainLayout, crossing: Crossing, span_m: float) -> tuple[
              f'pos="{-SLAB_LENGTH_M / 2} 0 {-DECK_HALF_DEPTH_M}" {SURFACE}/>'
              f'<geom name="departure" type="box" size="{SLAB_LENGTH_M / 2} {DECK_HALF_WIDTH_M} {DECK_HALF_DEPTH_M}" '
              f'pos="{_n(span_m + SLAB_LENGTH_M / 2)} 0 {-DECK_HALF_DEPTH_M}" {SURFACE}/>')
-    for name, x0, z0, x1, z1 in obstacle_pieces(crossing):
-        centre = (x0 + x1) / 2
-        if 0.0 < centre < span_m:
-            link = layout.link_containing(centre)
-            per_link[link] += _box(name, x0, z0, x1, z1, frame_x=layout.stations_m[link + 1])
+    for link, piece in profile_pieces(layout, crossing, span_m):
+        if link is None:
+            world += _box(*piece)
         else:
-            world += _box(name, x0, z0, x1, z1)
+            per_link[link] += _box(*piece, frame_x=layout.stations_m[link + 1])
     return per_link, world
 
 
