@@ -349,18 +349,19 @@ def _second_differences(s: np.ndarray, values: np.ndarray) -> np.ndarray:
     return np.abs(2.0 * np.diff(slopes) / (s[2:] - s[:-2]))
 
 
-SLOPE_SPAN = 0.01  # the secant's points lie at least 1 % of h_lim from it (noise-free, yet local)
+SLOPE_SPAN = 0.01  # the secant spans at least 1 % of h_lim (noise-free, yet local)
 
 
 def _secant_slope(moments: dict, height: float) -> float:
-    """dM/dh at `height`: (dM/ds) / (2 s), s = sqrt(h), dM/ds the secant through the nearest evaluation
-    below and above h_lim at least SLOPE_SPAN h_lim away from it (else the two nearest such, or the two nearest)."""
-    far = [h for h in moments if abs(h - height) >= SLOPE_SPAN * height]
-    below, above = [h for h in far if h < height], [h for h in far if h > height]
+    """dM/dh at `height`: (dM/ds) / (2 s), s = sqrt(h), dM/ds the secant through the nearest evaluation at least
+    SLOPE_SPAN h_lim below h_lim and the nearest one above it (h_lim is the last height below M_s, so the one above
+    is the bracket's other end); else the two nearest evaluations."""
+    below = [h for h in moments if h <= height * (1 - SLOPE_SPAN)]
+    above = [h for h in moments if h > height]
     if below and above:
         a, b = max(below), min(above)
     else:
-        pool = sorted(far if len(far) >= 2 else moments, key=lambda h: abs(h - height))
+        pool = sorted(moments, key=lambda h: abs(h - height))
         a = pool[0]
         b = next(h for h in pool[1:] if math.sqrt(h) != math.sqrt(a))
     per_root = (moments[b] - moments[a]) / (math.sqrt(b) - math.sqrt(a))
