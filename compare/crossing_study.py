@@ -186,7 +186,17 @@ def crossing_verdict(results: dict, params) -> list[str]:
         lines.append(f"Stationary limit height (corrected method, M_s = {limits['design_moment_Nm']:.4g} N m; the "
                      f"first height that reaches it): {found['text']}; {found['intervals_text']}"
                      + (" (NON-MONOTONIC MOMENT)." if found["non_monotonic"] else "."))
+    lines.append(models_compared_line(params))
     for failure in results["failures"]:
         lines.append(f"FAILED: {failure['engine']} at h = {failure['height_m']} m, v = {failure['speed_m_s']} m/s: "
                      f"{failure['error'][:150]}")
     return lines
+
+
+def models_compared_line(params) -> str:
+    """What the three crossing models share and what they do not (each tested on its own: tests/)."""
+    pitch = max(params.test.bump_heights_m) / params.vehicle.axle_spacing_m
+    return ("Shared by the three models: a massless, compression-only tire whose road is deck + profile (the "
+            "profile a function in every model, not geometry), the half-car, the beam damping law. Not shared: the "
+            "modal model's body pitch is linear (sin theta = theta), the engines' finite; for this block's largest "
+            f"pitch h / a = {pitch:.3f} rad the difference is of order theta^2 / 2 = {pitch ** 2 / 2:.1e}.")

@@ -21,7 +21,7 @@ from models.scenario import Crossing, Drop, MovingForce, Obstacle, SprungMass
 FORCE_N = 1e5
 CLOSED_FORM_DAF = 2e-3    # the engines' discretisations (40 elements, 34 links, 10-20 modes) on the amplification
 SLOW_SPEED_M_S = 0.02
-SLOW_LIMIT = 3e-3         # the creep (0.02 m/s over the 1 s to the peak) and a 2 mm foot radius in MuJoCo
+SLOW_LIMIT = 3e-3         # the creep: 0.02 m/s over the 1 s to the peak
 ENGINES_AGREE = 1e-2      # the issue's bound on the engines' peak deflection in the report's crossings
 
 
@@ -113,9 +113,9 @@ def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, spee
         assert responses[name].contact.front.liftoffs_s[0] == pytest.approx(first, abs=5e-3)
 
 
-def test_a_crossing_step_beyond_the_foot_rule_is_refused(section41):
-    """30 km/h: the foot may travel 0.7 mm a step, so 0.1 ms (0.83 mm; at 20 km/h 1.1 mm cost +6 % in peak
-    moment) is refused before any computation, with the largest step allowed."""
+def test_a_crossing_step_beyond_the_travel_rule_is_refused(section41):
+    """30 km/h: the wheel may travel 0.7 mm a step, so 0.1 ms (0.83 mm) is refused before any computation, with
+    the largest step allowed."""
     from multibody.mujoco import MujocoSettings
     from multibody.mujoco.crossing import simulate_crossing
 

@@ -45,3 +45,62 @@ def vbi_crossing(params, ramp: bool) -> Crossing:
 def test_vbi2d_sprung_mass_case(vbi_girder, name, ramp, published):
     response = _run(name, vbi_girder, vbi_crossing(vbi_girder, ramp))
     assert response.peak_midspan_deflection_m == pytest.approx(published, rel=VBI_TOLERANCE)
+
+
+# A long low block: 2 cm high, ramps and top 2.5 m each (over four links of the 34-link chain each), at 10 km/h
+LONG_BLOCK = Obstacle(0.02, 4.0, 2.5, 2.5, 2.5)
+LONG_BLOCK_SPEED_M_S = 10 / 3.6
+AGREE_DEFLECTION, AGREE_MOMENT = 5e-3, 1e-2
+TIRE_FORCE_OF_STATIC = 1e-2  # MuJoCo's tire forces against the modal model's, as a share of the static wheel load
+
+
+@pytest.fixture(scope="module")
+def long_block(section41):
+    start = LONG_BLOCK.start_x_m - section41.vehicle.axle_spacing_m - 1.0
+    crossing = Crossing(LONG_BLOCK_SPEED_M_S, start, (LONG_BLOCK.end_x_m + 1.0 - start) / LONG_BLOCK_SPEED_M_S,
+                        LONG_BLOCK)
+    return crossing, {name: _run(name, section41, crossing) for name in CROSSING_MODELS}
+
+
+def test_a_long_low_block_over_many_links_is_the_same_road_in_every_model(section41, long_block):
+    crossing, responses = long_block
+    modal = responses["modal"]
+    for name in ("exudyn", "mujoco"):
+        response = responses[name]
+        assert response.peak_midspan_deflection_m == pytest.approx(modal.peak_midspan_deflection_m, rel=AGREE_DEFLECTION)
+        assert response.peak_midspan_moment_Nm == pytest.approx(modal.peak_midspan_moment_Nm, rel=AGREE_MOMENT)
+    mujoco = responses["mujoco"]
+    for tire, load, offset in zip(("front", "rear"), section41.static_axle_loads_N(),
+                                  (section41.vehicle.axle_spacing_m, 0.0)):
+        x = crossing.rear_axle_x_m(modal.time_s) + offset
+        on_block = (x >= LONG_BLOCK.start_x_m) & (x <= LONG_BLOCK.end_x_m)
+        ours = np.interp(modal.time_s, mujoco.time_s, getattr(mujoco, f"{tire}_tire_force_N"))
+        theirs = getattr(modal, f"{tire}_tire_force_N")
+        assert np.max(np.abs(ours - theirs)[on_block]) < TIRE_FORCE_OF_STATIC * load, tire
+
+
+def test_no_tire_force_sample_is_zero_over_smooth_slope_changes(long_block):
+    """Four slope changes and a dozen link joints under each wheel, no lift-off in the modal model: no model may
+    show a sample with zero tire force (the earlier MuJoCo road, boxes fixed to links, lost contact at joints)."""
+    _, responses = long_block
+    assert not responses["modal"].contact.rear.liftoffs_s and not responses["modal"].contact.front.liftoffs_s
+    for name, response in responses.items():
+        for tire in ("front", "rear"):
+            assert np.min(getattr(response, f"{tire}_tire_force_N")) > 0.0, (name, tire)
+
+
+@pytest.mark.parametrize("height_m", [0.05, 0.1])
+def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m):
+    """The modal crossing model's body pitch is linear (sin theta = theta), the engines' finite: the effect goes
+    as theta^2 / 2 (5e-4 at the pitch h / a = 0.023 rad of h = 0.1 m). On the report's block (0.6 m ramp,
+    0.3 m top, vertical edge) at 10 km/h the engines' peak deflections agree with the modal model's within
+    0.2 % for h <= 0.1 m; the larger differences at h = 0.2 m (0.45-0.8 % at 10-20 km/h) come with six lift-offs
+    per wheel, not with a theta^2 effect (0.11 % there)."""
+    from compare.crossing_study import crossing_case
+
+    params = dataclasses.replace(section41, test=dataclasses.replace(
+        section41.test, obstacle_up_ramp_m=0.6, obstacle_top_m=0.3, obstacle_down_ramp_m=0.0))
+    crossing = crossing_case(params, height_m, 10 / 3.6)
+    modal = _run("modal", params, crossing).peak_midspan_deflection_m
+    for name in ("exudyn", "mujoco"):
+        assert _run(name, params, crossing).peak_midspan_deflection_m == pytest.approx(modal, rel=2e-3)
