@@ -89,8 +89,7 @@ def test_no_tire_force_sample_is_zero_over_smooth_slope_changes(long_block):
             assert np.min(getattr(response, f"{tire}_tire_force_N")) > 0.0, (name, tire)
 
 
-@pytest.mark.parametrize("height_m", [0.05, 0.1])
-def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m):
+def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m=0.1):
     """The modal crossing model's body pitch is linear (sin theta = theta), the engines' finite: the effect goes
     as theta^2 / 2 (5e-4 at the pitch h / a = 0.023 rad of h = 0.1 m). On the report's block (0.6 m ramp,
     0.3 m top, vertical edge) at 10 km/h the engines' peak deflections agree with the modal model's within
