@@ -19,6 +19,7 @@ from models.errors import ParameterError
 from models.scenario import Crossing, Drop, Obstacle
 from multibody.common import EngineError
 
+from .flags import contact_flags, failure_flags
 from .registry import CROSSING_MODELS, ENGINE_NAMES, model_entry
 
 START_CLEARANCE_M = 1.0
@@ -46,13 +47,41 @@ class CrossingInputs:
                                  "test.obstacle_down_ramp_m=0 --set test.crossing_speeds_m_s=0.5,2.8,5.6)")
         if not t.bump_heights_m or any(h <= 0 for h in t.bump_heights_m):
             raise ParameterError(f"test.bump_heights_m = {list(t.bump_heights_m)}: expected heights > 0 m for a block")
+        if len(set(t.crossing_speeds_m_s)) != len(t.crossing_speeds_m_s):
+            raise ParameterError(f"test.crossing_speeds_m_s = {list(t.crossing_speeds_m_s)}: each speed once, please")
         for h in t.bump_heights_m:
             for speed in t.crossing_speeds_m_s:
-                crossing_case(self.params, h, speed).check_start(self.params)
+                case = crossing_case(self.params, h, speed)
+                case.check_start(self.params)
+                check_resolvable(case)
         for name in self.models:
             entry = model_entry(name)
             entry.check_inputs(self.params, entry.settings(self.quick))
         return self
+
+
+RESOLVE_STEPS = 4            # a profile feature must take at least 4 steps of the coarsest model to pass
+COARSEST_STEP_S = 1e-3       # the crossing models' largest step (Exudyn's 1 ms; MuJoCo 0.25 ms, modal 0.5 ms)
+MAX_SIMULATED_S = 600.0      # a crossing longer than this simulated time is refused (a slow speed, a long span)
+
+
+def check_resolvable(crossing) -> None:
+    """A ParameterError for a block face that the wheel passes faster than RESOLVE_STEPS steps of the coarsest
+    model (a 1 mm ramp is a step the models would step over), or a crossing that simulates more than
+    MAX_SIMULATED_S."""
+    o, v = crossing.obstacle, crossing.speed_m_s
+    for key, length in (("test.obstacle_up_ramp_m", o.up_ramp_m), ("test.obstacle_top_m", o.top_m),
+                        ("test.obstacle_down_ramp_m", o.down_ramp_m)):
+        if 0 < length and length / v < RESOLVE_STEPS * COARSEST_STEP_S:
+            raise ParameterError(
+                f"{key} = {length:g} m at {v:g} m/s ({3.6 * v:.3g} km/h) passes in {1e3 * length / v:.3g} ms: expected "
+                f"at least {RESOLVE_STEPS * COARSEST_STEP_S * 1e3:g} ms ({RESOLVE_STEPS} steps of the coarsest crossing "
+                f"model, {COARSEST_STEP_S * 1e3:g} ms), i.e. a face of at least {RESOLVE_STEPS * COARSEST_STEP_S * v:.3g} m "
+                "at this speed (a shorter ramp is a vertical step, which a point tire cannot roll over)")
+    if crossing.duration_s > MAX_SIMULATED_S:
+        raise ParameterError(f"test.crossing_speeds_m_s: {v:g} m/s simulates {crossing.duration_s:.4g} s of crossing: "
+                             f"expected at most {MAX_SIMULATED_S:g} s (a faster speed, e.g. >= "
+                             f"{v * crossing.duration_s / MAX_SIMULATED_S:.3g} m/s)")
 
 
 def obstacle_for(params, height_m: float) -> Obstacle:
@@ -104,8 +133,30 @@ def run_crossing_study(inputs: CrossingInputs, progress) -> tuple[dict, dict]:
             cases.append(row)
     results = {"cases": cases, "drops": drops, "failures": failures, "models": list(inputs.models),
                "limits": _drop_limits(inputs, progress, failures), "obstacle": _obstacle_summary(params)}
+    results["flags"] = crossing_flags(histories, cases, failures)
     results["verdict"] = {"lines": crossing_verdict(results, params)}
     return results, histories
+
+
+MODELS_AGREE = 0.02  # the crossing models' stated agreement on a peak (tests: within 1 % on the report's crossings)
+
+
+def crossing_flags(histories: dict, cases: list, failures: list) -> list[dict]:
+    """The drop's flags for every crossing (lift-off, linear tire range, engine failed), where it happened
+    (h and speed), and a flag where the crossing models' peaks differ by more than MODELS_AGREE."""
+    flags = []
+    for (h, speed, name), response in histories.items():
+        for flag in contact_flags({name: {h: response}}):
+            flags.append(flag | {"speed_m_s": speed})
+    for row in cases:
+        for quantity in ("peak_deflection_m", "peak_moment_Nm"):
+            values = {name: peaks[quantity] for name, peaks in row["models"].items()}
+            if len(values) > 1 and max(values.values()) > (1 + MODELS_AGREE) * min(values.values()):
+                flags.append({"model": ", ".join(values), "height_m": row["height_m"], "speed_m_s": row["speed_m_s"],
+                              "kind": "models disagree",
+                              "text": f"{quantity}: " + ", ".join(f"{n} {v:.4g}" for n, v in values.items())
+                                      + f" (more than {MODELS_AGREE:.0%} apart)"})
+    return flags + failure_flags(failures)
 
 
 def _run(name, params, scenario, quick, failures, where):
@@ -187,6 +238,11 @@ def crossing_verdict(results: dict, params) -> list[str]:
                      f"first height that reaches it): {found['text']}; {found['intervals_text']}"
                      + (" (NON-MONOTONIC MOMENT)." if found["non_monotonic"] else "."))
     lines.append(models_compared_line(params))
+    kinds = {}
+    for flag in results["flags"]:
+        kinds[flag["kind"]] = kinds.get(flag["kind"], 0) + 1
+    lines.append("Flags: " + ("; ".join(f"{kind.upper()} ({count})" for kind, count in kinds.items()) if kinds
+                              else "none") + " (the JSON's flags name each model, height and speed).")
     for failure in results["failures"]:
         lines.append(f"FAILED: {failure['engine']} at h = {failure['height_m']} m, v = {failure['speed_m_s']} m/s: "
                      f"{failure['error'][:150]}")

@@ -10,6 +10,10 @@ def contact_flags(responses: dict) -> list[dict]:
     for model, by_height in responses.items():
         for h, response in by_height.items():
             contact = response.contact
+            if contact.first_landing_s is None and response.settings.get("scenario") != "crossing":
+                flags.append({"model": model, "height_m": h, "kind": "no landing",
+                              "text": f"the rear wheel never lands within the {response.time_s[-1]:.3g} s simulated: "
+                                      "its peaks are not the drop's (a longer duration, or a lower h)"})
             for tire in contact.tires:
                 if tire.leaves_deck:
                     flags.append({"model": model, "height_m": h, "kind": "wheel lift-off",

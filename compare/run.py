@@ -227,7 +227,7 @@ def run_crossing_job(job: Job, files: ReportSet, argv, progress) -> int:
     data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.models) | {"readings": ["mechanics"],
                                                                                     "heights_m": list(job.params.test.bump_heights_m)},
             "parameters": parameter_rows(job.params), "crossing": results, "failures": results["failures"],
-            "flags": [], "verdict": results["verdict"]}
+            "flags": results["flags"], "verdict": results["verdict"]}
     data["crossing"]["histories_csv"] = write_crossing_histories(files, histories)
     progress("writing the report")
     write_report(files.path(f"{job.name}.pdf"), data, histories, pages=crossing_pages(data))
@@ -261,7 +261,14 @@ def run_test_plan_job(job: Job, files: ReportSet, argv, progress) -> int:
 
 
 def _design_moment(args, params) -> tuple[float | None, str]:
+    """M_s from --design-moment or the file; a ParameterError when --design-moment meets a design-moment table
+    (the table governs every section, a single number would silently override or be overridden)."""
     if args.design_moment is not None:
+        if params.bridge.design_moment_envelope == "table" or params.bridge.design_moment_envelope_Nm is not None:
+            raise ParameterError(f"--design-moment {args.design_moment}: the parameter file gives a design-moment "
+                                 "table (bridge.design_moment_envelope_x_m / _Nm), which governs; expected one of "
+                                 "the two: drop --design-moment, or --set bridge.design_moment_envelope=midspan "
+                                 "without the table")
         return args.design_moment, "--design-moment"
     in_file = params.bridge.design_moment_Nm
     return in_file, (params.sources.get("bridge.design_moment_Nm", "") if in_file is not None else "")

@@ -53,13 +53,16 @@ class ProgressBar:
         self.done += len(cases)
         self.work_done += sum(map(estimated_cost_s, cases))
         elapsed = time.perf_counter() - self.start
-        left = elapsed / self.work_done * (self.work - self.work_done) if self.work_done else float("nan")
+        left = max(0.0, elapsed / self.work_done * (self.work - self.work_done)) if self.work_done else float("nan")
         filled = int(30 * self.work_done / max(self.work, 1e-12))
-        self.stream.write(f"\r[{'#' * filled}{'-' * (30 - filled)}] {self.done}/{self.total} cases  "
+        self.stream.write(f"\r[{'#' * filled}{'-' * (30 - filled)}] {self.done}/{self.total} case x model results  "
                           f"{elapsed:6.1f} s, about {left:6.1f} s left")
         self.stream.flush()
         if self.done >= self.total:
             self.stream.write("\n")
+
+
+SCHEDULER_TIMEOUT_S = 5
 
 
 def client_for(scheduler: str | None, workers: int):
@@ -68,7 +71,12 @@ def client_for(scheduler: str | None, workers: int):
     from distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler), None
+        try:
+            return Client(scheduler, timeout=SCHEDULER_TIMEOUT_S), None
+        except (OSError, TimeoutError, ValueError, TypeError) as error:
+            raise ParameterError(f"--scheduler {scheduler!r}: no dask scheduler answered within {SCHEDULER_TIMEOUT_S} s "
+                                 f"({type(error).__name__}: {error}); expected the address of a running scheduler, "
+                                 "e.g. tcp://127.0.0.1:8786, or leave --scheduler out for a local cluster") from None
     environment = dask.config.get("distributed.nanny.pre-spawn-environ", {}) | BLAS_ENVIRONMENT
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environment}):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
@@ -121,7 +129,10 @@ def main(argv=None) -> int:
     except ValueError as error:
         fail(str(error))
     start = time.perf_counter()
-    result = run_sweep(spec, args.out / "sweep_cache", args.scheduler, args.workers)
+    try:
+        result = run_sweep(spec, args.out / "sweep_cache", args.scheduler, args.workers)
+    except ParameterError as error:
+        fail(str(error))
     errors = error_rows(spec, result["records"])
     data = {"meta": _meta(spec, argv), "spec": spec.path, "name": spec.name, "computed": result["computed"],
             "cached": result["cached"], "run_time_s": time.perf_counter() - start,
@@ -134,7 +145,12 @@ def main(argv=None) -> int:
         write_sweep_report(files.path("sweep.pdf"), spec, data, errors)
         write_json(files.path("sweep.json"), data)
         files.commit()
-    print(f"{result['computed']} computed, {result['cached']} from the cache; wrote {args.out / NAME}/", file=sys.stderr)
+    failed = sum(1 for record in result["records"] if record["status"] == "failed")
+    print(f"{result['computed']} computed, {result['cached']} from the cache, {failed} failed; wrote {args.out / NAME}/",
+          file=sys.stderr)
+    if failed and failed == len(result["records"]):
+        print(f"error: every one of the {failed} case x model results failed (sweep.json: failures)", file=sys.stderr)
+        return 1
     return 0
 
 

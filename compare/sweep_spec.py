@@ -130,8 +130,9 @@ def load_spec(path) -> SweepSpec:
         raise ParameterError(f"{path}: sampling.plan = {plan!r}: expected one of {', '.join(PLANS)}")
     counts = {key: sampling.get(key, default) for key, default in (("cases", 20), ("points", 3), ("seed", 0))}
     for key, value in counts.items():
-        if isinstance(value, bool) or not isinstance(value, int) or value < (0 if key == "seed" else 1):
-            raise ParameterError(f"{path}: sampling.{key} = {value!r}: expected a whole number")
+        lowest = 0 if key == "seed" else 1
+        if isinstance(value, bool) or not isinstance(value, int) or value < lowest:
+            raise ParameterError(f"{path}: sampling.{key} = {value!r}: expected a whole number >= {lowest}")
     engine_cases = sweep.get("engine_cases", counts["cases"])
     if isinstance(engine_cases, bool) or not isinstance(engine_cases, int) or engine_cases < 0:
         raise ParameterError(f"{path}: sweep.engine_cases = {engine_cases!r}: expected a whole number >= 0")
@@ -211,6 +212,12 @@ def _vary(path, key, entry) -> Vary:
         raise ParameterError(f"{path}: vary.{key}: expected a parameter key with one number (models/README.md)")
     if not isinstance(entry, dict) or len(entry) not in (1, 2) or not set(entry) & set(DISTRIBUTIONS):
         raise ParameterError(f"{path}: vary.{key} = {entry!r}: expected one of {', '.join(DISTRIBUTIONS)}")
+    given = [k for k in DISTRIBUTIONS if k in entry]
+    if len(given) > 1:
+        raise ParameterError(f"{path}: vary.{key} = {entry!r} gives {' and '.join(given)}: expected one distribution")
+    extra = set(entry) - set(DISTRIBUTIONS) - ({"value"} if "fraction_of" in entry else set())
+    if extra:
+        raise ParameterError(f"{path}: vary.{key}: unknown entry {sorted(extra)[0]!r} beside {given[0]}")
     kind = next(k for k in DISTRIBUTIONS if k in entry)
     values = entry[kind]
     if kind == "fraction_of":

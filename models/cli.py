@@ -72,6 +72,11 @@ def print_engine_summary(response, as_json: bool) -> None:
     """An engine's JSON summary: the shared keys and the contact events at top level."""
     summary = response.summary()
     summary.update(response.contact.summary())
+    flags = list(response.contact.outside_linear_range())
+    if response.contact.first_landing_s is None:
+        flags.insert(0, f"no landing: the rear wheel never lands within the {response.time_s[-1]:.3g} s simulated, "
+                        "so the peaks are not the drop's (a longer --duration, or a lower --height)")
+    summary["flags"] = flags
     print_summary(summary, as_json)
 
 

@@ -222,6 +222,24 @@ def _check_design_envelope(origins: dict, bridge: Bridge) -> None:
                              "and design_moment_envelope_Nm")
 
 
+MAX_STATIC_TIRE_COMPRESSION_M = 0.15  # a truck tire's static deflection is a few cm; 15 cm is already a flat tire
+
+
+def _check_tire_compressions(origins: dict, vehicle: Vehicle, test: BumpTest) -> None:
+    """Each tire's static compression W_i / k_ai within MAX_STATIC_TIRE_COMPRESSION_M: a softer tire (or a
+    stiffness in the wrong unit) puts the linear tire law far outside any tire's range."""
+    loads = vehicle.static_axle_loads_N(test.gravity_m_s2)
+    for tire, load, stiffness in (("front", loads[0], vehicle.front_tire_stiffness_N_m),
+                                  ("rear", loads[1], vehicle.rear_tire_stiffness_N_m)):
+        compression = load / stiffness
+        if compression > MAX_STATIC_TIRE_COMPRESSION_M:
+            key = f"vehicle.{tire}_tire_stiffness_N_m"
+            raise ParameterError(
+                f"{origins.get(key, '')}: {key} = {stiffness:g} N/m: the static {tire} tire load {load / 1e3:.4g} kN "
+                f"compresses it by {compression:.4g} m; expected at most {MAX_STATIC_TIRE_COMPRESSION_M} m, i.e. a "
+                f"stiffness of at least {load / MAX_STATIC_TIRE_COMPRESSION_M:.4g} N/m")
+
+
 def _check_geometry(origins: dict, bridge: Bridge, vehicle: Vehicle, test: BumpTest) -> None:
     """a = r_1 + r_2, and both axles on the span: 0 <= c and c + a <= l."""
     r_sum = vehicle.front_axle_to_body_centre_m + vehicle.rear_axle_to_body_centre_m
@@ -237,6 +255,7 @@ def _check_geometry(origins: dict, bridge: Bridge, vehicle: Vehicle, test: BumpT
                 f"below the axle spacing vehicle.axle_spacing_m = {vehicle.axle_spacing_m} m"
             )
     _check_design_envelope(origins, bridge)
+    _check_tire_compressions(origins, vehicle, test)
     rear = test.rear_axle_position_m
     front = rear + vehicle.axle_spacing_m
     if rear > bridge.span_m or front > bridge.span_m:

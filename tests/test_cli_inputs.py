@@ -39,3 +39,55 @@ def test_zero_is_refused_with_the_option_named(option, extra):
     done = subprocess.run([sys.executable, "-m", "compare.run", *extra, option, "0", "--out", "/nonexistent"],
                           capture_output=True, text=True)
     assert done.returncode == 2 and option in done.stderr and "expected" in done.stderr, done.stderr
+
+
+def run(*args, module="compare.run"):
+    return subprocess.run([sys.executable, "-m", module, *args], capture_output=True, text=True)
+
+
+def test_a_soft_tire_is_refused_with_its_static_compression():
+    done = run("--set", "vehicle.rear_tire_stiffness_N_m=1e3", "--out", "/nonexistent")
+    assert done.returncode == 2 and "vehicle.rear_tire_stiffness_N_m = 1000 N/m" in done.stderr
+    assert "compresses it by 60.81 m; expected at most 0.15 m" in done.stderr
+
+
+def test_a_design_table_and_a_design_moment_together_are_refused(tmp_path):
+    table = tmp_path / "table.toml"
+    table.write_text('[case]\nbased_on = "tan2017_section41"\n[bridge]\n'
+                     'design_moment_envelope_x_m = { value = [0.0, 10.0, 20.0], source = "test" }\n'
+                     'design_moment_envelope_Nm = { value = [1e6, 1.5e6, 1e6], source = "test" }\n')
+    done = run("--params", str(table), "--design-moment", "1.2e6", "--out", "/nonexistent")
+    assert done.returncode == 2 and "--design-moment 1200000.0: the parameter file gives a design-moment table" \
+        in done.stderr, done.stderr
+
+
+CROSSING = ["--study", "crossing", "--set", "test.obstacle_top_m=0.3", "--set", "test.obstacle_down_ramp_m=0"]
+
+
+def test_a_ramp_too_short_for_the_step_at_the_speed_is_refused():
+    """A 1 mm up-ramp at 10 km/h passes in 0.36 ms: the models would step over it (a vertical step)."""
+    done = run(*CROSSING, "--set", "test.obstacle_up_ramp_m=0.001", "--set", "test.crossing_speeds_m_s=2.778",
+               "--out", "/nonexistent")
+    assert done.returncode == 2 and "test.obstacle_up_ramp_m = 0.001 m at 2.778 m/s" in done.stderr, done.stderr
+    assert "passes in 0.36 ms: expected at least 4 ms" in done.stderr
+
+
+def test_a_crossing_that_would_simulate_for_hours_is_refused():
+    done = run(*CROSSING, "--set", "test.obstacle_up_ramp_m=0.6", "--set", "test.crossing_speeds_m_s=0.001",
+               "--out", "/nonexistent")
+    assert done.returncode == 2 and "expected at most 600 s" in done.stderr, done.stderr
+
+
+def test_a_sweep_entry_with_two_distributions_is_refused(tmp_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
+                    '[sampling]\ncases = 2\n[vary]\n"bridge.span_m" = { uniform = [15.0, 20.0], choice = [16.0] }\n')
+    done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
+    assert done.returncode == 2 and "gives uniform and choice: expected one distribution" in done.stderr, done.stderr
+
+
+def test_a_dead_scheduler_is_a_clear_error_within_seconds(tmp_path):
+    spec = ROOT / "compare" / "sweeps" / "girders.toml"
+    done = run("--spec", str(spec), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path), module="compare.sweep")
+    assert done.returncode == 2 and "--scheduler 'tcp://127.0.0.1:9': no dask scheduler answered within 5 s" \
+        in done.stderr, done.stderr
