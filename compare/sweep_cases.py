@@ -10,10 +10,10 @@ whether the linear tire holds there (at the limit: one more run of the model at 
 import json
 import math
 import os
+import sys
 import time
 from pathlib import Path
 
-from models.loading import load_parameters
 from models.scenario import Drop
 
 from .registry import model_entry
@@ -21,11 +21,6 @@ from .registry import model_entry
 COST_S = {"analytic": 0.15, "exudyn": 0.18, "mujoco": 0.5}  # s: one drop (engines), one limit scan (analytic)
 ENGINE_LIMIT_EVALUATIONS = 11  # drops per engine limit search guided by the corrected method (the shipped sweep:
 #                                9 on average, 5-22), its guide's scan, and one more at the limit for the tire check
-
-
-def case_parameters(case):
-    """The base parameter file with the case's values, validated as --set overrides are."""
-    return load_parameters(case.base_file, [f"{key}={value!r}" for key, value in case.values])
 
 
 def derived_groups(params) -> dict[str, float]:
@@ -73,7 +68,7 @@ def run_case(case) -> dict:
     start = time.perf_counter()
     record = {"case": case.case, "model": case.model, "key": case.key(), **dict(case.values)}
     try:
-        params = case_parameters(case)
+        params = case.parameters()
         groups = derived_groups(params)
         record.update(groups)
         entry = model_entry(case.model)
@@ -142,8 +137,23 @@ class Cache:
         return self.folder / f"{case.key()}.json"
 
     def get(self, case) -> dict | None:
+        """The cached record of `case`, or None: none yet, or a damaged one (not JSON, not a record, or one whose
+        key is not its file's), which is recomputed with a warning naming the file."""
         path = self.path(case)
-        return json.loads(path.read_text()) if path.exists() else None
+        if not path.exists():
+            return None
+        try:
+            record = json.loads(path.read_text())
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            return self._damaged(path, f"unreadable ({type(error).__name__}: {error})")
+        if not isinstance(record, dict) or record.get("key") != path.stem or "case" not in record:
+            return self._damaged(path, "not the record its name says")
+        return record
+
+    @staticmethod
+    def _damaged(path, why: str) -> None:
+        print(f"warning: sweep cache {path}: {why}; recomputing it", file=sys.stderr)
+        return None
 
     def put(self, record: dict) -> None:
         path = self.folder / f"{record['key']}.json"

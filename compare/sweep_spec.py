@@ -91,11 +91,23 @@ class CaseSpec:
     design_moment_over_static: float | None
     quick: bool
 
+    def parameters(self):
+        """The base parameter file (and every file it is based on) with the case's values, validated as --set
+        overrides are."""
+        return load_parameters(self.base_file, [f"{key}={value!r}" for key, value in self.values])
+
     def key(self) -> str:
+        """The hash of everything that decides the result: every resolved parameter value (after based_on and
+        the case's values, so a changed parent file changes it), the model, the scenario, the settings and the
+        model code."""
         from .provenance import model_code_sha256
 
-        text = json.dumps([self.values, self.base_sha256, self.model, self.heights, self.design_moment_Nm,
-                           self.design_moment_over_static, self.quick, model_code_sha256()], sort_keys=True)
+        try:
+            resolved = sorted(self.parameters().values().items())
+        except ValueError:  # a case the models refuse: its values and every file of the base's chain
+            resolved = [self.values, load_parameters(self.base_file).files]
+        text = json.dumps([resolved, self.model, self.heights, self.design_moment_Nm, self.design_moment_over_static,
+                           self.quick, model_code_sha256()], sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 

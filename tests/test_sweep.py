@@ -8,7 +8,7 @@ import pytest
 
 from compare.sweep import main as sweep_main
 from compare.sweep import run_sweep
-from compare.sweep_cases import run_case
+from compare.sweep_cases import Cache, run_case
 from compare.sweep_spec import case_specs, load_spec, sample
 from compare.sweep_summary import error_rows, summary
 from models.errors import ParameterError
@@ -175,3 +175,27 @@ def test_each_limit_says_whether_the_linear_tire_holds_there(tmp_path, budget, h
     record = run_case(case_specs(spec)[0])
     assert record["limit_status"] == "reached" and record["linear_tire_holds_at_limit"] is holds
     assert (record["tire_range_flags_at_limit"] == "") is holds
+
+
+def test_a_changed_parent_of_the_base_file_recomputes_and_a_damaged_record_is_recomputed(tmp_path, client, capsys):
+    """The key hashes the resolved parameters: editing the file the spec's base is based on changes every key;
+    a truncated record and a record under another case's name are recomputed with a warning naming the file."""
+    parent = tmp_path / "parent.toml"
+    parent.write_text('[case]\nbased_on = "tan2017_section41"\n')
+    base = tmp_path / "base.toml"
+    base.write_text('[case]\nbased_on = "parent.toml"\n')
+    spec_path = write_spec(tmp_path, sampling='plan = "grid"', vary='"bridge.span_m" = { choice = [16.0, 20.0] }')
+    spec_path.write_text(spec_path.read_text().replace('parameters = "tan2017_section41"', f'parameters = "{base}"'))
+    spec = load_spec(spec_path)
+    first = run_sweep(spec, tmp_path / "cache", client=client, progress=None)
+    parent.write_text('[case]\nbased_on = "tan2017_section41"\n[bridge]\ndamping_ratio = { value = 0.05, source = "t" }\n')
+    again = run_sweep(load_spec(spec_path), tmp_path / "cache", client=client, progress=None)
+    assert (first["computed"], again["computed"], again["cached"]) == (4, 4, 0)
+    records = [Cache(tmp_path / "cache").path(case) for case in case_specs(load_spec(spec_path))]
+    records[0].write_text(records[0].read_text()[:20])                # truncated
+    records[1].write_text(records[2].read_text())                     # another case's record under this name
+    third = run_sweep(load_spec(spec_path), tmp_path / "cache", client=client, progress=None)
+    timeless = lambda records: [{k: v for k, v in r.items() if k != "run_time_s"} for r in records]
+    assert third["computed"] == 2 and timeless(third["records"]) == timeless(again["records"])
+    warnings = capsys.readouterr().err
+    assert str(records[0]) in warnings and str(records[1]) in warnings and "recomputing" in warnings
