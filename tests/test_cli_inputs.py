@@ -91,3 +91,18 @@ def test_a_dead_scheduler_is_a_clear_error_within_seconds(tmp_path):
     done = run("--spec", str(spec), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path), module="compare.sweep")
     assert done.returncode == 2 and "--scheduler 'tcp://127.0.0.1:9': no dask scheduler answered within 5 s" \
         in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("target", ["/nonexistent/folder/bump.xml", "/tmp"])
+def test_an_export_that_cannot_be_written_is_a_named_error(target):
+    done = run("--export", target, module="multibody.mujoco")
+    assert done.returncode == 2 and f"--export '{target}': cannot write the file" in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("module, option, message", [
+    ("multibody.mujoco", "--links", "link_count = 1000: expected 6 to 400 links"),
+    ("multibody.exudyn", "--elements", "element_count = 1000: expected 4 to 160 elements"),
+])
+def test_a_mesh_the_engine_cannot_take_is_refused_before_running(module, option, message):
+    done = run(option, "1000", "--height", "0.2", module=module)
+    assert done.returncode == 2 and message in done.stderr, done.stderr

@@ -116,7 +116,7 @@ def test_dropped_mass_closed_form(section41):
 
 @pytest.mark.parametrize("settings, message", [
     (dict(element_count=0), "element_count"),
-    (dict(element_count=2), "at least 4"),
+    (dict(element_count=2), "expected 4 to 160 elements"),
     (dict(step_s=3.0), "larger than duration_s"),
     (dict(step_s=-1e-3), "step_s"),
     (dict(beam_damping="rayleigh"), "beam_damping"),

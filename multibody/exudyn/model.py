@@ -54,6 +54,9 @@ def contact_period_s(params) -> float:
     return min(2.0 * math.pi * math.sqrt(mass / stiffness) for mass, stiffness in hops)
 
 
+MAX_ELEMENTS = 160  # tested: 160 elements solve; 200 fail in the static step
+
+
 @dataclass(frozen=True)
 class ExudynSettings:
     """Numerical settings of the Exudyn model (see the convergence test for the defaults).
@@ -77,8 +80,9 @@ class ExudynSettings:
 
     def __post_init__(self):
         check_positive("element_count", self.element_count, integer=True)
-        if self.element_count < 4:
-            raise ValueError(f"element_count = {self.element_count}: expected at least 4 elements")
+        if not 4 <= self.element_count <= MAX_ELEMENTS:
+            raise ValueError(f"element_count = {self.element_count}: expected 4 to {MAX_ELEMENTS} elements (from about "
+                             "200 the ANCF cable's static solve fails: its axial stiffness over ever shorter elements)")
         check_positive("duration_s", self.duration_s)
         check_positive("max_step_s", self.max_step_s)
         if self.step_s is not None:
@@ -303,11 +307,15 @@ def _engine_error(time_s: float, what: str, error: Exception) -> Exception:
     return EngineError(ENGINE, time_s, f"{what}: {error}")
 
 
+STATIC_HINT = ("the static state on the obstacle: check the girder's E I and mass, the tire and suspension "
+               "stiffnesses and the element count")
+
+
 def _solve_static(mbs, simulation) -> None:
     try:
         converged = mbs.SolveStatic(simulation, updateInitialValues=True)
     except Exception as error:  # Exudyn raises its own types from C++
-        raise _engine_error(0.0, "static solve failed", error) from error
+        raise _engine_error(0.0, f"static solve failed ({STATIC_HINT})", error) from error
     if not converged:
         raise EngineError(ENGINE, 0.0, "static solve did not converge")
 

@@ -41,8 +41,7 @@ def main(argv=None) -> None:
                                   front_tire=args.front_tire, curvature_armature_ratio=args.armature_ratio,
                                   solver=args.solver)
         if args.export:
-            Path(args.export).write_text(viewer_mjcf(params, given(args.height, 0.0), settings))
-            print(f"wrote {args.export}")
+            export(Path(args.export), viewer_mjcf(params, given(args.height, 0.0), settings))
             return
         if args.height is None:
             fail("--height is required unless --export is given")
@@ -50,6 +49,16 @@ def main(argv=None) -> None:
     except (ValueError, EngineError) as error:
         fail(str(error))
     print_engine_summary(response, args.json)
+
+
+def export(path: Path, document: str) -> None:
+    """Write the viewer's MJCF, or fail naming --export, the path and why (no traceback)."""
+    try:
+        path.write_text(document)
+    except OSError as error:
+        fail(f"--export {str(path)!r}: cannot write the file ({error.strerror or error}); expected a writable file "
+             "path in an existing folder")
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -43,6 +43,9 @@ GAP_SEARCH_M = 100.0          # mj_geomDistance's search distance for the tire g
 VEHICLE_POINTS = ("front_wheel", "rear_wheel", "body_front", "body_rear")  # sites of the span outputs' vehicle
 
 
+MAX_LINKS = 400  # the chain is nested bodies: 450 links load, 600 exceed the XML parser's nesting depth
+
+
 @dataclass(frozen=True)
 class MujocoSettings:
     """Numerical settings of the MuJoCo model (see the convergence test for the defaults).
@@ -66,8 +69,9 @@ class MujocoSettings:
 
     def __post_init__(self):
         check_positive("link_count", self.link_count, integer=True)
-        if self.link_count < 6:
-            raise ValueError(f"link_count = {self.link_count}: expected at least 6 links (a chain of fewer cannot bend like the beam)")
+        if not 6 <= self.link_count <= MAX_LINKS:
+            raise ValueError(f"link_count = {self.link_count}: expected 6 to {MAX_LINKS} links (fewer cannot bend like "
+                             "the beam; a chain of nested bodies deeper than about 500 exceeds the MJCF parser's depth)")
         for name in ("duration_s", "output_step_s", "max_step_s"):
             check_positive(name, getattr(self, name))
         if self.output_step_s > self.duration_s:
