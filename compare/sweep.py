@@ -16,12 +16,13 @@ import sys
 import time
 from pathlib import Path
 
+from models import interrupts
 from models.cli import add_version_argument, fail
 from models.errors import ParameterError
 
 from .output import ReportSet, write_csv, write_json
 from .sweep_cases import Cache, batches, estimated_cost_s, run_batch
-from .sweep_spec import case_specs, load_spec
+from .sweep_spec import case_specs, load_spec, result_count
 from .sweep_summary import error_rows, summary
 
 NAME = "bump_audit_sweep"
@@ -35,6 +36,8 @@ def parse_args(argv):
     parser.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS", help="an existing dask scheduler to use")
     parser.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default reports/)")
+    parser.add_argument("--yes", action="store_true",
+                        help=f"run a sweep of more than {MAX_RESULTS_UNASKED} case x model results")
     return parser.parse_args(argv)
 
 
@@ -63,6 +66,8 @@ class ProgressBar:
 
 
 SCHEDULER_TIMEOUT_S = 5
+INTERRUPTED = 130
+SECONDS_PER_RESULT = 0.14  # the shipped sweep: 3100 results in 7.4 min on 2 workers
 
 
 def client_for(scheduler: str | None, workers: int):
@@ -120,12 +125,31 @@ def _compute(client, todo, cache, bar) -> None:
             bar.advance(batch_of[future.key])
 
 
+MAX_RESULTS_UNASKED = 20000  # a larger sweep runs only with --yes (the shipped one: 3100 results, about 7 min)
+
+
 def main(argv=None) -> int:
+    restore = interrupts.install()
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("interrupted: the results finished so far stay in the cache; nothing else written", file=sys.stderr)
+        return INTERRUPTED
+    finally:
+        restore()
+
+
+def _main(argv) -> int:
     args = parse_args(argv)
     try:
         spec = load_spec(args.spec)
         if args.workers < 1:
             raise ParameterError(f"--workers {args.workers}: expected a whole number >= 1")
+        results = result_count(spec)
+        if results > MAX_RESULTS_UNASKED and not args.yes:
+            raise ParameterError(f"{args.spec}: {results} case x model results (about {results * SECONDS_PER_RESULT / 60:.0f} "
+                                 f"min on 2 workers at the shipped sweep's pace): expected at most "
+                                 f"{MAX_RESULTS_UNASKED} unless --yes is given")
     except ValueError as error:
         fail(str(error))
     start = time.perf_counter()

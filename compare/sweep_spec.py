@@ -216,6 +216,8 @@ def _heights(path, value, params):
             params.check_bump_height(float(h))
         except ValueError as error:
             raise ParameterError(f"{path}: sweep.heights_m: {error}") from None
+    if len(set(value)) != len(value):
+        raise ParameterError(f"{path}: sweep.heights_m = {value!r}: each height once, please")
     return tuple(float(h) for h in value)
 
 
@@ -251,6 +253,23 @@ def _number(value) -> bool:
 
 def _positive(value) -> bool:
     return _number(value) and value > 0
+
+
+def case_count(spec: SweepSpec) -> int:
+    """How many cases the spec makes (before any is built: a grid's size is the product of its axes)."""
+    if spec.plan != "grid":
+        return spec.cases
+    count = 1
+    for vary in spec.vary:
+        if vary.kind != "fraction_of":
+            count *= len(vary.values) if vary.kind == "choice" else spec.points
+    return count
+
+
+def result_count(spec: SweepSpec) -> int:
+    """How many case x model results the spec makes."""
+    cases = case_count(spec)
+    return cases * len(spec.models) + min(cases, spec.engine_cases) * len(spec.engines)
 
 
 def sample(spec: SweepSpec) -> list[dict[str, float]]:

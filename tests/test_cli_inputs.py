@@ -106,3 +106,34 @@ def test_an_export_that_cannot_be_written_is_a_named_error(target):
 def test_a_mesh_the_engine_cannot_take_is_refused_before_running(module, option, message):
     done = run(option, "1000", "--height", "0.2", module=module)
     assert done.returncode == 2 and message in done.stderr, done.stderr
+
+
+def test_a_sweep_too_large_to_run_unasked_is_refused_with_its_size(tmp_path):
+    spec = tmp_path / "big.toml"
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
+                    '[sampling]\nplan = "grid"\npoints = 1000\n[vary]\n"bridge.span_m" = { uniform = [15.0, 20.0] }\n'
+                    '"bridge.damping_ratio" = { uniform = [0.01, 0.2] }\n')
+    done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
+    assert done.returncode == 2 and "1000000 case x model results" in done.stderr and "--yes" in done.stderr
+    spec.write_text(spec.read_text().replace("heights_m = [0.2]", "heights_m = [0.2, 0.2]"))
+    done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
+    assert done.returncode == 2 and "each height once" in done.stderr, done.stderr
+
+
+def test_an_interrupted_sweep_exits_130_and_keeps_its_cache(tmp_path):
+    import signal
+    import time
+
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["exudyn"]\nheights_m = [0.2, 0.25]\n'
+                    '[sampling]\ncases = 40\n[vary]\n"bridge.span_m" = { uniform = [15.0, 30.0] }\n')
+    process = subprocess.Popen([sys.executable, "-m", "compare.sweep", "--spec", str(spec), "--workers", "1",
+                                "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
+    deadline = time.perf_counter() + 60
+    while not any((tmp_path / "sweep_cache").glob("*.json")) and time.perf_counter() < deadline:
+        time.sleep(0.2)  # at least one result cached: the cluster is running
+    process.send_signal(signal.SIGINT)
+    code = process.wait(timeout=30)
+    assert code == 130, process.stderr.read()
+    assert "interrupted: the results finished so far stay in the cache" in process.stderr.read()
+    assert any((tmp_path / "sweep_cache").glob("*.json")) and not (tmp_path / "bump_audit_sweep").exists()
