@@ -84,6 +84,10 @@ def _read_file_with_bases(path: Path, seen: tuple[Path, ...]):
     if path.resolve() in seen:
         raise ParameterError(f"{path}: based_on forms a cycle through {', '.join(map(str, seen))}")
     document = read_toml(path)
+    if "slabs" in document:
+        raise ParameterError(f"{path}: a slab-bridge file (it has a [slabs] table), not a parameter file: give it as "
+                             f"--slabs {path} (with --study slab-bridge); --params takes the file its case.parameters "
+                             "names")
     case = document.get("case", {})
     if not isinstance(case, dict):
         raise ParameterError(f"{path}: case = {case!r}: expected a table [case] (name, citation, notes, based_on)")

@@ -137,3 +137,22 @@ def test_an_interrupted_sweep_exits_130_and_keeps_its_cache(tmp_path):
     assert code == 130, process.stderr.read()
     assert "interrupted: the results finished so far stay in the cache" in process.stderr.read()
     assert any((tmp_path / "sweep_cache").glob("*.json")) and not (tmp_path / "bump_audit_sweep").exists()
+
+
+def test_a_signal_while_the_suite_is_imported_exits_130_without_a_traceback():
+    import signal
+    import time
+
+    for delay_s in (0.05, 0.3):
+        process = subprocess.Popen([sys.executable, "-m", "compare.run", "--quick", "--out", "/nonexistent"],
+                                   stderr=subprocess.PIPE, text=True)
+        time.sleep(delay_s)
+        process.send_signal(signal.SIGTERM)
+        code = process.wait(timeout=30)
+        error = process.stderr.read()
+        assert code == 130 and "Traceback" not in error and "interrupted: nothing written" in error, (delay_s, error)
+
+
+def test_a_slab_file_given_as_params_says_where_it_belongs():
+    done = run("--params", str(ROOT / "models" / "tan2017_section5_slabs.toml"), "--out", "/nonexistent")
+    assert done.returncode == 2 and "a slab-bridge file" in done.stderr and "--slabs" in done.stderr, done.stderr
