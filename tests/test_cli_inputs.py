@@ -139,12 +139,12 @@ def test_an_interrupted_sweep_exits_130_and_keeps_its_cache(tmp_path):
     assert any((tmp_path / "sweep_cache").glob("*.json")) and not (tmp_path / "bump_audit_sweep").exists()
 
 
-def test_a_signal_while_the_suite_is_imported_exits_130_without_a_traceback():
+def test_a_signal_while_the_suite_is_imported_exits_130_without_a_traceback(tmp_path):
     import signal
     import time
 
     for delay_s in (0.05, 0.3):
-        process = subprocess.Popen([sys.executable, "-m", "compare.run", "--quick", "--out", "/nonexistent"],
+        process = subprocess.Popen([sys.executable, "-m", "compare.run", "--quick", "--out", str(tmp_path)],
                                    stderr=subprocess.PIPE, text=True)
         time.sleep(delay_s)
         process.send_signal(signal.SIGTERM)
