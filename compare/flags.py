@@ -52,3 +52,31 @@ def limit_flags(limits: dict | None) -> list[dict]:
     crossings, and a height above it may be safe or not (every interval where M_s is exceeded is named)."""
     return [{"model": model, "height_m": None, "kind": "non-monotonic moment", "text": found["intervals_text"]}
             for model, found in (limits or {}).items() if found and found.get("non_monotonic")]
+
+
+PEAKS_AGREE = 0.02        # the engines' stated agreement on a peak deflection or moment (tests: 0.2-0.7 %)
+TIRE_FORCES_AGREE = 0.10  # ... and on a peak tire force (a contact law outside its range shows first here)
+
+
+def disagreement_flags(responses: dict, models) -> list[dict]:
+    """Where two of `models` (each {h: Response} in `responses`) differ by more than their stated agreement
+    at the same height: peak deflection and moment within PEAKS_AGREE, peak tire forces within TIRE_FORCES_AGREE."""
+    flags = []
+    present = [m for m in models if m in responses]
+    heights = sorted({h for m in present for h in responses[m]})
+    for h in heights:
+        runs = {m: responses[m][h] for m in present if h in responses[m]}
+        if len(runs) < 2:
+            continue
+        quantities = {"peak deflection": (lambda r: r.peak_midspan_deflection_m, PEAKS_AGREE),
+                      "peak moment": (lambda r: r.peak_midspan_moment_Nm, PEAKS_AGREE),
+                      "front tire peak force": (lambda r: r.contact.front.peak_force_N, TIRE_FORCES_AGREE),
+                      "rear tire peak force": (lambda r: r.contact.rear.peak_force_N, TIRE_FORCES_AGREE)}
+        for name, (value, tolerance) in quantities.items():
+            values = {m: value(r) for m, r in runs.items()}
+            low, high = min(values.values()), max(values.values())
+            if low > 0 and high > (1 + tolerance) * low:
+                flags.append({"model": ", ".join(values), "height_m": h, "kind": "models disagree",
+                              "text": f"{name}: " + ", ".join(f"{m} {v:.4g}" for m, v in values.items())
+                                      + f" (more than {tolerance:.0%} apart)"})
+    return flags

@@ -18,7 +18,7 @@ from multibody.common import EngineError
 
 from .registry import check_engine_inputs, engine_runner
 from .errors import claim_verdict, compare_peaks
-from .flags import contact_flags, convergence_flags, failure_flags, limit_flags
+from .flags import contact_flags, convergence_flags, disagreement_flags, failure_flags, limit_flags
 from .keys import height_key
 from .limits import limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
 from .method_audit import assumptions, audit_rows, correction_ladder, energy_audit, modal_convergence
@@ -283,7 +283,8 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
     }
     results["failures"] = study.failures
     results["flags"] = (contact_flags(study.responses()) + convergence_flags(convergence)
-                        + failure_flags(study.failures) + limit_flags(limits.get("limits")))
+                        + failure_flags(study.failures) + limit_flags(limits.get("limits"))
+                        + disagreement_flags(study.responses(), (*study.engines, "analytic[mechanics]")))
     total = time.perf_counter() - start
     results["timings_s"] = {**study.engine_time_s, "analytic and bookkeeping": total - sum(study.engine_time_s.values())}
     results["verdict"] = verdict(results, study.params, study.heights, study.engines)

@@ -66,6 +66,8 @@ class ProgressBar:
 
 
 SCHEDULER_TIMEOUT_S = 5
+POLL_S = 2.0             # how often a waiting sweep checks that its cluster still has workers
+
 INTERRUPTED = 130
 SECONDS_PER_RESULT = 0.14  # the shipped sweep: 3100 results in 7.4 min on 2 workers
 
@@ -90,7 +92,8 @@ def client_for(scheduler: str | None, workers: int):
     return client, cluster
 
 
-def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None, progress=sys.stderr) -> dict:
+def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None, progress=sys.stderr,
+              workers_lost_s: float = 30.0) -> dict:
     """Every record of the spec (from the cache where present) and how many were computed now.
 
     client: a dask Client to use (else one of the cluster at `scheduler`, else of a new LocalCluster).
@@ -103,7 +106,7 @@ def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None,
         if own:
             client, cluster = client_for(scheduler, workers)
         try:
-            _compute(client, todo, cache, ProgressBar(todo, progress) if progress else None)
+            _compute(client, todo, cache, ProgressBar(todo, progress) if progress else None, workers_lost_s)
         finally:
             if own:
                 client.close()
@@ -112,17 +115,38 @@ def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None,
     return {"records": [cache.get(case) for case in cases], "computed": len(todo), "cached": len(cases) - len(todo)}
 
 
-def _compute(client, todo, cache, bar) -> None:
-    from distributed import as_completed
+class SweepError(RuntimeError):
+    """The sweep could not go on (its cluster lost every worker); the cache keeps what finished."""
+
+
+def _compute(client, todo, cache, bar, workers_lost_s: float = 30.0) -> None:
+    """Run the batches; each finished one is cached at once. With no worker left for workers_lost_s (the
+    cluster's workers died or were stopped) the sweep ends with a SweepError, the cache keeping what finished."""
+    from distributed import TimeoutError as DaskTimeout
+    from distributed import wait
 
     groups = batches(todo)
     futures = client.map(run_batch, groups, pure=False)
-    batch_of = {future.key: group for future, group in zip(futures, groups)}
-    for future in as_completed(futures):
-        for record in future.result():
-            cache.put(record)
-        if bar:
-            bar.advance(batch_of[future.key])
+    group_of = {future.key: group for future, group in zip(futures, groups)}
+    pending, lost_since = set(futures), None
+    while pending:
+        try:
+            done, pending = wait(pending, timeout=POLL_S, return_when="FIRST_COMPLETED")
+        except DaskTimeout:
+            done = set()
+        for future in done:
+            for record in future.result():
+                cache.put(record)
+            if bar:
+                bar.advance(group_of[future.key])
+        if done or client.scheduler_info()["workers"]:
+            lost_since = None
+            continue
+        lost_since = lost_since or time.perf_counter()
+        if time.perf_counter() - lost_since > workers_lost_s:
+            raise SweepError(f"the sweep's cluster has had no worker for {workers_lost_s:g} s ({len(pending)} batches "
+                                 "left): the workers died or were stopped; the results finished so far are in the "
+                                 "cache, a re-run computes only the rest")
 
 
 MAX_RESULTS_UNASKED = 20000  # a larger sweep runs only with --yes (the shipped one: 3100 results, about 7 min)
@@ -157,6 +181,9 @@ def _main(argv) -> int:
         result = run_sweep(spec, args.out / "sweep_cache", args.scheduler, args.workers)
     except ParameterError as error:
         fail(str(error))
+    except SweepError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 1
     errors = error_rows(spec, result["records"])
     data = {"meta": _meta(spec, argv), "spec": spec.path, "name": spec.name, "computed": result["computed"],
             "cached": result["cached"], "run_time_s": time.perf_counter() - start,
