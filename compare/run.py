@@ -395,6 +395,12 @@ def _checked_run(argv) -> int:
         if not report.committed:
             print(f"interrupted: nothing written; {job.out / job.name} is as it was", file=sys.stderr)
             return INTERRUPTED
+    except OSError as error:  # the folder went read-only, the disk filled: the set is not swapped in
+        if report.committed:
+            raise
+        print(f"error: --out {str(job.out)!r}: the report set could not be written ({error.strerror or error}: "
+              f"{error.filename or job.out}); {job.out / job.name} is as it was", file=sys.stderr)
+        return 1
     return code
 
 

@@ -181,6 +181,9 @@ def _main(argv) -> int:
         result = run_sweep(spec, args.out / "sweep_cache", args.scheduler, args.workers)
     except ParameterError as error:
         fail(str(error))
+    except OSError as error:
+        fail(f"--out {str(args.out)!r}: cannot keep the sweep's cache there ({error.strerror or error}: "
+             f"{error.filename or args.out / 'sweep_cache'}); expected a writable folder")
     except SweepError as error:
         print(f"error: {error}", file=sys.stderr)
         return 1
@@ -190,12 +193,17 @@ def _main(argv) -> int:
             **summary(spec, result["records"], errors)}
     from .sweep_report import write_sweep_report
 
-    with ReportSet(args.out, NAME) as files:
-        write_csv(files.path("sweep_cases.csv"), _columns(result["records"]))
-        write_csv(files.path("sweep_errors.csv"), _columns(errors))
-        write_sweep_report(files.path("sweep.pdf"), spec, data, errors)
-        write_json(files.path("sweep.json"), data)
-        files.commit()
+    try:
+        with ReportSet(args.out, NAME) as files:
+            write_csv(files.path("sweep_cases.csv"), _columns(result["records"]))
+            write_csv(files.path("sweep_errors.csv"), _columns(errors))
+            write_sweep_report(files.path("sweep.pdf"), spec, data, errors)
+            write_json(files.path("sweep.json"), data)
+            files.commit()
+    except OSError as error:
+        print(f"error: --out {str(args.out)!r}: the report set could not be written ({error.strerror or error}); "
+              "the cache keeps every result: a re-run into a writable folder only writes the report", file=sys.stderr)
+        return 1
     failed = sum(1 for record in result["records"] if record["status"] == "failed")
     print(f"{result['computed']} computed, {result['cached']} from the cache, {failed} failed; wrote {args.out / NAME}/",
           file=sys.stderr)

@@ -1,9 +1,9 @@
 """Population sweeps: the spec, a real LocalCluster against the cases run here, the cache, failures."""
 
 import dataclasses
-import time
 import json
 import textwrap
+import time
 
 import pytest
 
