@@ -36,6 +36,7 @@ class EngineError(RuntimeError):
         super().__init__(f"{engine}: {reason} (simulation reached t = {time_s:.6g} s)")
         self.engine = engine
         self.time_s = time_s
+        self.reason = reason
 
 
 def equivalent_beam(params) -> tuple[float, float]:

@@ -156,3 +156,9 @@ def test_a_signal_while_the_suite_is_imported_exits_130_without_a_traceback(tmp_
 def test_a_slab_file_given_as_params_says_where_it_belongs():
     done = run("--params", str(ROOT / "models" / "tan2017_section5_slabs.toml"), "--out", "/nonexistent")
     assert done.returncode == 2 and "a slab-bridge file" in done.stderr and "--slabs" in done.stderr, done.stderr
+
+
+def test_an_engine_failure_names_what_drives_it():
+    """MuJoCo's static state at h = 3 m (far above the models' range): the message names h and the range."""
+    done = run("--height", "3", module="multibody.mujoco")
+    assert done.returncode == 2 and "obstacle of h = 3 m (h is above the models' range 1.04 m" in done.stderr

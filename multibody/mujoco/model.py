@@ -315,10 +315,29 @@ def static_model(params, height_m: float, settings: MujocoSettings) -> tuple[Bum
         calibrate_tires(bump)
         bump.set_contact(False)
         bump.initial_pose()
-        solve_static(bump.model, bump.data)
+        try:
+            solve_static(bump.model, bump.data)
+        except EngineError as error:
+            raise EngineError(ENGINE, 0.0, f"{error.reason} for the vehicle on the obstacle of h = {height_m:g} m "
+                              f"({drive_hint(params, height_m)})") from None
         return bump
 
-    return at_stable_step(static, settings, STABILITY_TOLERANCE, f"{settings.link_count} links")
+    return at_stable_step(static, settings, STABILITY_TOLERANCE,
+                          f"{settings.link_count} links (the stiffest spring on the lightest mass sets the step: "
+                          f"wheels of {params.vehicle.front_wheel_mass_kg:g} and {params.vehicle.rear_wheel_mass_kg:g} kg "
+                          f"on tires of {params.vehicle.front_tire_stiffness_N_m:g} and "
+                          f"{params.vehicle.rear_tire_stiffness_N_m:g} N/m)")
+
+
+def drive_hint(params, height_m: float) -> str:
+    """What drives a static failure on the obstacle: h against the models' range, else the springs."""
+    from models.height_bound import pitch_bound_m
+
+    bound = pitch_bound_m(params)
+    if height_m > bound:
+        return (f"h is above the models' range {bound:.3g} m, where the vehicle's initial pitch leaves the linear "
+                "half-car: a lower h")
+    return "check the girder's E I and mass and the tire and suspension stiffnesses"
 
 
 def at_stable_step(static, settings: MujocoSettings, tolerance: float, what: str):
