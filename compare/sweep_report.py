@@ -18,7 +18,8 @@ def summary_lines(spec, data) -> list[str]:
              + ", ".join(_vary_text(v) for v in spec.vary) + ".",
              "Heights: " + (f"each model's own limit height (Eq. 18) for {design_text(spec)}"
                             if spec.heights == "limit" else ", ".join(f"{h:g} m" for h in spec.heights)) + ".",
-             f"Verified model per case: the first available of {', '.join(spec.reference)}.", ""]
+             ("Verified model per case: the first available of " + ", ".join(spec.reference) + "." if spec.reference
+              else "Verified model per case: none named (sweep.reference is empty): no reading is judged."), ""]
     for name, result in data["readings"].items():
         against = ", ".join(f"{model} on {count}" for model, count in result["verified_models"].items())
         lines.append(f"{name} ({result['rows']} rows; verified model: {against}):")

@@ -289,7 +289,11 @@ def _newton_static(m, d, dofs, tolerance_m: float) -> int:
             mujoco.mj_forward(m, d)
             jacobian[:, column] = (d.qacc[dofs] - residual) / FD_STEP
         step = np.zeros(m.nv)
-        step[dofs] = np.linalg.solve(jacobian, -residual)
+        try:
+            step[dofs] = np.linalg.solve(jacobian, -residual)
+        except np.linalg.LinAlgError:
+            raise EngineError(ENGINE, 0.0, "the static Newton's Jacobian is singular (a stiffness or mass so far "
+                              "from the others that the finite differences lose it)") from None
         d.qpos[:] = base + step
         if np.linalg.norm(step) < tolerance_m:
             mujoco.mj_forward(m, d)
