@@ -1,15 +1,15 @@
 """python -m analytic --params FILE --height H [--reading NAME] [--set KEY=VALUE] --json"""
 
-import argparse
 
-from models.cli import add_parameter_arguments, add_version_argument, fail, parameters_from_args, print_summary
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, parameters_from_args,
+                        print_summary)
 
 from .method import SOLVERS, AnalyticModel, MethodSettings
 from .readings import CHOICES, DEFAULT_READING, PRESETS
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m analytic", description="The paper's analytic method for one bump height.")
+    parser = argument_parser("analytic", description="The paper's analytic method for one bump height.")
     add_version_argument(parser)
     add_parameter_arguments(parser)
     parser.add_argument(

@@ -6,14 +6,13 @@
 The errors are computed by compare.study.error_rows, the function the report uses.
 """
 
-import argparse
 import io
 import json
 import sys
 from pathlib import Path
 
 from models import builtin_parameter_file, load_parameters
-from models.cli import add_version_argument
+from models.cli import add_version_argument, argument_parser
 
 from .registry import ENGINE_NAMES
 from .keys import height_key
@@ -35,7 +34,7 @@ def live_errors(progress=None) -> dict:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m compare.baseline", description=__doc__.splitlines()[0])
+    parser = argument_parser("compare.baseline", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     parser.add_argument("--write", action="store_true", help=f"record the live errors in {BASELINE_PATH}")
     args = parser.parse_args(argv)

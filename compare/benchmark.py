@@ -17,7 +17,7 @@ import time
 
 from analytic import AnalyticModel, MethodSettings
 from models import builtin_parameter_file, load_parameters
-from models.cli import add_version_argument
+from models.cli import add_version_argument, argument_parser
 
 
 def best_time_s(function, repeats: int) -> float:
@@ -238,7 +238,7 @@ def _positive_count(text: str) -> int:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m compare.benchmark", description=__doc__.splitlines()[0])
+    parser = argument_parser("compare.benchmark", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     parser.add_argument("--repeats", type=_positive_count, default=50, help="repeats per figure (best of), >= 1")
     parser.add_argument("--skip-default-run", action="store_true", help="leave out the whole-run row (about 20 s)")

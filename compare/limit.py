@@ -7,12 +7,12 @@ M_s is the girder's design live-load moment [N m]: it is compared with the vehic
 mid-span moment (static + dynamic), the girder's self-weight excluded (Eq. 18).
 """
 
-import argparse
 import json
 import sys
 
 from analytic import PRESETS, reading as build_reading
-from models.cli import add_parameter_arguments, add_version_argument, fail, given, json_default, parameters_from_args
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, json_default,
+                        parameters_from_args)
 from models.errors import ParameterError
 from models.height_bound import height_bound
 
@@ -22,7 +22,7 @@ DEFAULT_MODELS = ("paper", "mechanics", *ENGINE_NAMES)
 
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(prog="python -m compare.limit", description=__doc__.splitlines()[0])
+    parser = argument_parser("compare.limit", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     add_parameter_arguments(parser, height=False)
     parser.add_argument("--design-moment", type=float, default=None, metavar="M",

@@ -42,8 +42,8 @@ from pathlib import Path
 from analytic import PRESETS, reading as build_reading
 from models import interrupts
 from models.cli import (
-    DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, fail, given, parameters_from_args,
-    positive_option,
+    DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, argument_parser, fail, given,
+    parameters_from_args, positive_option,
 )
 from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
@@ -77,7 +77,7 @@ INTERRUPTED = 130
 
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(prog="python -m compare.run", description=__doc__.splitlines()[0],
+    parser = argument_parser("compare.run", description=__doc__.splitlines()[0],
                                      epilog="Readings: see python -m analytic --help.")
     add_version_argument(parser)
     add_parameter_arguments(parser, height=False, default=None)

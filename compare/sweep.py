@@ -11,13 +11,12 @@ OUT/bump_audit_sweep/: sweep_cases.csv (every case x model), sweep_errors.csv (e
 method reading against the verified model of its case), sweep.json, sweep.pdf.
 """
 
-import argparse
 import sys
 import time
 from pathlib import Path
 
 from models import interrupts
-from models.cli import add_version_argument, fail
+from models.cli import add_version_argument, argument_parser, fail
 from models.errors import ParameterError
 
 from .output import ReportSet, write_csv, write_json
@@ -30,7 +29,7 @@ BLAS_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NU
 
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(prog="python -m compare.sweep", description=__doc__.splitlines()[0])
+    parser = argument_parser("compare.sweep", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     parser.add_argument("--spec", type=Path, required=True, help="sweep spec (TOML; compare/sweep_spec.py)")
     parser.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")

@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -11,6 +12,21 @@ from .errors import ParameterError
 from .loading import builtin_parameter_file, load_parameters
 
 DEFAULT_PARAMETER_SET = "tan2017_section41"
+
+
+CONSOLE_SCRIPTS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+def argument_parser(module: str, description: str, **options) -> argparse.ArgumentParser:
+    """The parser of one command: named as the user called it (a console script's own name, else
+    `python -m module`, in usage and --version), and values such as -1e6 read as numbers to be validated,
+    not as unknown options (argparse's own test for a negative number misses exponents)."""
+    called = Path(sys.argv[0]).name
+    prog = called if called in CONSOLE_SCRIPTS else f"python -m {module}"
+    parser = argparse.ArgumentParser(prog=prog, description=description, **options)
+    parser._negative_number_matcher = NEGATIVE_NUMBER
+    return parser
 
 
 def add_version_argument(parser: argparse.ArgumentParser) -> None:

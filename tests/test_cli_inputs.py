@@ -162,3 +162,23 @@ def test_an_engine_failure_names_what_drives_it():
     """MuJoCo's static state at h = 3 m (far above the models' range): the message names h and the range."""
     done = run("--height", "3", module="multibody.mujoco")
     assert done.returncode == 2 and "obstacle of h = 3 m (h is above the models' range 1.04 m" in done.stderr
+
+
+def test_a_negative_number_in_exponent_form_is_a_value_to_validate():
+    done = run("--design-moment", "-1e6", "--out", "/nonexistent")
+    assert done.returncode == 2 and "--design-moment -1000000.0: expected a finite moment > 0 N m" in done.stderr
+
+
+def test_console_scripts_give_their_own_name():
+    script = Path(sys.executable).parent / "bump-limit"
+    done = subprocess.run([str(script), "--version"], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.startswith("bump-limit (bump-audit "), done.stdout
+
+
+def test_every_case_failing_makes_the_sweep_exit_non_zero(tmp_path):
+    """The rear axle at 17 m of a 20 m span puts the front axle off it in every case: exit 1, said so."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
+                    '[sampling]\nplan = "grid"\n[vary]\n"test.rear_axle_position_m" = { choice = [17.0, 18.0] }\n')
+    done = run("--spec", str(spec), "--workers", "1", "--out", str(tmp_path), module="compare.sweep")
+    assert done.returncode == 1 and "every one of the 2 case x model results failed" in done.stderr, done.stderr

@@ -1,10 +1,9 @@
 """python -m multibody.mujoco --params FILE --height H [--set KEY=VALUE] --json | --export FILE.xml"""
 
-import argparse
 from pathlib import Path
 
-from models.cli import (add_parameter_arguments, add_version_argument, fail, given, parameters_from_args,
-                        print_engine_summary)
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given,
+                        parameters_from_args, print_engine_summary)
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
 from .mjcf import SOLVERS
@@ -13,7 +12,7 @@ from .viewer import viewer_mjcf
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m multibody.mujoco", description="MuJoCo chain-of-links model of the bump test at one height.")
+    parser = argument_parser("multibody.mujoco", description="MuJoCo chain-of-links model of the bump test at one height.")
     add_version_argument(parser)
     add_parameter_arguments(parser, height=False)
     parser.add_argument("--height", type=float, default=None, metavar="H", help="bump height h [m] (required to simulate)")
