@@ -1,13 +1,14 @@
 """python -m analytic --params FILE --height H [--reading NAME] [--set KEY=VALUE] --json"""
 
 
-from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, parameters_from_args,
-                        print_summary)
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, interruptible,
+                        parameters_from_args, print_summary)
 
 from .method import SOLVERS, AnalyticModel, MethodSettings
 from .readings import CHOICES, DEFAULT_READING, PRESETS
 
 
+@interruptible
 def main(argv=None) -> None:
     parser = argument_parser("analytic", description="The paper's analytic method for one bump height.")
     add_version_argument(parser)

@@ -11,8 +11,8 @@ import json
 import sys
 
 from analytic import PRESETS, reading as build_reading
-from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, json_default,
-                        parameters_from_args)
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
+                        json_default, parameters_from_args)
 from models.errors import ParameterError
 from models.height_bound import height_bound
 
@@ -92,6 +92,7 @@ def table(found: dict, design: float) -> str:
     return "\n".join(lines)
 
 
+@interruptible
 def main(argv=None) -> int:
     args = parse_args(argv)
     try:

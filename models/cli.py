@@ -29,6 +29,27 @@ def argument_parser(module: str, description: str, **options) -> argparse.Argume
     return parser
 
 
+def interruptible(main):
+    """A command's main with SIGINT and SIGTERM as interrupts: one line and exit 130, never a traceback; an
+    engine error after a signal is the signal (models/interrupts.py)."""
+    import functools
+
+    from . import interrupts
+
+    @functools.wraps(main)
+    def wrapped(*args, **kwargs):
+        restore = interrupts.install()
+        try:
+            return main(*args, **kwargs)
+        except KeyboardInterrupt:
+            print("interrupted: nothing written", file=sys.stderr)
+            raise SystemExit(130) from None
+        finally:
+            restore()
+
+    return wrapped
+
+
 def add_version_argument(parser: argparse.ArgumentParser) -> None:
     from importlib import metadata
 

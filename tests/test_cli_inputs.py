@@ -182,3 +182,16 @@ def test_every_case_failing_makes_the_sweep_exit_non_zero(tmp_path):
                     '[sampling]\nplan = "grid"\n[vary]\n"test.rear_axle_position_m" = { choice = [17.0, 18.0] }\n')
     done = run("--spec", str(spec), "--workers", "1", "--out", str(tmp_path), module="compare.sweep")
     assert done.returncode == 1 and "every one of the 2 case x model results failed" in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("module, args", [("multibody.exudyn", ["--duration", "60"]), ("compare.limit", [])])
+def test_every_command_ends_on_a_signal_with_130(module, args):
+    import signal
+    import time
+
+    process = subprocess.Popen([sys.executable, "-m", module, "--height", "0.2", *args] if module != "compare.limit"
+                               else [sys.executable, "-m", module, "--design-moment", "1.2e6"],
+                               stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    time.sleep(3.0)  # past the imports: inside the solve or the limit search
+    process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=30) == 130 and "interrupted" in process.stderr.read()

@@ -1,13 +1,14 @@
 """python -m multibody.exudyn --params FILE --height H [--set KEY=VALUE] --json"""
 
 
-from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, parameters_from_args,
-                        print_engine_summary)
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, interruptible,
+                        parameters_from_args, print_engine_summary)
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
 from .model import ExudynSettings, simulate_drop
 
 
+@interruptible
 def main(argv=None) -> None:
     parser = argument_parser("multibody.exudyn", description="Exudyn ANCF model of the bump test at one height.")
     add_version_argument(parser)

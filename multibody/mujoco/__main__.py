@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given,
+from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
                         parameters_from_args, print_engine_summary)
 
 from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
@@ -11,6 +11,7 @@ from .model import MujocoSettings, simulate_drop
 from .viewer import viewer_mjcf
 
 
+@interruptible
 def main(argv=None) -> None:
     parser = argument_parser("multibody.mujoco", description="MuJoCo chain-of-links model of the bump test at one height.")
     add_version_argument(parser)
