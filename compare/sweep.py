@@ -71,16 +71,16 @@ INTERRUPTED = 130
 SECONDS_PER_RESULT = 0.14  # the shipped sweep: 3100 results in 7.4 min on 2 workers
 
 
-def client_for(scheduler: str | None, workers: int):
+def client_for(scheduler: str | None, workers: int, timeout_s: float = SCHEDULER_TIMEOUT_S):
     """A dask Client: of the cluster at `scheduler`, else of a new LocalCluster (one thread per worker)."""
     import dask
     from distributed import Client, LocalCluster
 
     if scheduler:
         try:
-            return Client(scheduler, timeout=SCHEDULER_TIMEOUT_S), None
+            return Client(scheduler, timeout=timeout_s), None
         except (OSError, TimeoutError, ValueError, TypeError) as error:
-            raise ParameterError(f"--scheduler {scheduler!r}: no dask scheduler answered within {SCHEDULER_TIMEOUT_S} s "
+            raise ParameterError(f"--scheduler {scheduler!r}: no dask scheduler answered within {timeout_s:g} s "
                                  f"({type(error).__name__}: {error}); expected the address of a running scheduler, "
                                  "e.g. tcp://127.0.0.1:8786, or leave --scheduler out for a local cluster") from None
     environment = dask.config.get("distributed.nanny.pre-spawn-environ", {}) | BLAS_ENVIRONMENT

@@ -36,13 +36,28 @@ def test_no_option_is_replaced_by_a_default_when_falsy():
     ("--max-height", []),
 ])
 def test_zero_is_refused_with_the_option_named(option, extra):
-    done = subprocess.run([sys.executable, "-m", "compare.run", *extra, option, "0", "--out", "/nonexistent"],
-                          capture_output=True, text=True)
+    done = run(*extra, option, "0", "--out", "/nonexistent")
     assert done.returncode == 2 and option in done.stderr and "expected" in done.stderr, done.stderr
 
 
+IN_PROCESS = {"compare.run": "compare.run", "compare.sweep": "compare.sweep", "multibody.mujoco": "multibody.mujoco.__main__",
+              "multibody.exudyn": "multibody.exudyn.__main__"}
+
+
 def run(*args, module="compare.run"):
-    return subprocess.run([sys.executable, "-m", module, *args], capture_output=True, text=True)
+    """The command's exit code and stderr, run in this process (its main, as the console script calls it)."""
+    import contextlib
+    import importlib
+    import io
+
+    main = importlib.import_module(IN_PROCESS[module]).main
+    stderr = io.StringIO()
+    with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code = main(list(args)) or 0
+        except SystemExit as exit_:
+            code = exit_.code
+    return subprocess.CompletedProcess(args, code, "", stderr.getvalue())
 
 
 def test_a_soft_tire_is_refused_with_its_static_compression():
@@ -86,11 +101,12 @@ def test_a_sweep_entry_with_two_distributions_is_refused(tmp_path):
     assert done.returncode == 2 and "gives uniform and choice: expected one distribution" in done.stderr, done.stderr
 
 
-def test_a_dead_scheduler_is_a_clear_error_within_seconds(tmp_path):
-    spec = ROOT / "compare" / "sweeps" / "girders.toml"
-    done = run("--spec", str(spec), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path), module="compare.sweep")
-    assert done.returncode == 2 and "--scheduler 'tcp://127.0.0.1:9': no dask scheduler answered within 5 s" \
-        in done.stderr, done.stderr
+def test_a_dead_scheduler_is_a_clear_error_within_seconds():
+    from compare.sweep import client_for
+    from models.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"--scheduler 'tcp://127\.0\.0\.1:9': no dask scheduler answered within 1 s"):
+        client_for("tcp://127.0.0.1:9", 1, timeout_s=1)
 
 
 @pytest.mark.parametrize("target", ["/nonexistent/folder/bump.xml", "/tmp"])
