@@ -244,6 +244,9 @@ def main(argv=None) -> None:
     parser.add_argument("--skip-default-run", action="store_true", help="leave out the whole-run row (about 20 s)")
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
+    from models.runtime import thread_setting
+
+    print(f"thread pools: {thread_setting()}")
     print(f"{'what':<62} {'time':>10}  note")
     rows = (analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25)) + limit_rows()
             + crossing_rows(params))

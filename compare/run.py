@@ -401,7 +401,15 @@ def _checked_run(argv) -> int:
         print(f"error: --out {str(job.out)!r}: the report set could not be written ({error.strerror or error}: "
               f"{error.filename or job.out}); {job.out / job.name} is as it was", file=sys.stderr)
         return 1
+    print_verdict(job.out / job.name / f"{job.name}.json")
     return code
+
+
+def print_verdict(json_path: Path) -> None:
+    """The study's answer on stdout: its JSON's verdict lines, as written (so the two cannot differ)."""
+    import json
+
+    print("\n".join(json.loads(json_path.read_text())["verdict"]["lines"]))
 
 
 if __name__ == "__main__":

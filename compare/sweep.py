@@ -11,6 +11,7 @@ OUT/bump_audit_sweep/: sweep_cases.csv (every case x model), sweep_errors.csv (e
 method reading against the verified model of its case), sweep.json, sweep.pdf.
 """
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -18,6 +19,7 @@ from pathlib import Path
 from models import interrupts
 from models.cli import add_version_argument, argument_parser, fail
 from models.errors import ParameterError
+from models.runtime import THREAD_VARIABLES
 
 from .output import ReportSet, write_csv, write_json
 from .sweep_cases import Cache, batches, estimated_cost_s, run_batch
@@ -25,7 +27,6 @@ from .sweep_spec import case_specs, load_spec, result_count
 from .sweep_summary import error_rows, summary
 
 NAME = "bump_audit_sweep"
-BLAS_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
 def parse_args(argv):
@@ -83,7 +84,8 @@ def client_for(scheduler: str | None, workers: int, timeout_s: float = SCHEDULER
             raise ParameterError(f"--scheduler {scheduler!r}: no dask scheduler answered within {timeout_s:g} s "
                                  f"({type(error).__name__}: {error}); expected the address of a running scheduler, "
                                  "e.g. tcp://127.0.0.1:8786, or leave --scheduler out for a local cluster") from None
-    environment = dask.config.get("distributed.nanny.pre-spawn-environ", {}) | BLAS_ENVIRONMENT
+    threads = {name: os.environ.get(name, "1") for name in THREAD_VARIABLES}  # the command's (models/runtime.py)
+    environment = dask.config.get("distributed.nanny.pre-spawn-environ", {}) | threads
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environment}):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
     client = Client(cluster)

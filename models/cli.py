@@ -19,9 +19,13 @@ NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 def argument_parser(module: str, description: str, **options) -> argparse.ArgumentParser:
-    """The parser of one command: named as the user called it (a console script's own name, else
-    `python -m module`, in usage and --version), and values such as -1e6 read as numbers to be validated,
-    not as unknown options (argparse's own test for a negative number misses exponents)."""
+    """The parser of one command, and the command's runtime set-up (models/runtime.py: one thread per BLAS
+    pool): named as the user called it (a console script's own name, else `python -m module`, in usage and
+    --version), and values such as -1e6 read as numbers to be validated, not as unknown options (argparse's
+    own test for a negative number misses exponents)."""
+    from .runtime import pin_threads
+
+    pin_threads()
     called = Path(sys.argv[0]).name
     prog = called if called in CONSOLE_SCRIPTS else f"python -m {module}"
     parser = argparse.ArgumentParser(prog=prog, description=description, **options)

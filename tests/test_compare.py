@@ -90,6 +90,13 @@ def quick_report(tmp_path_factory):
     return out / "bump_audit", done
 
 
+def test_the_verdict_is_printed_and_is_the_jsons(quick_report):
+    """The answer in the terminal: stdout is the JSON's verdict lines, nothing else."""
+    folder, done = quick_report
+    lines = json.loads((folder / "bump_audit.json").read_text())["verdict"]["lines"]
+    assert done.stdout.rstrip("\n").split("\n") == lines and any("Limit heights" in line for line in lines)
+
+
 def test_quick_report_end_to_end(quick_report):
     folder, done = quick_report
     assert done.returncode == 0, done.stderr
