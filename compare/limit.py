@@ -83,7 +83,7 @@ def table(found: dict, design: float) -> str:
     lines.append("")
     for model, row in found.items():
         flag = "  NON-MONOTONIC MOMENT" if row["non_monotonic"] else ""
-        below = (f"; largest M/M_s below: {row['largest_ratio_below']:.3f} ({row['evaluations_below']} runs)"
+        below = (f"; largest M/M_s below: {row['largest_ratio_below']:.4f} ({row['evaluations_below']} runs)"
                  if row["largest_ratio_below"] is not None else "")
         lines.append(f"{model}: {row['intervals_text']}{below}{flag}")
     bound = next(iter(found.values()), None)

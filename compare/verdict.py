@@ -102,7 +102,7 @@ def _recommendation_line(recommended, engines) -> str:
             f"the first height that reaches M_s ({recommended['engine']}; {recommended['engines']} engine(s) within "
             f"{100 * recommended['engines_spread_m']:.1f} cm of each other"
             + (f"; 1 % of M_s moves it by {100 * percent:.2f} cm" if percent else "")
-            + f"; below it the engine's largest M/M_s is {recommended['largest_ratio_below']:.3f} in "
+            + f"; below it the engine's largest M/M_s is {recommended['largest_ratio_below']:.4f} in "
             f"{recommended['evaluations_below']} runs).")
     if recommended["non_monotonic"]:
         line += (f" NON-MONOTONIC MOMENT: {recommended['intervals_text']}; the heights between those intervals stay "
