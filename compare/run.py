@@ -8,33 +8,14 @@ report is still written and shows the failure), 2 on bad input (nothing computed
 written), 130 when interrupted (the previous set is left as it was).
 """
 
-import os
-import signal
-import sys
+from compare import startup
 
+startup.guard(__name__)  # before anything heavy: a signal while importing is an interrupt too
 
-def _interrupted_at_start(kind, error, trace):
-    """While the suite is still being imported, a signal ends the run like any other: one line, exit 130
-    (an extension interrupted in its own start-up reports an ImportError: after a signal it is the signal)."""
-    if issubclass(kind, KeyboardInterrupt) or (issubclass(kind, ImportError) and _STARTUP_SIGNALS):
-        print("interrupted: nothing written", file=sys.stderr)
-        os._exit(130)
-    sys.__excepthook__(kind, error, trace)
-
-
-def _startup_signal(signum, _frame):
-    _STARTUP_SIGNALS.append(signum)
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
-_STARTUP_SIGNALS = []
-if __name__ == "__main__":
-    sys.excepthook = _interrupted_at_start
-    for _number in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(_number, _startup_signal)
-
-import argparse  # noqa: E402 (the handlers above come first)
+import argparse  # noqa: E402
+import os  # noqa: E402
 import shlex  # noqa: E402
+import sys  # noqa: E402
 import tempfile  # noqa: E402
 from dataclasses import dataclass
 from pathlib import Path

@@ -11,10 +11,14 @@ OUT/bump_audit_sweep/: sweep_cases.csv (every case x model), sweep_errors.csv (e
 method reading against the verified model of its case), sweep.json, sweep.pdf.
 """
 
-import os
-import sys
-import time
-from pathlib import Path
+from compare import startup
+
+startup.guard(__name__)  # before anything heavy: a signal while importing is an interrupt too
+
+import os  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 from models import interrupts
 from models.cli import add_version_argument, argument_parser, fail

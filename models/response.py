@@ -53,7 +53,9 @@ class Response:
                 raise ValueError(f"Response.{name} has {len(getattr(self, name))} samples, time_s has {length}")
         for name in ("time_s", *HISTORIES, "peak_midspan_deflection_m", "peak_midspan_moment_Nm"):
             if not np.all(np.isfinite(getattr(self, name))):
-                raise ValueError(f"{self.model}: Response.{name} is not finite at h = {self.height_m} m")
+                raise ValueError(f"{self.model}: Response.{name} is not finite at h = {self.height_m} m (an overflow "
+                                 "or a failed solve: a stiffness, mass or damping far outside a bridge's and a "
+                                 "truck's ranges drives it; the parameters page lists what was given)")
         if self.span is not None and self.span.deflection_m.shape[0] != length:
             raise ValueError(f"{self.model}: span histories have {self.span.deflection_m.shape[0]} samples, time_s {length}")
         for name, samples in self.sensors.items():
