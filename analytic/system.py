@@ -62,10 +62,6 @@ class Configuration:
     forcing: np.ndarray
     rigid_modes: np.ndarray
 
-    @property
-    def is_homogeneous(self) -> bool:
-        return not np.any(self.forcing)
-
 
 @dataclass(frozen=True)
 class CoupledSystem:

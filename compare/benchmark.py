@@ -82,7 +82,7 @@ def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     rows = []
     for label, settings in (("default (40 elements, sparse LU, symbolic tire law)", ExudynSettings()),
                             ("tire law as a Python user function", ExudynSettings(tire_function="python")),
-                            ("dense LU (the first release)", ExudynSettings(linear_solver="dense")),
+                            ("dense LU", ExudynSettings(linear_solver="dense")),
                             ("20 elements", ExudynSettings(element_count=20)),
                             ("front tire two-sided (one user function fewer)", ExudynSettings(front_tire="two_sided"))):
         seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
@@ -109,16 +109,16 @@ def _exudyn_fast_s(repeats: int) -> float:
 
 def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     """MuJoCo: the default (34 links, curvature armature, PGS, the largest stable step <= 0.25 ms) against the
-    previous default, each speed measure alone, 20 links at its own stable step (the chain's error falls as
+    30-link chain without armature, each speed measure alone, 20 links at its own stable step (the chain's error falls as
     N^-2) and the two-sided front tire; the reference is 60 links at 25 us without armature (Newton)."""
     from multibody.mujoco import MujocoSettings, simulate_drop
 
     reference = simulate_drop(params, 0.25, MujocoSettings(link_count=60, max_step_s=2.5e-5, curvature_armature_ratio=0.0,
                                                            solver="Newton"))
-    previous = dict(link_count=30, curvature_armature_ratio=0.0, solver="Newton", max_step_s=1e-4)
+    thirty_links = dict(link_count=30, curvature_armature_ratio=0.0, solver="Newton", max_step_s=1e-4)
     rows = []
     for label, settings in (("default (34 links, curvature armature 0.5, PGS)", MujocoSettings()),
-                            ("previous default (30 links, no armature, Newton)", MujocoSettings(**previous)),
+                            ("30 links, no armature, Newton", MujocoSettings(**thirty_links)),
                             ("default with the Newton solver", MujocoSettings(solver="Newton")),
                             ("default without armature (its own stable step)", MujocoSettings(curvature_armature_ratio=0.0)),
                             ("20 links, no armature, max step 0.5 ms", MujocoSettings(link_count=20, max_step_s=5e-4,

@@ -1,6 +1,5 @@
 """Report pages of --study crossing (drawn from data["crossing"] and the crossing histories)."""
 
-import numpy as np
 
 from .report import TEXT_PT, cover, model_style, text_block, verdict_page
 from .validation_pages import parameters_page
@@ -79,9 +78,3 @@ def crossing_pages(data) -> tuple:
             ("Peaks against speed, beside the stationary drop", peaks_page),
             *(histories_page_for(h) for h in heights),
             ("Contact events of the crossings", contact_page))
-
-
-def crossing_csv_columns(histories) -> dict:
-    """{(h, speed, model): columns} of the crossing histories for the CSV files."""
-    return {key: {name: np.asarray(values) for name, values in response.histories().items()}
-            for key, response in histories.items()}

@@ -3,7 +3,6 @@
 import numpy as np
 
 from .report import TEXT_PT, cover, model_style, text_block, verdict_page
-from .sensing import SENSORS
 from .validation_pages import parameters_page
 
 
@@ -101,9 +100,6 @@ def tornado_page(figure, data, _histories):
         figure.text(0.05, 0.04, "Hatched: the end's first crossing lies on another branch of a non-monotonic M(h) "
                     "(the limit jumped, it did not move smoothly).", fontsize=TEXT_PT)
 
-
-def sensors_note() -> str:
-    return ", ".join(f"{name} {density:.3g}" for name, density in SENSORS.items())
 
 
 PLAN_PAGES = (

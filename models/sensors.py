@@ -16,10 +16,6 @@ def acceleration_name(x_m: float) -> str:
     return f"acceleration_x{float(x_m)!r}_m_s2"
 
 
-def default_stations_m(span_m: float) -> tuple[float, float]:
-    """Mid-span and quarter-span, the usual accelerometer positions of a bump test."""
-    return span_m / 2.0, span_m / 4.0
-
 
 def check_stations(params, stations_m) -> None:
     """Each station strictly inside the span (a support does not move)."""

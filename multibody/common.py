@@ -14,7 +14,7 @@ Shared settings, with one meaning in both engines:
   zeta omega_n / omega_1.
 - front tire law (TIRE_LAWS): "compression_only" (default; the rear tire's law: a
   force only while compressed and compressive, the damper never pulls) or
-  "two_sided" (the first release's linear spring-damper that can pull, kept to show
+  "two_sided" (a linear spring-damper that can pull, kept to show
   what the unilateral law changes).
 """
 

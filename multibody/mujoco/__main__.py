@@ -32,7 +32,7 @@ def main(argv=None) -> None:
     parser.add_argument("--output-step", type=float, default=defaults.output_step_s, help="output interval [s]")
     parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
     parser.add_argument("--front-tire", choices=TIRE_LAWS, default=defaults.front_tire,
-                        help="front tire law (two_sided: the first release's, which can pull)")
+                        help="front tire law (two_sided: a linear spring-damper that can pull, to show what the unilateral law changes)")
     args = parser.parse_args(argv)
     params = parameters_from_args(args)
     try:
