@@ -1,5 +1,6 @@
 """python -m analytic --params FILE --height H [--reading NAME] [--set KEY=VALUE] --json"""
 
+import sys
 
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, interruptible,
                         parameters_from_args, print_summary)
@@ -37,4 +38,4 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -21,10 +21,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from analytic import PRESETS, reading as build_reading
-from models import interrupts
 from models.cli import (
-    DEFAULT_PARAMETER_SET, add_parameter_arguments, add_version_argument, argument_parser, fail, given,
-    parameters_from_args, positive_option,
+    DEFAULT_PARAMETER_SET, INTERRUPTED, add_parameter_arguments, add_version_argument, argument_parser, fail,
+    given, interruptible, parameters_from_args, positive_option,
 )
 from models.distribution import PHI_DEFINITIONS
 from models.errors import ParameterError
@@ -54,7 +53,6 @@ DEFAULT_SLABS = Path(__file__).resolve().parent.parent / "models" / "tan2017_sec
 PLAN_OPTIONS = {"sensor", "noise_density", "sampling_rate", "record_length", "margin"}
 STUDY_OPTIONS = {"validation": {"heights", "readings", "max_height", "animate"}, "slab-bridge": {"slabs", "phi_definitions"},
                  "test-plan": PLAN_OPTIONS, "crossing": set()}
-INTERRUPTED = 130
 
 
 def parse_args(argv):
@@ -344,16 +342,9 @@ def write_histories(files: ReportSet, histories: dict) -> list[str]:
     return names
 
 
+@interruptible
 def main(argv=None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    restore = interrupts.install()
-    try:
-        return _checked_run(argv)
-    except KeyboardInterrupt:
-        print("interrupted: nothing written", file=sys.stderr)
-        return INTERRUPTED
-    finally:
-        restore()
+    return _checked_run(list(sys.argv[1:] if argv is None else argv))
 
 
 def _checked_run(argv) -> int:

@@ -20,8 +20,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from models import interrupts
-from models.cli import add_version_argument, argument_parser, fail
+from models.cli import add_version_argument, argument_parser, fail, interruptible
 from models.errors import ParameterError
 from models.runtime import THREAD_VARIABLES
 
@@ -72,7 +71,6 @@ class ProgressBar:
 SCHEDULER_TIMEOUT_S = 5
 POLL_S = 2.0             # how often a waiting sweep checks that its cluster still has workers
 
-INTERRUPTED = 130
 SECONDS_PER_RESULT = 0.14  # the shipped sweep: 3100 results in 7.4 min on 2 workers
 
 
@@ -157,18 +155,8 @@ def _compute(client, todo, cache, bar, workers_lost_s: float = 30.0) -> None:
 MAX_RESULTS_UNASKED = 20000  # a larger sweep runs only with --yes (the shipped one: 3100 results, about 7 min)
 
 
+@interruptible(message="interrupted: the results finished so far stay in the cache; nothing else written")
 def main(argv=None) -> int:
-    restore = interrupts.install()
-    try:
-        return _main(argv)
-    except KeyboardInterrupt:
-        print("interrupted: the results finished so far stay in the cache; nothing else written", file=sys.stderr)
-        return INTERRUPTED
-    finally:
-        restore()
-
-
-def _main(argv) -> int:
     args = parse_args(argv)
     try:
         spec = load_spec(args.spec)

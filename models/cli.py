@@ -33,25 +33,38 @@ def argument_parser(module: str, description: str, **options) -> argparse.Argume
     return parser
 
 
-def interruptible(main):
-    """A command's main with SIGINT and SIGTERM as interrupts: one line and exit 130, never a traceback; an
-    engine error after a signal is the signal (models/interrupts.py)."""
+INTERRUPTED = 130
+
+
+def interruptible(main=None, *, message: str = "interrupted: nothing written"):
+    """A command's main with SIGINT and SIGTERM as interrupts (models/interrupts.py): the message on one
+    line and the exit code 130, never a traceback; an engine error after a signal is the signal.
+
+        @interruptible
+        def main(argv=None) -> int: ...
+
+        @interruptible(message="interrupted: the cache keeps what finished")
+        def main(argv=None) -> int: ...
+    """
     import functools
 
     from . import interrupts
 
-    @functools.wraps(main)
-    def wrapped(*args, **kwargs):
-        restore = interrupts.install()
-        try:
-            return main(*args, **kwargs)
-        except KeyboardInterrupt:
-            print("interrupted: nothing written", file=sys.stderr)
-            raise SystemExit(130) from None
-        finally:
-            restore()
+    def decorate(function):
+        @functools.wraps(function)
+        def wrapped(*args, **kwargs):
+            restore = interrupts.install()
+            try:
+                return function(*args, **kwargs)
+            except KeyboardInterrupt:
+                print(message, file=sys.stderr)
+                return INTERRUPTED
+            finally:
+                restore()
 
-    return wrapped
+        return wrapped
+
+    return decorate(main) if main is not None else decorate
 
 
 def add_version_argument(parser: argparse.ArgumentParser) -> None:

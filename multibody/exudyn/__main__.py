@@ -1,5 +1,6 @@
 """python -m multibody.exudyn --params FILE --height H [--set KEY=VALUE] --json"""
 
+import sys
 
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, interruptible,
                         parameters_from_args, print_engine_summary)
@@ -35,4 +36,4 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -1,5 +1,6 @@
 """python -m multibody.mujoco --params FILE --height H [--set KEY=VALUE] --json | --export FILE.xml"""
 
+import sys
 from pathlib import Path
 
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
@@ -62,4 +63,4 @@ def export(path: Path, document: str) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
