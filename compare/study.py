@@ -193,6 +193,32 @@ def damping_law_sensitivity(study: Study) -> list[dict]:
     return rows
 
 
+def integrator_convergence(study: Study) -> list[dict]:
+    """Exudyn's peaks at the largest height with its time step divided by 4 and with no numerical dissipation
+    (generalized-alpha's spectral radius 1), against its default run and the corrected method: where the high
+    modes are lightly damped the peak moment moves with the integrator (the deflection does not)."""
+    if "exudyn" not in study.engines or "mechanics" not in study.method:
+        return []
+    h = max(study.heights)
+    default = study.engine["exudyn"][h]
+    if default is None:
+        return []
+    step = default.settings["step_used_s"]
+    rows = []
+    for label, change in {"step / 4": {"max_step_s": step / 4}, "spectral radius 1": {"spectral_radius": 1.0}}.items():
+        runner = engine_runner("exudyn", study.quick, **change)
+        response = study.run_engine("exudyn", study.params, h, f"integrator check: {label}", runner)
+        if response is not None:
+            rows.append({"engine": "exudyn", "height_m": h, "variant": label, **change,
+                         "moment_change": response.peak_midspan_moment_Nm / default.peak_midspan_moment_Nm - 1,
+                         "deflection_change": response.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1})
+    method = study.analytic["mechanics"][h]
+    rows.append({"engine": "analytic[mechanics]", "height_m": h, "variant": "the corrected method",
+                 "moment_change": method.peak_midspan_moment_Nm / default.peak_midspan_moment_Nm - 1,
+                 "deflection_change": method.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1})
+    return rows
+
+
 def peak_summary(study: Study) -> dict:
     """{model: {height key: peak deflection [m] and moment [N m]}} of every model that ran."""
     return {model: {height_key(h): {"height_m": h, "peak_midspan_deflection_m": r.peak_midspan_deflection_m,
@@ -274,6 +300,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
         "correction_ladder": correction_ladder(study),
         "damping": damping_sensitivity(study),
         "damping_law": damping_law_sensitivity(study),
+        "integrator_convergence": integrator_convergence(study),
         "contact": contact_summary(study),
         "audit": audit_rows(study),
         "span": whole_span(study),

@@ -119,6 +119,11 @@ def convergence_page(figure, data, _histories):
         axes.minorticks_off()
         axes.grid(alpha=0.3)
         axes.legend(fontsize=TEXT_PT)
+    checks = data.get("integrator_convergence", [])
+    if checks:
+        lines.append(f"Exudyn's peaks at h = {checks[0]['height_m']:g} m against its default run (moment / deflection): "
+                     + "; ".join(f"{row['variant']} {row['moment_change']:+.2%} / {row['deflection_change']:+.2%}"
+                                 for row in checks))
     text_block(figure, lines, y=0.94)
 
 

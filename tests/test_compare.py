@@ -181,3 +181,12 @@ def test_bad_options_exit_with_a_message():
     assert done.returncode == 2 and "unknown engine 'ansys'" in done.stderr
     done = subprocess.run([sys.executable, "-m", "compare.run", "--set", "bridge.span_m=-1"], capture_output=True, text=True)
     assert done.returncode == 2 and "bridge.span_m" in done.stderr
+
+
+def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_report):
+    """Exudyn at a quarter of its step and without numerical dissipation, beside the corrected method: the
+    deflection is insensitive (within 0.5 %), the moment is shown as it moves."""
+    folder, _ = quick_report
+    rows = json.loads((folder / "bump_audit.json").read_text())["integrator_convergence"]
+    assert [row["variant"] for row in rows] == ["step / 4", "spectral radius 1", "the corrected method"]
+    assert all(abs(row["deflection_change"]) < 5e-3 and abs(row["moment_change"]) < 5e-2 for row in rows)
