@@ -21,8 +21,9 @@ Two ways to place the samples, one search (`limit_height`):
   apart. The second differences include the sample-to-sample roughness of M(h) (the
   few-mm wiggles that a change of which wheel meets which phase of the girder's vibration
   makes), so a rise above M_s between two samples is missed only where M(h) bends more than
-  CURVATURE_SAFETY times as sharply as it does on the neighbouring samples, or on a scale
-  finer than 2 cm with no trace on them.
+  CURVATURE_SAFETY times as sharply as it does on the neighbouring samples, on a scale
+  finer than the step with no trace on them (2 cm near M_s; a longer step only where M(h)
+  would have to rise SLOPE_SAFETY times as steeply as it does to reach M_s within it).
 * **Guided** (a slow model, an engine: a guide, the fast model, says where to look). The
   engine runs at h = 0, at CHECK_FRACTIONS of the guide's first crossing (of the bound when
   the guide does not reach M_s, and at the bound itself), and at each guide crossing
