@@ -60,8 +60,11 @@ class StudyInputs:
 
     def check(self) -> "StudyInputs":
         """The inputs as they are, or a ValueError naming the first bad one."""
+        bound = height_bound(self.params)
         for h in self.heights_m:
             self.params.check_bump_height(h)
+            if h > bound.height_m:
+                raise ValueError(f"bump height h = {h} m: expected at most {bound.height_m:.4g} m ({bound.reason})")
         if len(set(self.heights_m)) != len(self.heights_m):
             raise ValueError(f"heights {list(self.heights_m)}: each height once, please")
         for name in self.engines:

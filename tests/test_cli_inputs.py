@@ -213,3 +213,8 @@ def test_every_command_ends_on_a_signal_with_130(module, args):
     time.sleep(3.0)  # past the imports: inside the solve or the limit search
     process.send_signal(signal.SIGINT)
     assert process.wait(timeout=30) == 130 and "interrupted" in process.stderr.read()
+
+
+def test_a_report_height_above_the_models_range_is_refused():
+    done = run("--heights", "1.5", "--out", "/nonexistent")
+    assert done.returncode == 2 and "bump height h = 1.5 m: expected at most 1.037 m (the models' range" in done.stderr
