@@ -7,12 +7,8 @@ M_s is the girder's design live-load moment [N m]: it is compared with the vehic
 mid-span moment (static + dynamic), the girder's self-weight excluded (Eq. 18).
 """
 
-from compare import startup
-
-startup.guard(__name__)  # before anything heavy: a signal while importing is an interrupt too
-
-import json  # noqa: E402
-import sys  # noqa: E402
+import json
+import sys
 
 from analytic import PRESETS, reading as build_reading
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,

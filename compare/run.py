@@ -8,15 +8,11 @@ report is still written and shows the failure), 2 on bad input (nothing computed
 written), 130 when interrupted (the previous set is left as it was).
 """
 
-from compare import startup
-
-startup.guard(__name__)  # before anything heavy: a signal while importing is an interrupt too
-
-import argparse  # noqa: E402
-import os  # noqa: E402
-import shlex  # noqa: E402
-import sys  # noqa: E402
-import tempfile  # noqa: E402
+import argparse
+import os
+import shlex
+import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 

@@ -11,14 +11,10 @@ OUT/bump_audit_sweep/: sweep_cases.csv (every case x model), sweep_errors.csv (e
 method reading against the verified model of its case), sweep.json, sweep.pdf.
 """
 
-from compare import startup
-
-startup.guard(__name__)  # before anything heavy: a signal while importing is an interrupt too
-
-import os  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import os
+import sys
+import time
+from pathlib import Path
 
 from models.cli import add_version_argument, argument_parser, fail, interruptible
 from models.errors import ParameterError

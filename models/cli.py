@@ -8,13 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
+from . import interrupts
 from .errors import ParameterError
+from .interrupts import INTERRUPTED
 from .loading import builtin_parameter_file, load_parameters
 
 DEFAULT_PARAMETER_SET = "tan2017_section41"
 
 
-CONSOLE_SCRIPTS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
 NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
@@ -27,13 +28,10 @@ def argument_parser(module: str, description: str, **options) -> argparse.Argume
 
     pin_threads()
     called = Path(sys.argv[0]).name
-    prog = called if called in CONSOLE_SCRIPTS else f"python -m {module}"
+    prog = called if called in interrupts.COMMANDS else f"python -m {module}"
     parser = argparse.ArgumentParser(prog=prog, description=description, **options)
     parser._negative_number_matcher = NEGATIVE_NUMBER
     return parser
-
-
-INTERRUPTED = 130
 
 
 def interruptible(main=None, *, message: str = "interrupted: nothing written"):
@@ -47,8 +45,6 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
         def main(argv=None) -> int: ...
     """
     import functools
-
-    from . import interrupts
 
     def decorate(function):
         @functools.wraps(function)

@@ -7,9 +7,13 @@ place that turns an engine's exception into an EngineError asks `requested()`: a
 is never disguised as an engine failure.
 """
 
+import os
 import signal
+import sys
 
 _state = {"requested": None}
+COMMANDS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
+INTERRUPTED = 130
 
 
 def requested() -> str | None:
@@ -37,3 +41,23 @@ def raise_if_requested(error: BaseException | None = None) -> None:
     """A KeyboardInterrupt if a signal arrived (e.g. inside an engine's solver, whose error is `error`)."""
     if _state["requested"] is not None or (error is not None and "KeyboardInterrupt" in str(error)):
         raise KeyboardInterrupt(_state["requested"] or str(error).splitlines()[0]) from error
+
+
+def guard_start() -> None:
+    """While one of the suite's commands is starting (`python -m ...` is locating its module, or a console
+    script runs), a signal ends it like any later one: one line, exit 130, never a KeyboardInterrupt traceback
+    or the ImportError of an extension interrupted in its own start-up. Called first by each package's
+    __init__; does nothing when the suite is imported as a library."""
+    program = os.path.basename(sys.argv[0]) if sys.argv else ""
+    if program != "-m" and program not in COMMANDS:
+        return
+    sys.excepthook = _uncaught_at_start
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, _handler)
+
+
+def _uncaught_at_start(kind, error, trace):
+    if issubclass(kind, KeyboardInterrupt) or (issubclass(kind, ImportError) and _state["requested"]):
+        print("interrupted: nothing written", file=sys.stderr)
+        os._exit(INTERRUPTED)
+    sys.__excepthook__(kind, error, trace)

@@ -155,20 +155,25 @@ def test_an_interrupted_sweep_exits_130_and_keeps_its_cache(tmp_path):
     assert any((tmp_path / "sweep_cache").glob("*.json")) and not (tmp_path / "bump_audit_sweep").exists()
 
 
-def test_a_signal_while_the_suite_is_imported_exits_130_without_a_traceback(tmp_path):
+@pytest.mark.parametrize("module, args", [("compare.run", ["--quick"]), ("multibody.exudyn", ["--height", "0.2"]),
+                                          ("analytic", ["--height", "0.2"]),
+                                          ("compare.sweep", ["--spec", str(ROOT / "compare" / "sweeps" / "girders.toml")])])
+def test_a_signal_while_a_command_starts_exits_130_without_a_traceback(tmp_path, module, args):
+    """Every package's __init__ guards a command's start (models.interrupts.guard_start)."""
     import signal
     import time
 
     for delay_s in (0.05, 0.15, 0.3):
-        process = subprocess.Popen([sys.executable, "-m", "compare.run", "--quick", "--out", str(tmp_path)],
-                                   stderr=subprocess.PIPE, text=True)
+        process = subprocess.Popen([sys.executable, "-m", module, *args, "--out", str(tmp_path)]
+                                   if module.startswith("compare") else [sys.executable, "-m", module, *args],
+                                   stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
         time.sleep(delay_s)
         process.send_signal(signal.SIGTERM)
         code = process.wait(timeout=30)
         error = process.stderr.read()
         # 130 and one line; or -15 when the signal came before Python ran any of the suite (nothing begun)
         assert "Traceback" not in error and (code == -signal.SIGTERM or (
-            code == 130 and "interrupted: nothing written" in error)), (delay_s, code, error)
+            code == 130 and "interrupted" in error)), (delay_s, code, error)
 
 
 def test_a_slab_file_given_as_params_says_where_it_belongs():
