@@ -34,7 +34,7 @@ from .provenance import git_commit, software_versions, tool_version, utc_now
 from .report import write_report
 from .slab_report import SLAB_PAGES
 from .validation_pages import VALIDATION_PAGES
-from .slab_study import METHOD_READINGS, SlabInputs, run_slab_study
+from .slab_study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags
 from .sensing import SENSORS, SensorModel
 from .study import Progress, StudyInputs, run_study
 from .test_plan import PlanInputs
@@ -249,8 +249,8 @@ def run_test_plan_job(job: Job, files: ReportSet, argv, progress) -> int:
                                                                                          "heights_m": []},
             **{key: plan[key] for key in ("identified_frequency_Hz", "identified_damping_ratio", "coupled_frequencies_Hz",
                                           "bare_bridge_frequencies_Hz", "bump_height_window_m")},
-            "parameters": parameter_rows(job.params), "test_plan": plan, "failures": [], "flags": [],
-            "verdict": plan["verdict"]}
+            "parameters": parameter_rows(job.params), "test_plan": plan, "failures": [],
+            "flags": plan["plan"]["engine_confirmation"]["flags"], "verdict": plan["verdict"]}
     progress("writing the report")
     write_report(files.path(f"{job.name}.pdf"), data, {}, pages=PLAN_PAGES)
     data["meta"]["run_time_s"] = progress.elapsed_s
@@ -305,7 +305,7 @@ def run_slab_bridge(job: Job, files: ReportSet, argv, progress) -> int:
                 "readings": list(METHOD_READINGS), "heights_m": []},
             "limit_heights_m": slab["limit_heights_m"], "phi": slab["phi"],
             "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
-            "flags": [], "verdict": {"lines": slab["verdict"]}}
+            "flags": slab_flags(slab["results_by_definition"]), "verdict": {"lines": slab["verdict"]}}
     progress("writing the report")
     write_report(files.path(f"{job.name}.pdf"), data, {}, pages=SLAB_PAGES)
     data["meta"]["run_time_s"] = progress.elapsed_s

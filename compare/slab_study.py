@@ -21,6 +21,7 @@ from models.distribution import PHI_DEFINITIONS
 from models.height_bound import height_bound
 from models.slab_bridge import influence_matrix
 
+from .flags import contact_flags
 from .registry import check_engine_inputs, engine_runner, method_guide
 from .section_search import search as section_search
 
@@ -101,7 +102,19 @@ def _case_result(found, curve, at_limit) -> dict:
         result["moment_at_limit_Nm"] = at_limit.peak_midspan_moment_Nm
         result["at_limit"] = {"time_s": at_limit.time_s, "midspan_deflection_m": at_limit.midspan_deflection_m,
                               "first_landing_s": at_limit.contact.first_landing_s}
+        result["flags_at_limit"] = contact_flags({"model": {found.height_m: at_limit}})
     return result
+
+
+def slab_flags(results_by_definition: dict) -> list[dict]:
+    """The drop's flags of every model's run at its limit height, named by definition, case and model."""
+    flags = []
+    for definition, by_case in results_by_definition.items():
+        for case, by_model in by_case.items():
+            for model, result in by_model.items():
+                for flag in result.get("flags_at_limit", []):
+                    flags.append(flag | {"model": model, "case": case, "phi_definition": definition})
+    return flags
 
 
 def run_slab_study(inputs: SlabInputs, progress) -> dict:

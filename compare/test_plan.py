@@ -24,6 +24,7 @@ from models.height_bound import height_bound
 from .coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
 from .sensing import ANTI_ALIAS_FRACTION
 from .registry import engine_runner
+from .flags import contact_flags
 from .identification import era, nearest, ssi_cov
 from .sensing import Criterion, SensorModel
 
@@ -181,4 +182,5 @@ def engine_confirmation(inputs: PlanInputs, height_m: float, target_Hz: float) -
     signals = window(response, inputs)
     fs = inputs.sensor.sampling_rate_Hz
     return {"engine": inputs.engine, "height_m": height_m,
-            "era": first_mode(signals, fs, target_Hz), "ssi_cov": first_mode(signals, fs, target_Hz, "ssi_cov")}
+            "era": first_mode(signals, fs, target_Hz), "ssi_cov": first_mode(signals, fs, target_Hz, "ssi_cov"),
+            "flags": contact_flags({inputs.engine: {height_m: response}})}

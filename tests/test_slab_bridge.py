@@ -149,6 +149,10 @@ def test_slab_study_report_quick(tmp_path):
             safe = case["eq19_height_m"] <= result["limit_height_m"]
             assert slab["eq19_safe"][f"{case['name']}, {model}"] is safe
     assert case["eq19_height_m"] == pytest.approx(0.058 / case["phi"], rel=1e-12)
+    # the drop's flags of every run at a limit height, named by definition and case (none for these runs)
+    expected = [flag for by_case in slab["results_by_definition"].values() for by_model in by_case.values()
+                for result in by_model.values() for flag in result.get("flags_at_limit", [])]
+    assert len(data["flags"]) == len(expected) and all(flag["phi_definition"] for flag in data["flags"])
     pdf = (folder / "bump_audit_slab_bridge.pdf").read_bytes()
     assert pdf.startswith(b"%PDF") and len(__import__("re").findall(rb"/Type\s*/Page[^s]", pdf)) == len(SLAB_PAGES)
 
