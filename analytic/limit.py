@@ -119,9 +119,6 @@ class LimitHeight:
             text += f" (to the bound {100 * self.searched_up_to_m:.1f} cm)"
         return text
 
-    def curve(self) -> list[list[float]]:
-        return [[h, m] for h, m in self.samples]
-
     def summary(self) -> dict:
         return {"status": self.status, "height_m": self.height_m, "text": self.text(),
                 "design_moment_Nm": self.design_moment_Nm, "searched_up_to_m": self.searched_up_to_m,

@@ -201,7 +201,8 @@ class AnalyticModel:
         """Eq. 18 for this model: the first height whose peak mid-span moment reaches the design moment, and
         every interval where it is exceeded, scanned up to `bound` (a HeightBound; default the models' range,
         models/height_bound.py)."""
-        return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm, bound or height_bound(self.params))
+        return limit_height(self.peak_midspan_moment_Nm, design_moment_Nm,
+                            height_bound(self.params) if bound is None else bound)
 
     def _peak(self, solution, name: str, samples) -> float:
         """Largest value of a mid-span output; refined between samples by the exact solution."""

@@ -19,7 +19,7 @@ from models.errors import ParameterError
 from models.scenario import Crossing, Drop, Obstacle
 from multibody.common import EngineError
 
-from .flags import contact_flags, failure_flags
+from .flags import contact_flags, disagreement_flags, failure_flags
 from .registry import CROSSING_MODELS, ENGINE_NAMES, model_entry
 
 START_CLEARANCE_M = 1.0
@@ -133,29 +133,20 @@ def run_crossing_study(inputs: CrossingInputs, progress) -> tuple[dict, dict]:
             cases.append(row)
     results = {"cases": cases, "drops": drops, "failures": failures, "models": list(inputs.models),
                "limits": _drop_limits(inputs, progress, failures), "obstacle": _obstacle_summary(params)}
-    results["flags"] = crossing_flags(histories, cases, failures)
+    results["flags"] = crossing_flags(histories, failures)
     results["verdict"] = {"lines": crossing_verdict(results, params)}
     return results, histories
 
 
-MODELS_AGREE = 0.02  # the crossing models' stated agreement on a peak (tests: within 1 % on the report's crossings)
-
-
-def crossing_flags(histories: dict, cases: list, failures: list) -> list[dict]:
-    """The drop's flags for every crossing (lift-off, linear tire range, engine failed), where it happened
-    (h and speed), and a flag where the crossing models' peaks differ by more than MODELS_AGREE."""
-    flags = []
+def crossing_flags(histories: dict, failures: list) -> list[dict]:
+    """The drop's flags for every crossing (lift-off, linear tire range, models that disagree, engine failed),
+    each where it happened (h and speed)."""
+    flags, by_speed = [], {}
     for (h, speed, name), response in histories.items():
-        for flag in contact_flags({name: {h: response}}):
+        by_speed.setdefault(speed, {}).setdefault(name, {})[h] = response
+    for speed, responses in by_speed.items():
+        for flag in contact_flags(responses) + disagreement_flags(responses, tuple(responses)):
             flags.append(flag | {"speed_m_s": speed})
-    for row in cases:
-        for quantity in ("peak_deflection_m", "peak_moment_Nm"):
-            values = {name: peaks[quantity] for name, peaks in row["models"].items()}
-            if len(values) > 1 and max(values.values()) > (1 + MODELS_AGREE) * min(values.values()):
-                flags.append({"model": ", ".join(values), "height_m": row["height_m"], "speed_m_s": row["speed_m_s"],
-                              "kind": "models disagree",
-                              "text": f"{quantity}: " + ", ".join(f"{n} {v:.4g}" for n, v in values.items())
-                                      + f" (more than {MODELS_AGREE:.0%} apart)"})
     return flags + failure_flags(failures)
 
 

@@ -54,8 +54,14 @@ def limit_flags(limits: dict | None) -> list[dict]:
             for model, found in (limits or {}).items() if found and found.get("non_monotonic")]
 
 
-PEAKS_AGREE = 0.02        # the engines' stated agreement on a peak deflection or moment (tests: 0.2-0.7 %)
+PEAKS_AGREE = 0.02        # the models' stated agreement on a peak deflection or moment (tests: 0.2-1 %)
 TIRE_FORCES_AGREE = 0.10  # ... and on a peak tire force (a contact law outside its range shows first here)
+
+
+AGREEMENT = {"peak deflection": (lambda r: r.peak_midspan_deflection_m, PEAKS_AGREE),
+             "peak moment": (lambda r: r.peak_midspan_moment_Nm, PEAKS_AGREE),
+             "front tire peak force": (lambda r: r.contact.front.peak_force_N, TIRE_FORCES_AGREE),
+             "rear tire peak force": (lambda r: r.contact.rear.peak_force_N, TIRE_FORCES_AGREE)}
 
 
 def disagreement_flags(responses: dict, models) -> list[dict]:
@@ -68,11 +74,7 @@ def disagreement_flags(responses: dict, models) -> list[dict]:
         runs = {m: responses[m][h] for m in present if h in responses[m]}
         if len(runs) < 2:
             continue
-        quantities = {"peak deflection": (lambda r: r.peak_midspan_deflection_m, PEAKS_AGREE),
-                      "peak moment": (lambda r: r.peak_midspan_moment_Nm, PEAKS_AGREE),
-                      "front tire peak force": (lambda r: r.contact.front.peak_force_N, TIRE_FORCES_AGREE),
-                      "rear tire peak force": (lambda r: r.contact.rear.peak_force_N, TIRE_FORCES_AGREE)}
-        for name, (value, tolerance) in quantities.items():
+        for name, (value, tolerance) in AGREEMENT.items():
             values = {m: value(r) for m, r in runs.items()}
             low, high = min(values.values()), max(values.values())
             if low > 0 and high > (1 + tolerance) * low:

@@ -54,10 +54,10 @@ class ModelEntry:
         corrected method's scan of the same case) and confirms every crossing with its own runs."""
         from analytic.limit import limit_height
 
-        bound = bound or height_bound(params)
+        bound = height_bound(params) if bound is None else bound
         if self.limit is not None:
             return self.limit(params, design_Nm, settings, bound)
-        guide = guide or method_guide(params, design_Nm, bound)
+        guide = method_guide(params, design_Nm, bound) if guide is None else guide
         return limit_height(lambda h: self.simulate(params, h, settings).peak_midspan_moment_Nm, design_Nm, bound,
                             guide)
 
@@ -65,13 +65,14 @@ class ModelEntry:
 GUIDE_MODEL = "analytic[mechanics]"
 
 
-def method_guide(params, design_Nm: float, bound=None, settings=None):
-    """The corrected method's scan of M(h) for this case, as the guide of a slow model's limit search."""
+def method_guide(params, design_Nm: float, bound=None):
+    """The corrected method's scan of M(h) for this case (up to `bound`, default the models' range), as the guide
+    of a slow model's limit search."""
     from analytic import AnalyticModel
     from analytic.limit import Guide
 
-    model = AnalyticModel(params, "mechanics", *([settings] if settings is not None else []))
-    return Guide(GUIDE_MODEL, model.peak_midspan_moment_Nm, model.limit_height(design_Nm, bound or height_bound(params)))
+    model = AnalyticModel(params, "mechanics")
+    return Guide(GUIDE_MODEL, model.peak_midspan_moment_Nm, model.limit_height(design_Nm, bound))
 
 
 def _exudyn() -> ModelEntry:

@@ -83,6 +83,18 @@ class Obstacle:
         return np.where(rising, self.height_m / self.up_ramp_m, 0.0) - \
             np.where(falling, self.height_m / max(self.down_ramp_m, 1e-300), 0.0)
 
+    def height_slope(self, x_m: float) -> tuple[float, float]:
+        """(r(x), r'(x)) at one x as plain floats: height_at and slope_at for a caller at every time step."""
+        if x_m < self.start_x_m:
+            return 0.0, 0.0
+        if x_m < self.start_x_m + self.up_ramp_m:
+            return self.height_m * (x_m - self.start_x_m) / self.up_ramp_m, self.height_m / self.up_ramp_m
+        if x_m < self.edge_x_m:
+            return self.height_m, 0.0
+        if self.down_ramp_m > 0 and x_m < self.end_x_m:
+            return self.height_m * (self.end_x_m - x_m) / self.down_ramp_m, -self.height_m / self.down_ramp_m
+        return 0.0, 0.0
+
 
 @dataclass(frozen=True)
 class MovingForce:

@@ -103,3 +103,12 @@ def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m=0.1):
     modal = _run("modal", params, crossing).peak_midspan_deflection_m
     for name in ("exudyn", "mujoco"):
         assert _run(name, params, crossing).peak_midspan_deflection_m == pytest.approx(modal, rel=2e-3)
+
+
+def test_the_scalar_profile_is_the_vectorized_one():
+    """Obstacle.height_slope (MuJoCo's tire law, every step) against height_at / slope_at (the other models)."""
+    for obstacle in (LONG_BLOCK, Obstacle(0.2, 9.1, 0.6, 0.3)):
+        xs = np.linspace(obstacle.start_x_m - 1.0, obstacle.end_x_m + 1.0, 997)
+        scalar = np.array([obstacle.height_slope(float(x)) for x in xs])
+        assert np.allclose(scalar[:, 0], obstacle.height_at(xs), rtol=0.0, atol=1e-15)  # round-off of the two forms
+        assert np.array_equal(scalar[:, 1], obstacle.slope_at(xs))

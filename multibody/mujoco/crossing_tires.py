@@ -27,26 +27,6 @@ from models.scenario import MovingForce
 from .mjcf import body_name
 
 
-class Profile:
-    """r(x) and r'(x) [m, -] of an obstacle (or a smooth road), as plain floats (called at every step)."""
-
-    def __init__(self, obstacle):
-        self.obstacle = obstacle
-
-    def height_slope(self, x_m: float) -> tuple[float, float]:
-        o = self.obstacle
-        if o is None or x_m < o.start_x_m:
-            return 0.0, 0.0
-        top_start = o.start_x_m + o.up_ramp_m
-        if x_m < top_start:
-            return o.height_m * (x_m - o.start_x_m) / o.up_ramp_m, o.height_m / o.up_ramp_m
-        if x_m < o.edge_x_m:
-            return o.height_m, 0.0
-        if o.down_ramp_m > 0 and x_m < o.end_x_m:
-            return o.height_m * (o.end_x_m - x_m) / o.down_ramp_m, -o.height_m / o.down_ramp_m
-        return 0.0, 0.0
-
-
 class TireLaw:
     """The tires of one crossing model (crossing.CrossingModel): installed as MuJoCo's control callback.
 
@@ -62,7 +42,7 @@ class TireLaw:
         self.links = [m.body(body_name(j)).id for j in range(len(self.stations) - 1)]
         self.carriage_q, self.carriage_v = model.carriage.qposadr[0], model.carriage.dofadr[0]
         self.start_m = crossing.rear_axle_start_m  # the carriage's slide is its travel from there
-        self.profile = Profile(crossing.obstacle)
+        self.obstacle = crossing.obstacle
         self.point_force_N = crossing.load.force_N if isinstance(crossing.load, MovingForce) else None
         self.tires = []  # (name, offset from the rear axle, wheel q index, wheel dof, k, c)
         for name, offset in crossing.axle_offsets_m(params).items():
@@ -104,7 +84,7 @@ class TireLaw:
             if self.point_force_N is not None:
                 force = self.point_force_N
             else:
-                r, slope = self.profile.height_slope(x)
+                r, slope = self.obstacle.height_slope(x) if self.obstacle is not None else (0.0, 0.0)
                 compression = z_deck + r - d.qpos[q]
                 force = k * compression + c * (v_deck + slope * v_carriage - d.qvel[dof])
                 force = force if compression > 0.0 and force > 0.0 else 0.0
