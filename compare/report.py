@@ -5,6 +5,7 @@ verdict page (page 1), the cover with the provenance, text blocks of at least 8 
 and one colour and line style per model.
 """
 
+import logging
 import textwrap
 
 import matplotlib
@@ -28,13 +29,18 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     report set); closing it then may fail too, and that failure must not replace the interrupt.
     """
     pdf = PdfPages(path)
+    standard_fonts = _ascii_only(data)
+    fonts = logging.getLogger("matplotlib.font_manager")
+    level = fonts.level
+    fonts.setLevel(logging.ERROR)  # the standard fonts' weight is 'Medium', which findfont warns about
     try:
         for number, (title, draw) in enumerate(pages, start=1):
             figure = plt.figure(figsize=PAGE_SIZE_IN)
             figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
             draw(figure, data, histories)
             _footer(figure, data, number, len(pages))
-            pdf.savefig(figure)
+            with matplotlib.rc_context({"pdf.use14corefonts": standard_fonts}):
+                pdf.savefig(figure)
             plt.close(figure)
     except BaseException:
         plt.close("all")
@@ -43,7 +49,23 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
         except Exception:  # a half-written page: the staging folder is thrown away anyway
             pass
         raise
+    finally:
+        fonts.setLevel(level)
     pdf.close()
+
+
+def _ascii_only(value) -> bool:
+    """True if every string in the study's data is ASCII. A page draws only the data and the suite's own
+    text (ASCII, tests/test_report_io.py), so the report can then be set in the PDF's standard fonts
+    (Helvetica, Courier: nothing embedded, half the time to write); otherwise it is set in embedded DejaVu,
+    which has the glyphs of any name a parameter file may hold."""
+    if isinstance(value, str):
+        return value.isascii()
+    if isinstance(value, dict):
+        return all(_ascii_only(key) and _ascii_only(item) for key, item in value.items())
+    if isinstance(value, (list, tuple)):
+        return all(_ascii_only(item) for item in value if not isinstance(item, (int, float)))
+    return True
 
 
 def _footer(figure, data, number, count):

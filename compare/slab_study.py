@@ -81,7 +81,7 @@ def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
                 response(h)
         found = limit_height(lambda h: response(h).peak_midspan_moment_Nm, design_Nm, bound,
                              method_guide(params, design_Nm, bound))
-        at_limit = run(params, found.height_m) if found.reached else None
+        at_limit = response(found.height_m) if found.reached else None
     except Exception as error:  # an engine or search failure is reported, not raised
         return {"error": f"{engine}: {error}"}
     curve = sorted((h, r.peak_midspan_moment_Nm) for h, r in responses.items())

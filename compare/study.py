@@ -33,9 +33,9 @@ OTHER_BEAM_DAMPING = "stiffness_proportional"   # the damping-law sensitivity
 class Progress:
     """Progress lines on stderr: elapsed time, then what is being done."""
 
-    def __init__(self, stream=sys.stderr):
+    def __init__(self, stream=None):
         self.start = time.perf_counter()
-        self.stream = stream
+        self.stream = sys.stderr if stream is None else stream
 
     def __call__(self, message: str) -> None:
         print(f"[{time.perf_counter() - self.start:6.1f} s] {message}", file=self.stream, flush=True)

@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+from models import interrupts
 from models.cli import add_version_argument, argument_parser, fail, interruptible
 from models.errors import ParameterError
 from models.runtime import THREAD_VARIABLES
@@ -47,8 +48,9 @@ class ProgressBar:
     an engine case costs far more than a reading), not by the count of cases left.
     """
 
-    def __init__(self, cases, stream=sys.stderr):
-        self.total, self.done, self.stream, self.start = len(cases), 0, stream, time.perf_counter()
+    def __init__(self, cases, stream=None):
+        self.total, self.done, self.start = len(cases), 0, time.perf_counter()
+        self.stream = sys.stderr if stream is None else stream
         self.work, self.work_done = sum(map(estimated_cost_s, cases)), 0.0
 
     def advance(self, cases) -> None:
@@ -101,17 +103,24 @@ def run_sweep(spec, cache_folder, scheduler=None, workers: int = 2, client=None,
     cache = Cache(cache_folder)
     todo = [case for case in cases if cache.get(case) is None]
     if todo:
-        own = client is None
-        if own:
-            client, cluster = client_for(scheduler, workers)
+        own, cluster = client is None, None
         try:
+            if own:
+                with interrupts.deferred():  # a signal while the cluster starts ends the run once it has started
+                    client, cluster = client_for(scheduler, workers)
             _compute(client, todo, cache, ProgressBar(todo, progress) if progress else None, workers_lost_s)
         finally:
             if own:
-                client.close()
-                if cluster is not None:
-                    cluster.close()
+                with interrupts.deferred():
+                    _close(client, cluster)
     return {"records": [cache.get(case) for case in cases], "computed": len(todo), "cached": len(cases) - len(todo)}
+
+
+def _close(client, cluster) -> None:
+    if client is not None:
+        client.close()
+    if cluster is not None:
+        cluster.close()
 
 
 class SweepError(RuntimeError):

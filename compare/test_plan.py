@@ -34,6 +34,7 @@ SEARCH_STEPS = 6      # h_min to about 10 %
 NO_LIMIT_SEARCH_M = 0.5  # without a limit height (no design moment, or none reached) h_min is sought up to 0.5 m
 ERA_ORDER = 24
 FINAL_REALISATIONS = 20  # SSI-cov and ERA realisations at the test height
+QUICK_FINAL_REALISATIONS = 6  # a quick run's (a preview: its scatter is coarse, the report says how many)
 NATIVE_RATE_FACTOR = 4   # the method's record is computed at 4 fs, with the girder modes below fs
 
 
@@ -48,6 +49,10 @@ class PlanInputs:
     margin: float = 1.0
     quick: bool = False
     seed: int = 0
+
+    @property
+    def final_realisations(self) -> int:
+        return QUICK_FINAL_REALISATIONS if self.quick else FINAL_REALISATIONS
 
     def stations(self) -> tuple[float, float]:
         span = self.params.bridge.span_m
@@ -118,11 +123,11 @@ def lowest_usable_height(inputs: PlanInputs, target_Hz: float, top_m: float) -> 
 
 
 def scatter(inputs: PlanInputs, signals, target_Hz: float, estimator: str) -> dict:
-    """Noise-free value and mean / standard deviation over FINAL_REALISATIONS noisy copies."""
+    """Noise-free value and mean / standard deviation over inputs.final_realisations noisy copies."""
     fs = inputs.sensor.sampling_rate_Hz
     clean = first_mode(signals, fs, target_Hz, estimator)
     found = [first_mode(noisy, fs, target_Hz, estimator)
-             for noisy in inputs.sensor.realisations(signals, FINAL_REALISATIONS, inputs.seed + 1)]
+             for noisy in inputs.sensor.realisations(signals, inputs.final_realisations, inputs.seed + 1)]
     values = np.array([f for f in found if f is not None]) if any(found) else np.empty((0, 2))
     return {"estimator": estimator, "noise_free": clean, "identified": len(values), "realisations": len(found),
             "frequency_Hz": _stats(values[:, 0]) if len(values) else None,

@@ -3,6 +3,7 @@
 import argparse
 import json
 import re
+import signal
 import sys
 from pathlib import Path
 
@@ -53,7 +54,12 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
             try:
                 return function(*args, **kwargs)
             except KeyboardInterrupt:
+                command = interrupts.is_command()
+                if command:
+                    _ignore_signals()
                 print(message, file=sys.stderr)
+                if command:
+                    _exit_now(INTERRUPTED)
                 return INTERRUPTED
             finally:
                 restore()
@@ -61,6 +67,21 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
         return wrapped
 
     return decorate(main) if main is not None else decorate
+
+
+def _ignore_signals() -> None:
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_IGN)
+
+
+def _exit_now(code: int) -> None:
+    """End the command at once, after its own clean-up has run: no interpreter shutdown in which a library's
+    exit hook (dask's cluster closing at exit) could wait on, or be cut by, a second signal."""
+    import os
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def add_version_argument(parser: argparse.ArgumentParser) -> None:

@@ -7,11 +7,12 @@ place that turns an engine's exception into an EngineError asks `requested()`: a
 is never disguised as an engine failure.
 """
 
+import contextlib
 import os
 import signal
 import sys
 
-_state = {"requested": None}
+_state = {"requested": None, "deferring": 0}
 COMMANDS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
 INTERRUPTED = 130
 
@@ -23,7 +24,33 @@ def requested() -> str | None:
 
 def _handler(signum, _frame):
     _state["requested"] = f"signal {signum}"
-    raise KeyboardInterrupt(_state["requested"])
+    if not _state["deferring"]:
+        raise KeyboardInterrupt(_state["requested"])
+
+
+@contextlib.contextmanager
+def deferred():
+    """A section that a signal does not cut (a dask cluster starting or closing: a KeyboardInterrupt inside
+    its start-up can be swallowed by the library and leave the start waiting for ever). The signal is
+    recorded and raised as a KeyboardInterrupt when the section ends."""
+    _state["deferring"] += 1
+    try:
+        yield
+    finally:
+        _state["deferring"] -= 1
+    if not _state["deferring"]:
+        raise_if_requested()
+
+
+def is_command() -> bool:
+    """True while one of the suite's commands runs (`python -m ...` or a console script), not a library use."""
+    program = os.path.basename(sys.argv[0]) if sys.argv else ""
+    spec = getattr(sys.modules.get("__main__"), "__spec__", None)
+    running = getattr(spec, "name", "") or ""
+    return program == "-m" or program in COMMANDS or running.split(".")[0] in PACKAGES
+
+
+PACKAGES = ("models", "analytic", "multibody", "compare")
 
 
 def install():
@@ -48,8 +75,7 @@ def guard_start() -> None:
     script runs), a signal ends it like any later one: one line, exit 130, never a KeyboardInterrupt traceback
     or the ImportError of an extension interrupted in its own start-up. Called first by each package's
     __init__; does nothing when the suite is imported as a library."""
-    program = os.path.basename(sys.argv[0]) if sys.argv else ""
-    if program != "-m" and program not in COMMANDS:
+    if not is_command():
         return
     sys.excepthook = _uncaught_at_start
     for number in (signal.SIGINT, signal.SIGTERM):

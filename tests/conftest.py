@@ -5,7 +5,7 @@ import os
 
 from threadpoolctl import threadpool_limits
 
-# Two test workers on two cores: BLAS pinned to one thread each, here and in the runs the tests start (two
+# Test workers on two cores: BLAS pinned to one thread each, here and in the runs the tests start (two
 # threads per process make the small SVDs of the identification pathologically slow: compare/sweep.py pins
 # its workers for the same reason).
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -87,3 +87,32 @@ def assert_same_events(first, second, tire, time_shift_s=0.0):
         for time_s, kind in contact_changes(this, tire):
             matched = any(k == kind and abs(t - time_s) <= EVENT_TIME_S for t, k in twins)
             assert matched or is_grazing(other, tire, time_s - shift), (this.model, tire, kind, time_s, twins)
+
+
+@dataclasses.dataclass
+class Finished:
+    """A command's outcome, as subprocess.run gives it."""
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def run_in_process(main, *argv, umask: int | None = None) -> Finished:
+    """A command's main(argv) in this test process (no interpreter and library start-up per run): its exit
+    code (a SystemExit's too) and what it printed. The command's own process (signals, exit codes at start)
+    is tested by the subprocess tests."""
+    import contextlib
+    import io
+
+    out, err = io.StringIO(), io.StringIO()
+    previous = os.umask(umask) if umask is not None else None
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main(list(argv))
+            except SystemExit as ended:
+                code = ended.code
+    finally:
+        if previous is not None:
+            os.umask(previous)
+    return Finished(code, out.getvalue(), err.getvalue())

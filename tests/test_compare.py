@@ -7,6 +7,7 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import run_in_process
 
 from compare import run as run_module
 from compare import study as study_module
@@ -85,9 +86,9 @@ def pdf_page_count(path) -> int:
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
-    done = subprocess.run([sys.executable, "-m", "compare.run", "--quick", "--out", str(out)],
-                          capture_output=True, text=True, timeout=600)
-    return out / "bump_audit", done
+    from compare.run import main
+
+    return out / "bump_audit", run_in_process(main, "--quick", "--out", str(out))
 
 
 def test_the_verdict_is_printed_and_is_the_jsons(quick_report):
@@ -177,9 +178,11 @@ def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch
 
 
 def test_bad_options_exit_with_a_message():
-    done = subprocess.run([sys.executable, "-m", "compare.run", "--engines", "ansys"], capture_output=True, text=True)
+    from compare.run import main
+
+    done = run_in_process(main, "--engines", "ansys")
     assert done.returncode == 2 and "unknown engine 'ansys'" in done.stderr
-    done = subprocess.run([sys.executable, "-m", "compare.run", "--set", "bridge.span_m=-1"], capture_output=True, text=True)
+    done = run_in_process(main, "--set", "bridge.span_m=-1")
     assert done.returncode == 2 and "bridge.span_m" in done.stderr
 
 

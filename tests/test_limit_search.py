@@ -165,7 +165,8 @@ def test_engine_limits_on_the_non_monotonic_case_are_first_crossings(deck, engin
     from compare.registry import model_entry
 
     entry = model_entry(engine)
-    settings = entry.settings(quick=True, duration_s=1.0)  # short records: the scan below uses the same settings
+    coarse = {"mujoco": {"link_count": 12}}.get(engine, {})  # the search, not the chain, is under test
+    settings = entry.settings(quick=True, duration_s=1.0, **coarse)  # short records: the scan below uses the same
     design = deck.bridge.design_moment_Nm
     found = entry.limit_height(deck, design, settings)
     run = lambda h: entry.run(deck, Drop(h), settings).peak_midspan_moment_Nm

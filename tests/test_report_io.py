@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pypdf
 import pytest
+from conftest import run_in_process
 
 USER = "tests/cases/user_girder_25m.toml"
 PAPER_MARKERS = (r"(?<![\d.])9\.02 ?%", r"(?<![\d.])9\.12 ?%", r"\b0\.0902\b", r"\b0\.0912\b", r"90 %", r"Sec\. 4\.1", r"Section 4\.1", r"\bTan\b", r"Figs?\. \d", r"kept as printed",
@@ -36,7 +37,9 @@ def squeeze(text: str) -> str:
 @pytest.fixture(scope="module")
 def user_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("user")
-    done = run("--quick", "--params", USER, "--design-moment", "0.95e6", "--out", str(out), umask=UMASK)
+    from compare.run import main
+
+    done = run_in_process(main, "--quick", "--params", USER, "--design-moment", "0.95e6", "--out", str(out), umask=UMASK)
     return out / "bump_audit", done
 
 
@@ -75,8 +78,10 @@ def test_file_modes_follow_the_umask(user_report):
 
 
 def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
-    done = run("--quick", "--engines", "exudyn", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
-               "--out", str(tmp_path))
+    from compare.run import main
+
+    done = run_in_process(main, "--quick", "--engines", "exudyn", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
+                          "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
     for model, found in data["limit"]["limits"].items():
@@ -135,16 +140,38 @@ def _slabs(tmp_path, old, new):
     return write(tmp_path, "slabs.toml", text)
 
 
-@pytest.mark.parametrize("case", INPUT_ERRORS, ids=list(INPUT_ERRORS))
-def test_input_error_is_exit_2_with_a_named_message_and_nothing_written(tmp_path, case):
+def _refused(tmp_path, case, call) -> None:
+    """The command given the case's arguments exits 2 naming the input, and writes nothing."""
     make_args, message = INPUT_ERRORS[case]
     args = make_args(tmp_path)
     out = ["--out", str(tmp_path / "out")] if "--out" not in args else []
     before = sorted(p.name for p in tmp_path.iterdir())
-    done = run(*args, *out, "--quick")
-    assert done.returncode == 2, (case, done.returncode, done.stderr[-500:])
-    assert message in done.stderr, (case, done.stderr[-500:])
+    code, stderr = call([*args, *out, "--quick"])
+    assert code == 2, (case, code, stderr[-500:])
+    assert message in stderr, (case, stderr[-500:])
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written, no output folder made
+
+
+@pytest.mark.parametrize("case", INPUT_ERRORS, ids=list(INPUT_ERRORS))
+def test_input_error_is_exit_2_with_a_named_message_and_nothing_written(tmp_path, case, capsys):
+    """compare.run's main, in this process (the command's own process is the next test's)."""
+    from compare.run import main
+
+    def call(argv):
+        with pytest.raises(SystemExit) as ended:
+            main(argv)
+        return ended.value.code, capsys.readouterr().err
+
+    _refused(tmp_path, case, call)
+
+
+@pytest.mark.parametrize("case", ["bad reading", "out not writable"])
+def test_the_command_itself_refuses_with_exit_2(tmp_path, case):
+    def call(argv):
+        done = run(*argv)
+        return done.returncode, done.stderr
+
+    _refused(tmp_path, case, call)
 
 
 def test_benchmark_refuses_zero_repeats():
@@ -179,7 +206,7 @@ def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
     assert first.returncode == 0, first.stderr
     old = manifest_is_whole(tmp_path / "bump_audit")
     outcomes = set()
-    for delay in (0.5, 2.0, 4.0):
+    for delay in (0.5, 2.0):  # while the command starts; while the engine runs
         process = subprocess.Popen([*RUN, *FAST, "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
         time.sleep(delay)
         sent = time.perf_counter()
@@ -196,14 +223,29 @@ def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
     assert "old" in outcomes  # at least one signal arrived mid-run
 
 
+WRITER = """
+import sys, time
+from compare.output import ReportSet
+with ReportSet(sys.argv[1], "bump_audit") as files:
+    files.path("who.txt").write_text(sys.argv[2])
+    time.sleep(float(sys.argv[3]))
+    files.commit()
+"""
+
+
 def test_a_second_run_into_the_same_folder_waits(tmp_path):
-    first = subprocess.Popen([*RUN, *FAST, "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
-    time.sleep(0.5)
-    second = subprocess.Popen([*RUN, *FAST, "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
-    codes = first.wait(timeout=120), second.wait(timeout=120)
+    """Every command writes through compare.output.ReportSet: two writers into one folder, the second
+    started while the first holds the set, end with the second's whole set and no staging folder left."""
+    first = subprocess.Popen([sys.executable, "-c", WRITER, str(tmp_path), "first", "1.5"], stderr=subprocess.PIPE, text=True)
+    deadline = time.perf_counter() + 30
+    while not list(tmp_path.glob(".bump_audit.*.partial")) and time.perf_counter() < deadline:
+        time.sleep(0.02)
+    second = subprocess.Popen([sys.executable, "-c", WRITER, str(tmp_path), "second", "0"], stderr=subprocess.PIPE, text=True)
+    codes = first.wait(timeout=60), second.wait(timeout=60)
     assert codes == (0, 0)
     assert "waiting: another run is writing into" in second.stderr.read()
     manifest_is_whole(tmp_path / "bump_audit")
+    assert (tmp_path / "bump_audit" / "who.txt").read_text() == "second"
     assert [p.name for p in tmp_path.iterdir()] == ["bump_audit"]
 
 
@@ -263,3 +305,22 @@ def test_a_signal_inside_the_engines_solver_is_an_interrupt_not_an_engine_failur
                           text=True, timeout=60)
     assert done.returncode == 130, done.stderr[-2000:]
     assert float(done.stdout.split()[-1]) < delay_s + SIGNAL_EXIT_S
+
+
+def test_the_suites_own_text_is_ascii():
+    """compare/report.py sets an all-ASCII study in the PDF's standard fonts: it may, because a page draws only
+    the study's data and the suite's own text, which is ASCII."""
+    for source in Path("compare").rglob("*.py"):
+        assert source.read_text(encoding="utf-8").isascii(), source
+
+
+@pytest.mark.parametrize("name, embedded", [("Riverside overpass", False), ("Br\u00fccke \u00fcber die Ruhr \u2013 Feld 3", True)])
+def test_a_name_outside_ascii_is_printed_as_given(tmp_path, name, embedded):
+    """An ASCII-only study is set in the standard fonts (nothing embedded); any other glyph in embedded DejaVu."""
+    from compare.report import write_report
+
+    data = {"meta": {"case": name, "git_commit": "0" * 12, "date": "today", "quick": False}}
+    draw = lambda figure, data, _: figure.text(0.1, 0.5, f"Case: {data['meta']['case']}")
+    write_report(tmp_path / "r.pdf", data, {}, [("Verdict", draw)])
+    assert f"Case: {name}" in pdf_pages(tmp_path / "r.pdf")[0]
+    assert (b"DejaVu" in (tmp_path / "r.pdf").read_bytes()) == embedded

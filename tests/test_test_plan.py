@@ -7,7 +7,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import engine_drop, replaced
+from conftest import engine_drop, replaced, run_in_process
 
 from compare.coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes
 from compare.identification import era, nearest, ssi_cov
@@ -83,8 +83,9 @@ def test_lowest_usable_height_rises_with_the_noise(section41):
 
 
 def test_test_plan_study_outputs(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "compare.run", "--study", "test-plan", "--quick", "--design-moment",
-                           "1155932", "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    from compare.run import main
+
+    done = run_in_process(main, "--study", "test-plan", "--quick", "--design-moment", "1155932", "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     data = json.loads((tmp_path / "bump_audit_test_plan" / "bump_audit_test_plan.json").read_text())
     plan = data["test_plan"]["plan"]
