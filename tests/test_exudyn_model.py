@@ -15,7 +15,7 @@ from multibody.exudyn import ExudynSettings, simulate_drop
 from multibody.exudyn.checks import (
     beam_free_decay, beam_natural_frequencies_hz, beam_point_load_deflection_m, simulate_dropped_mass,
 )
-from multibody.exudyn.model import _solve_dynamic
+from multibody.exudyn.model import MAX_STEP_S, _solve_dynamic
 
 CLOSED_FORM = 5e-3  # the 0.5 % bound against closed forms
 
@@ -129,7 +129,7 @@ def test_bad_settings_are_refused(settings, message):
 
 
 def test_output_step_below_the_automatic_step_is_refused(section41):
-    with pytest.raises(ValueError, match="output_step_s = 0.0001 s: expected at least the time step 0.001 s"):
+    with pytest.raises(ValueError, match=f"output_step_s = 0.0001 s: expected at least the time step {MAX_STEP_S:g} s"):
         ExudynSettings(output_step_s=1e-4).step_for(section41)
 
 

@@ -16,7 +16,7 @@ from models.response import Response
 from multibody.common import EngineError, engine_response
 from multibody.exudyn import ExudynSettings
 from multibody.exudyn import simulate_drop as exudyn_drop
-from multibody.exudyn.model import STEPS_PER_CONTACT_PERIOD, contact_period_s
+from multibody.exudyn.model import MAX_STEP_S, STEPS_PER_CONTACT_PERIOD, contact_period_s
 from multibody.mujoco import MujocoSettings
 from multibody.mujoco import simulate_drop as mujoco_drop
 from multibody.mujoco.model import CONTACT_IMPEDANCE
@@ -129,7 +129,7 @@ def test_exudyn_step_resolves_a_stiff_tire_or_refuses(section41):
     period = 2 * math.pi * math.sqrt(1000.0 / (1e10 + 4.23e6))
     assert contact_period_s(stiff) == pytest.approx(period, rel=1e-12)
     assert ExudynSettings().step_for(stiff) == pytest.approx(period / STEPS_PER_CONTACT_PERIOD, rel=1e-3)
-    assert ExudynSettings().step_for(section41) == 1e-3  # the paper's tires: 1 ms resolves 67 ms
+    assert ExudynSettings().step_for(section41) == MAX_STEP_S  # the paper's tires: the wheel hop (67 ms) needs less
     with pytest.raises(ValueError, match=r"step_s = 0\.001 s does not resolve the tire contact"):
         exudyn_drop(stiff, 0.1, ExudynSettings(step_s=1e-3))
 
@@ -139,7 +139,7 @@ def test_non_finite_results_are_failures_never_numbers(section41, liftoff_drops)
     histories = response.histories()
     histories["midspan_moment_Nm"] = histories["midspan_moment_Nm"].copy()
     histories["midspan_moment_Nm"][7] = np.nan
-    with pytest.raises(EngineError, match=r"exudyn: non-finite midspan_moment_Nm.*t = 0\.007"):
+    with pytest.raises(EngineError, match=f"exudyn: non-finite midspan_moment_Nm.*t = {histories['time_s'][7]:g} s"):
         engine_response("exudyn", section41, 0.25, histories, {})
     fields = {name: getattr(response, name) for name in Response.__dataclass_fields__}
     with pytest.raises(ValueError, match="peak_midspan_moment_Nm is not finite"):

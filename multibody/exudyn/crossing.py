@@ -29,7 +29,7 @@ from models.scenario import Crossing, MovingForce, SprungMass
 from ..common import engine_response
 from .beam import build_beam
 from .model import (
-    ENGINE, WHEEL_HEIGHT_M, ExudynSettings, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
+    CROSSING_MAX_STEP_S, ENGINE, WHEEL_HEIGHT_M, ExudynSettings, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
     _solve_static, _vertical_spring, stored_data,
 )
 
@@ -105,7 +105,7 @@ def simulate_crossing(params, crossing: Crossing, settings: ExudynSettings = Exu
     """The crossing; the shared Response (for a one-point verification load, the front tire stays empty)."""
     crossing.check_start(params)
     settings = dataclasses.replace(settings, duration_s=crossing.duration_s)
-    step = settings.step_for(params)
+    step = settings.step_for(params, CROSSING_MAX_STEP_S)
     mbs = exu.SystemContainer().AddSystem()
     midspan = params.bridge.span_m / 2.0
     beam = build_beam(mbs, params, settings, required_x_m=[midspan])

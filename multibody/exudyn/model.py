@@ -36,7 +36,8 @@ WHEEL_HEIGHT_M = 0.5   # wheel centre above the deck line in the reference state
 BODY_HEIGHT_M = 1.5    # body mass centre above the deck line in the reference state
 STATIC_RELATIVE_TOLERANCE = 1e-7
 STATIC_ABSOLUTE_TOLERANCE = 1e-4  # N; wheel loads are ~1e5 N
-MAX_STEP_S = 1e-3                 # the automatic step never exceeds this
+MAX_STEP_S = 2.5e-4               # a drop's automatic step never exceeds this (its peak moment's convergence: README)
+CROSSING_MAX_STEP_S = 1e-3        # a crossing's (verified against VBI-2D and Fryba at this step: tests/)
 STEPS_PER_CONTACT_PERIOD = 60     # automatic step: the shortest wheel-hop period / 60
 MIN_STEPS_PER_CONTACT_PERIOD = 20 # an explicit step coarser than period / 20 is refused
 LINEAR_SOLVERS = {"sparse": exu.LinearSolverType.EigenSparse, "dense": exu.LinearSolverType.EXUdense}
@@ -61,12 +62,13 @@ MAX_ELEMENTS = 160  # tested: 160 elements solve; 200 fail in the static step
 class ExudynSettings:
     """Numerical settings of the Exudyn model (see the convergence test for the defaults).
 
-    step_s None: chosen per parameter set by step_for (the contact period / 60, at most max_step_s).
+    step_s None: chosen per parameter set by step_for (the contact period / 60, at most max_step_s;
+    max_step_s None: the scenario's own, MAX_STEP_S for a drop, CROSSING_MAX_STEP_S for a crossing).
     """
 
     element_count: int = 40
     step_s: float | None = None
-    max_step_s: float = MAX_STEP_S
+    max_step_s: float | None = None
     duration_s: float = 2.0
     output_step_s: float | None = None  # None: every time step
     beam_damping: str = "mass_proportional"
@@ -84,7 +86,8 @@ class ExudynSettings:
             raise ValueError(f"element_count = {self.element_count}: expected 4 to {MAX_ELEMENTS} elements (from about "
                              "200 the ANCF cable's static solve fails: its axial stiffness over ever shorter elements)")
         check_positive("duration_s", self.duration_s)
-        check_positive("max_step_s", self.max_step_s)
+        if self.max_step_s is not None:
+            check_positive("max_step_s", self.max_step_s)
         if self.step_s is not None:
             check_positive("step_s", self.step_s)
             if self.step_s > self.duration_s:
@@ -114,10 +117,11 @@ class ExudynSettings:
         check_stations(params, self.acceleration_stations_m)
         self.step_for(params)
 
-    def step_for(self, params) -> float:
+    def step_for(self, params, largest_default_s: float = MAX_STEP_S) -> float:
         """The time step for this parameter set [s]: the given one if it resolves the contact, else an error.
 
-        Automatic: duration / ceil(duration / min(max_step_s, period / STEPS_PER_CONTACT_PERIOD)).
+        Automatic: duration / ceil(duration / min(max_step_s, period / STEPS_PER_CONTACT_PERIOD)), max_step_s
+        None meaning largest_default_s (the scenario's).
         """
         period = contact_period_s(params)
         if self.step_s is not None and self.step_s > period / MIN_STEPS_PER_CONTACT_PERIOD:
@@ -126,7 +130,7 @@ class ExudynSettings:
                 f"{period:.4g} s, expected step_s <= period / {MIN_STEPS_PER_CONTACT_PERIOD} = "
                 f"{period / MIN_STEPS_PER_CONTACT_PERIOD:.3g} s (or leave the step to the model)"
             )
-        largest = min(self.max_step_s, period / STEPS_PER_CONTACT_PERIOD)
+        largest = min(largest_default_s if self.max_step_s is None else self.max_step_s, period / STEPS_PER_CONTACT_PERIOD)
         step = self.step_s or self.duration_s / math.ceil(self.duration_s / largest - 1e-9)
         if self.output_step_s is not None and self.output_step_s < step * (1 - 1e-9):
             raise ValueError(f"output_step_s = {self.output_step_s} s: expected at least the time step {step:.4g} s")
