@@ -114,3 +114,9 @@ def cover(figure, data, _histories):
     lines += [f"input: {f['path']}  SHA-256 {f['sha256']}" for f in meta["input_files"]]
     lines += ["software: " + ", ".join(f"{k} {v}" for k, v in meta["versions"].items()), f"time origin: {meta['time_origin']}"]
     text_block(figure, lines, y=0.94)
+
+
+def signed_percent(fraction: float, digits: int = 2) -> str:
+    """A relative change as '+1.23 %' (a value that rounds to zero is '+0.00 %', never '-0.00 %')."""
+    value = round(100.0 * fraction, digits)
+    return f"{value + 0.0:+.{digits}f} %"

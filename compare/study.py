@@ -197,28 +197,33 @@ def damping_law_sensitivity(study: Study) -> list[dict]:
 
 
 def integrator_convergence(study: Study) -> list[dict]:
-    """Exudyn's peaks at the largest height with its time step divided by 4 and with no numerical dissipation
-    (generalized-alpha's spectral radius 1), against its default run and the corrected method: where the high
-    modes are lightly damped the peak moment moves with the integrator (the deflection does not)."""
+    """Exudyn's peaks at the largest height with its time step divided by 4, with no numerical dissipation
+    (generalized-alpha's spectral radius 1) and with both, against its default run and against the corrected
+    method (exact in time): where the lightly damped high modes carry the peak moment, it moves with the
+    integrator (the phases of those modes) while the deflection does not (README: the Exudyn model)."""
     if "exudyn" not in study.engines or "mechanics" not in study.method:
         return []
     h = max(study.heights)
     default = study.engine["exudyn"][h]
-    if default is None:
+    method = study.analytic["mechanics"][h]
+    if default is None or method is None:
         return []
     step = default.settings["step_used_s"]
+    variants = {"default": None, "step / 4": {"max_step_s": step / 4}, "spectral radius 1": {"spectral_radius": 1.0},
+                "step / 4, spectral radius 1": {"max_step_s": step / 4, "spectral_radius": 1.0}}
     rows = []
-    for label, change in {"step / 4": {"max_step_s": step / 4}, "spectral radius 1": {"spectral_radius": 1.0}}.items():
-        runner = engine_runner("exudyn", study.quick, **change)
-        response = study.run_engine("exudyn", study.params, h, f"integrator check: {label}", runner)
+    for label, change in variants.items():
+        response = default if change is None else study.run_engine(
+            "exudyn", study.params, h, f"integrator check: {label}", engine_runner("exudyn", study.quick, **change))
         if response is not None:
-            rows.append({"engine": "exudyn", "height_m": h, "variant": label, **change,
+            rows.append({"engine": "exudyn", "height_m": h, "variant": label, **(change or {}),
                          "moment_change": response.peak_midspan_moment_Nm / default.peak_midspan_moment_Nm - 1,
-                         "deflection_change": response.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1})
-    method = study.analytic["mechanics"][h]
+                         "deflection_change": response.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1,
+                         "moment_against_method": response.peak_midspan_moment_Nm / method.peak_midspan_moment_Nm - 1})
     rows.append({"engine": "analytic[mechanics]", "height_m": h, "variant": "the corrected method",
                  "moment_change": method.peak_midspan_moment_Nm / default.peak_midspan_moment_Nm - 1,
-                 "deflection_change": method.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1})
+                 "deflection_change": method.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1,
+                 "moment_against_method": 0.0})
     return rows
 
 

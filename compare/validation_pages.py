@@ -3,7 +3,7 @@
 import numpy as np
 
 from .keys import height_key
-from .report import TEXT_PT, cover, figure_note, model_style, text_block, verdict_page
+from .report import TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page
 from .span_pages import SPAN_PAGES
 
 
@@ -121,9 +121,11 @@ def convergence_page(figure, data, _histories):
         axes.legend(fontsize=TEXT_PT)
     checks = data.get("integrator_convergence", [])
     if checks:
-        lines.append(f"Exudyn's peaks at h = {checks[0]['height_m']:g} m against its default run (moment / deflection): "
-                     + "; ".join(f"{row['variant']} {row['moment_change']:+.2%} / {row['deflection_change']:+.2%}"
-                                 for row in checks))
+        lines.append(f"Exudyn's peaks at h = {checks[0]['height_m']:g} m against its default run (moment / deflection), and "
+                     "its peak moment against the corrected method's (exact in time):")
+        lines += [f"  {row['variant']:<30} {signed_percent(row['moment_change']):>8} / {signed_percent(row['deflection_change']):>8}"
+                  f"   against the method {signed_percent(row['moment_against_method']):>8}"
+                  for row in checks if row["engine"] == "exudyn"]
     text_block(figure, lines, y=0.94)
 
 

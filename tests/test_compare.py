@@ -190,6 +190,11 @@ def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_
     """Exudyn at a quarter of its step and without numerical dissipation, beside the corrected method: the
     deflection is insensitive (within 0.5 %), the moment is shown as it moves."""
     folder, _ = quick_report
-    rows = json.loads((folder / "bump_audit.json").read_text())["integrator_convergence"]
-    assert [row["variant"] for row in rows] == ["step / 4", "spectral radius 1", "the corrected method"]
+    data = json.loads((folder / "bump_audit.json").read_text())
+    rows = data["integrator_convergence"]
+    assert [row["variant"] for row in rows] == ["default", "step / 4", "spectral radius 1", "step / 4, spectral radius 1",
+                                                "the corrected method"]
     assert all(abs(row["deflection_change"]) < 5e-3 and abs(row["moment_change"]) < 5e-2 for row in rows)
+    key = height_key(rows[0]["height_m"])
+    peaks = {model: data["peaks"][model][key]["peak_midspan_moment_Nm"] for model in ("exudyn", "analytic[mechanics]")}
+    assert rows[0]["moment_against_method"] == pytest.approx(peaks["exudyn"] / peaks["analytic[mechanics]"] - 1, abs=1e-12)

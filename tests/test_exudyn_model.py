@@ -190,3 +190,25 @@ def test_cli_json_summary():
     assert summary["peak_midspan_deflection_m"] > 0 and summary["peak_midspan_moment_Nm"] > 0
     assert summary["first_landing_s"] > 0 and summary["rear"]["first_landing_s"] == summary["first_landing_s"]
     assert summary["front"]["first_landing_s"] == 0.0
+
+
+MOMENT_AGAINST_METHOD = 5e-3  # the bound on Exudyn's peak moment against the corrected method (exact in time)
+
+
+@pytest.mark.parametrize("case, zeta", [("tan2017_section41", 0.0), ("tests/cases/nonmonotonic_deck.toml", 0.0),
+                                        ("tests/cases/heavy_long_girder.toml", 0.02), ("tests/cases/high_drop.toml", 0.0)])
+def test_the_default_step_holds_the_peak_moment_of_the_lightly_damped_high_modes(case, zeta):
+    """At damping 0 and 0.02 (mass-proportional: the high modes nearly undamped) the peak moment carries their
+    free vibration; at the default step (at most MAX_STEP_S) Exudyn's is within 0.5 % of the corrected method's
+    with 80 modes (the README's table of the twelve drops; the former 1 ms step gave -0.5 .. -1 % here)."""
+    from compare.registry import model_entry
+    from models import builtin_parameter_file, load_parameters
+    from models.scenario import Drop
+
+    params = load_parameters(case if case.endswith(".toml") else builtin_parameter_file(case))
+    params = replaced(params, "bridge", damping_ratio=zeta)
+    height = params.test.bump_heights_m[-1]
+    method = model_entry("analytic[mechanics]")
+    reference = method.run(params, Drop(height), method.settings(mode_count=80, output_step_s=1e-4))
+    response = simulate_drop(params, height, ExudynSettings())
+    assert response.peak_midspan_moment_Nm == pytest.approx(reference.peak_midspan_moment_Nm, rel=MOMENT_AGAINST_METHOD)
