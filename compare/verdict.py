@@ -120,8 +120,9 @@ def _flag_lines(flags) -> list[str]:
     kinds = {}
     for flag in flags:
         where = f"{flag['model']}" + (f" h = {height_key(flag['height_m'])} m" if flag["height_m"] is not None else "")
-        kinds.setdefault(flag["kind"], []).append(where)
-    lines = [f"Flags ({len(flags)}; details on the tire contact and convergence pages):"]
+        kinds.setdefault(flag["kind"], {})[where] = None  # a run flagged twice for one kind is listed once
+    count = sum(len(where) for where in kinds.values())
+    lines = [f"Flags ({count} runs flagged in {len(kinds)} kinds; details on the tire contact and convergence pages):"]
     for kind, where in kinds.items():
-        lines.append(f"  {kind.upper()}: " + ", ".join(dict.fromkeys(where)))
+        lines.append(f"  {kind.upper()} ({len(where)}): " + ", ".join(where))
     return lines

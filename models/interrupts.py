@@ -44,6 +44,11 @@ def deferred():
 
 def is_command() -> bool:
     """True while one of the suite's commands runs (`python -m ...` or a console script), not a library use."""
+    import multiprocessing
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or multiprocessing.parent_process() is not None:
+        return False  # a worker (a dask worker's process or thread) inherits the command's __main__, not its role
     program = os.path.basename(sys.argv[0]) if sys.argv else ""
     spec = getattr(sys.modules.get("__main__"), "__spec__", None)
     running = getattr(spec, "name", "") or ""

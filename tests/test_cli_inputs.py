@@ -1,6 +1,7 @@
 """Options are validated as given: zero and other falsy values are never replaced by a default."""
 
 import ast
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -95,7 +96,8 @@ def test_a_crossing_that_would_simulate_for_hours_is_refused():
 
 def test_a_sweep_entry_with_two_distributions_is_refused(tmp_path):
     spec = tmp_path / "spec.toml"
-    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
+                    'engine_cases = 2\nheights_m = [0.2]\n'
                     '[sampling]\ncases = 2\n[vary]\n"bridge.span_m" = { uniform = [15.0, 20.0], choice = [16.0] }\n')
     done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
     assert done.returncode == 2 and "gives uniform and choice: expected one distribution" in done.stderr, done.stderr
@@ -126,7 +128,8 @@ def test_a_mesh_the_engine_cannot_take_is_refused_before_running(module, option,
 
 def test_a_sweep_too_large_to_run_unasked_is_refused_with_its_size(tmp_path):
     spec = tmp_path / "big.toml"
-    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
+                    'engine_cases = 2\nheights_m = [0.2]\n'
                     '[sampling]\nplan = "grid"\npoints = 1000\n[vary]\n"bridge.span_m" = { uniform = [15.0, 20.0] }\n'
                     '"bridge.damping_ratio" = { uniform = [0.01, 0.2] }\n')
     done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
@@ -198,13 +201,22 @@ def test_console_scripts_give_their_own_name():
     assert done.returncode == 0 and done.stdout.startswith("bump-limit (bump-audit "), done.stdout
 
 
-def test_every_case_failing_makes_the_sweep_exit_non_zero(tmp_path):
-    """The rear axle at 17 m of a 20 m span puts the front axle off it in every case: exit 1, said so."""
+@pytest.mark.parametrize("positions_m, code, said", [((9.0, 10.0), 0, "4 computed, 0 from the cache, 0 failed"),
+                                                      ((17.0, 18.0), 1, "every one of the 4 case x model results failed")])
+def test_the_sweep_command_runs_its_cases_on_its_workers(tmp_path, positions_m, code, said):
+    """The command itself, its cases (a reading and an engine) on a dask worker process: every case computed
+    (exit 0), or, with the front
+    axle off the span in every case (rear axle at 17 m of 20 m), exit 1 saying so, each failure the axle's."""
     spec = tmp_path / "spec.toml"
-    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
-                    '[sampling]\nplan = "grid"\n[vary]\n"test.rear_axle_position_m" = { choice = [17.0, 18.0] }\n')
-    done = run("--spec", str(spec), "--workers", "1", "--out", str(tmp_path), module="compare.sweep")
-    assert done.returncode == 1 and "every one of the 2 case x model results failed" in done.stderr, done.stderr
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
+                    'engine_cases = 2\nheights_m = [0.2]\n'
+                    '[sampling]\nplan = "grid"\n[vary]\n"test.rear_axle_position_m" = { choice = '
+                    f"[{positions_m[0]}, {positions_m[1]}] }}\n")
+    done = subprocess.run([sys.executable, "-m", "compare.sweep", "--spec", str(spec), "--workers", "1", "--out",
+                           str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert done.returncode == code and said in done.stderr, done.stderr[-2000:]
+    failures = json.loads((tmp_path / "bump_audit_sweep" / "sweep.json").read_text())["failures"]
+    assert all("axle" in failure["error"] for failure in failures) and len(failures) == 4 * code, failures
 
 
 @pytest.mark.parametrize("module, args", [("multibody.exudyn", ["--duration", "60"]), ("compare.limit", [])])

@@ -198,3 +198,15 @@ def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_
     key = height_key(rows[0]["height_m"])
     peaks = {model: data["peaks"][model][key]["peak_midspan_moment_Nm"] for model in ("exudyn", "analytic[mechanics]")}
     assert rows[0]["moment_against_method"] == pytest.approx(peaks["exudyn"] / peaks["analytic[mechanics]"] - 1, abs=1e-12)
+
+
+def test_the_flag_count_on_page_one_is_the_count_of_what_it_lists():
+    """A run flagged twice for one kind (two lift-offs of one drop) is one entry; the header counts entries."""
+    from compare.verdict import _flag_lines
+
+    flags = [{"kind": "wheel lift-off", "model": "exudyn", "height_m": 0.2}] * 2 + [
+        {"kind": "wheel lift-off", "model": "mujoco", "height_m": 0.2},
+        {"kind": "unconverged", "model": "analytic[paper]", "height_m": 0.25}]
+    lines = _flag_lines(flags)
+    assert lines[0].startswith("Flags (3 runs flagged in 2 kinds")
+    assert lines[1:] == ["  WHEEL LIFT-OFF (2): exudyn h = 0.2 m, mujoco h = 0.2 m", "  UNCONVERGED (1): analytic[paper] h = 0.25 m"]
