@@ -96,8 +96,7 @@ def test_a_crossing_that_would_simulate_for_hours_is_refused():
 
 def test_a_sweep_entry_with_two_distributions_is_refused(tmp_path):
     spec = tmp_path / "spec.toml"
-    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
-                    'engine_cases = 2\nheights_m = [0.2]\n'
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
                     '[sampling]\ncases = 2\n[vary]\n"bridge.span_m" = { uniform = [15.0, 20.0], choice = [16.0] }\n')
     done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
     assert done.returncode == 2 and "gives uniform and choice: expected one distribution" in done.stderr, done.stderr
@@ -128,8 +127,7 @@ def test_a_mesh_the_engine_cannot_take_is_refused_before_running(module, option,
 
 def test_a_sweep_too_large_to_run_unasked_is_refused_with_its_size(tmp_path):
     spec = tmp_path / "big.toml"
-    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
-                    'engine_cases = 2\nheights_m = [0.2]\n'
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nheights_m = [0.2]\n'
                     '[sampling]\nplan = "grid"\npoints = 1000\n[vary]\n"bridge.span_m" = { uniform = [15.0, 20.0] }\n'
                     '"bridge.damping_ratio" = { uniform = [0.01, 0.2] }\n')
     done = run("--spec", str(spec), "--out", str(tmp_path), module="compare.sweep")
