@@ -20,7 +20,7 @@ from models.scenario import Crossing, Drop, Obstacle
 from multibody.common import EngineError
 
 from .flags import contact_flags, disagreement_flags, failure_flags
-from .registry import CROSSING_MODELS, ENGINE_NAMES, model_entry
+from .registry import ENGINE_NAMES, model_entry
 
 START_CLEARANCE_M = 1.0
 RING_DOWN_S = 2.0

@@ -52,7 +52,7 @@ def plan_verdict(data: dict, inputs) -> list[str]:
              f"{plan['criterion']['realisations']} noise realisations.", ""]
     window = data["bump_height_window_m"]
     h_min = plan["h_min_m"]
-    lines.append(f"h_min (lowest usable bump): " + ("not found up to the window's top" if h_min is None
+    lines.append("h_min (lowest usable bump): " + ("not found up to the window's top" if h_min is None
                                                     else f"{100 * h_min:.1f} cm"))
     lines.append(f"h_lim (Eq. 18, the first height that reaches M_s): {limit['text']}"
                  + (f" by {limit['by']}" if limit["by"] else "") + f"; margin {plan['margin']:g}")

@@ -15,6 +15,7 @@ import sys
 _state = {"requested": None, "deferring": 0}
 COMMANDS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
 INTERRUPTED = 130
+PACKAGES = ("models", "analytic", "multibody", "compare")  # a command is `python -m` one of these (is_command)
 
 
 def requested() -> str | None:
@@ -54,8 +55,6 @@ def is_command() -> bool:
     running = getattr(spec, "name", "") or ""
     return program == "-m" or program in COMMANDS or running.split(".")[0] in PACKAGES
 
-
-PACKAGES = ("models", "analytic", "multibody", "compare")
 
 
 def install():

@@ -109,7 +109,7 @@ def run_in_process(main, *argv, umask: int | None = None) -> Finished:
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
-                code = main(list(argv))
+                code = main(list(argv)) or 0  # a main returning None exits 0, as sys.exit(None)
             except SystemExit as ended:
                 code = ended.code
     finally:

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import run_in_process
 
 ROOT = Path(__file__).parent.parent
 PACKAGES = ("analytic", "compare", "models", "multibody")
@@ -47,18 +48,9 @@ IN_PROCESS = {"compare.run": "compare.run", "compare.sweep": "compare.sweep", "m
 
 def run(*args, module="compare.run"):
     """The command's exit code and stderr, run in this process (its main, as the console script calls it)."""
-    import contextlib
     import importlib
-    import io
 
-    main = importlib.import_module(IN_PROCESS[module]).main
-    stderr = io.StringIO()
-    with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(io.StringIO()):
-        try:
-            code = main(list(args)) or 0
-        except SystemExit as exit_:
-            code = exit_.code
-    return subprocess.CompletedProcess(args, code, "", stderr.getvalue())
+    return run_in_process(importlib.import_module(IN_PROCESS[module]).main, *args)
 
 
 def test_a_soft_tire_is_refused_with_its_static_compression():

@@ -1,7 +1,6 @@
 """The report is about the user's bridge; its inputs are checked first; its outputs cannot lie."""
 
 import json
-import os
 import re
 import signal
 import subprocess
@@ -21,9 +20,9 @@ UMASK = 0o027
 SIGNAL_EXIT_S = 2.0  # the issue's bound: a signalled run ends, workers included, within 2 s
 
 
-def run(*args, umask=None, **kwargs):
-    preexec = (lambda: os.umask(umask)) if umask is not None else None
-    return subprocess.run([*RUN, *args], capture_output=True, text=True, timeout=600, preexec_fn=preexec, **kwargs)
+def run(*args):
+    """compare.run as its own process."""
+    return subprocess.run([*RUN, *args], capture_output=True, text=True, timeout=600)
 
 
 def pdf_pages(path) -> list[str]:

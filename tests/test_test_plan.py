@@ -2,8 +2,6 @@
 an engine's decay, h_min against the sensor noise, and the study's outputs."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest

@@ -12,7 +12,6 @@ import math
 from dataclasses import asdict, dataclass
 
 import exudyn as exu
-import numpy as np
 from exudyn.utilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (
     CartesianSpringDamper, CoordinateConstraint, LoadMassProportional, MarkerBodyMass,

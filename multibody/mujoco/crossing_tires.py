@@ -20,8 +20,6 @@ slab, is the same road to all three models.
 
 import bisect
 
-import mujoco
-
 from models.scenario import MovingForce
 
 from .mjcf import body_name
