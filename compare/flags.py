@@ -1,5 +1,5 @@
-"""Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged, engine failed,
-non-monotonic moment."""
+"""Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged (modes or
+integrator), engine failed, non-monotonic moment, models disagree."""
 
 from .method_audit import CONVERGED
 
@@ -40,6 +40,18 @@ def convergence_flags(convergence: dict) -> list[dict]:
                 flags.append({"model": f"analytic[{reading}]", "height_m": float(height), "kind": "unconverged",
                               "text": f"the peak moment changes by {change:+.2%} from n = 20 to 40 modes"})
     return flags
+
+
+INTEGRATOR_CONVERGED = 5e-3  # Exudyn's default peak moment against its accurate setting (README: the method, corrected)
+
+
+def integrator_flags(rows: list[dict]) -> list[dict]:
+    """Exudyn's default peak moment more than INTEGRATOR_CONVERGED from its accurate setting's (the report's
+    integrator check): the default step does not hold the phases of the high modes that carry the peak."""
+    return [{"model": row["engine"], "height_m": row["height_m"], "kind": "integrator unconverged",
+             "text": f"the peak moment at the default step is {-row['moment_change'] / (1 + row['moment_change']):+.2%} "
+                     f"from the accurate setting's ({row['variant']}): quote the accurate one"}
+            for row in rows if row.get("is_accurate_setting") and abs(row["moment_change"]) > INTEGRATOR_CONVERGED]
 
 
 def failure_flags(failures: list[dict]) -> list[dict]:

@@ -31,6 +31,7 @@ class ModelEntry:
     check: object               # (params, settings) -> None or a ValueError
     limit: object = None        # (params, design_Nm, settings, bound) -> LimitHeight; None: the guided search
     cross: object = None        # (params, crossing, settings) -> Response; None: no crossing
+    accurate: object = None     # (the step a run used [s]) -> settings overrides of the model's accurate check
 
     def settings(self, quick: bool = False, **overrides):
         return self.settings_type(**((self.quick_settings if quick else {}) | overrides))
@@ -78,9 +79,14 @@ def method_guide(params, design_Nm: float, bound=None):
 def _exudyn() -> ModelEntry:
     from multibody.exudyn import ExudynSettings, simulate_drop
     from multibody.exudyn.crossing import simulate_crossing
+    from multibody.exudyn.model import ACCURATE_SPECTRAL_RADIUS, ACCURATE_STEP_DIVISOR
+
+    def accurate(step_s: float) -> dict:
+        return {"max_step_s": step_s / ACCURATE_STEP_DIVISOR, "spectral_radius": ACCURATE_SPECTRAL_RADIUS}
 
     return ModelEntry("exudyn", ExudynSettings, {"element_count": 20, "max_step_s": 2e-3, "duration_s": 1.5},
-                      simulate_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_crossing)
+                      simulate_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_crossing,
+                      accurate=accurate)
 
 
 def _mujoco() -> ModelEntry:

@@ -16,9 +16,11 @@ from models import interrupts
 from models.height_bound import height_bound
 from multibody.common import EngineError
 
-from .registry import check_engine_inputs, engine_runner
+from .registry import check_engine_inputs, engine_runner, model_entry
 from .errors import claim_verdict, compare_peaks
-from .flags import contact_flags, convergence_flags, disagreement_flags, failure_flags, limit_flags
+from .flags import (
+    contact_flags, convergence_flags, disagreement_flags, failure_flags, integrator_flags, limit_flags,
+)
 from .keys import height_key
 from .limits import limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
 from .method_audit import assumptions, audit_rows, correction_ladder, energy_audit, modal_convergence
@@ -200,7 +202,9 @@ def integrator_convergence(study: Study) -> list[dict]:
     """Exudyn's peaks at the largest height with its time step divided by 4, with no numerical dissipation
     (generalized-alpha's spectral radius 1) and with both, against its default run and against the corrected
     method (exact in time): where the lightly damped high modes carry the peak moment, it moves with the
-    integrator (the phases of those modes) while the deflection does not (README: the Exudyn model)."""
+    integrator (the phases of those modes) while the deflection does not (README: the Exudyn model). The last
+    variant is the accurate setting (multibody/exudyn/model.py: ACCURATE_STEP_DIVISOR): within 0.5 % of the method
+    on every drop measured, where the default is not on all."""
     if "exudyn" not in study.engines or "mechanics" not in study.method:
         return []
     h = max(study.heights)
@@ -209,14 +213,18 @@ def integrator_convergence(study: Study) -> list[dict]:
     if default is None or method is None:
         return []
     step = default.settings["step_used_s"]
+    accurate = model_entry("exudyn").accurate(step)
     variants = {"default": None, "step / 4": {"max_step_s": step / 4}, "spectral radius 1": {"spectral_radius": 1.0},
-                "step / 4, spectral radius 1": {"max_step_s": step / 4, "spectral_radius": 1.0}}
+                "step / 4, spectral radius 1": {"max_step_s": step / 4, "spectral_radius": 1.0},
+                f"accurate: step {accurate['max_step_s'] * 1e6:.3g} us, spectral radius {accurate['spectral_radius']:g}":
+                    accurate}
     rows = []
     for label, change in variants.items():
         response = default if change is None else study.run_engine(
             "exudyn", study.params, h, f"integrator check: {label}", engine_runner("exudyn", study.quick, **change))
         if response is not None:
             rows.append({"engine": "exudyn", "height_m": h, "variant": label, **(change or {}),
+                         "is_accurate_setting": change is accurate, "step_used_s": response.settings["step_used_s"],
                          "moment_change": response.peak_midspan_moment_Nm / default.peak_midspan_moment_Nm - 1,
                          "deflection_change": response.peak_midspan_deflection_m / default.peak_midspan_deflection_m - 1,
                          "moment_against_method": response.peak_midspan_moment_Nm / method.peak_midspan_moment_Nm - 1})
@@ -298,6 +306,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
     limits = limit_section(study)
     progress("modal convergence, energy, damping, contact, audit")
     convergence = modal_convergence(study)
+    integrator = integrator_convergence(study)
     results = {
         "peaks": peak_summary(study),
         "errors": errors,
@@ -308,7 +317,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
         "correction_ladder": correction_ladder(study),
         "damping": damping_sensitivity(study),
         "damping_law": damping_law_sensitivity(study),
-        "integrator_convergence": integrator_convergence(study),
+        "integrator_convergence": integrator,
         "contact": contact_summary(study),
         "audit": audit_rows(study),
         "span": whole_span(study),
@@ -318,6 +327,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
     }
     results["failures"] = study.failures
     results["flags"] = (contact_flags(study.responses()) + convergence_flags(convergence)
+                        + integrator_flags(integrator)
                         + failure_flags(study.failures) + limit_flags(limits.get("limits"))
                         + disagreement_flags(study.responses(), (*study.engines, "analytic[mechanics]")))
     total = time.perf_counter() - start

@@ -123,7 +123,7 @@ def convergence_page(figure, data, _histories):
     if checks:
         lines.append(f"Exudyn's peaks at h = {checks[0]['height_m']:g} m against its default run (moment / deflection), and "
                      "its peak moment against the corrected method's (exact in time):")
-        lines += [f"  {row['variant']:<30} {signed_percent(row['moment_change']):>8} / {signed_percent(row['deflection_change']):>8}"
+        lines += [f"  {row['variant']:<42} {signed_percent(row['moment_change']):>8} / {signed_percent(row['deflection_change']):>8}"
                   f"   against the method {signed_percent(row['moment_against_method']):>8}"
                   for row in checks if row["engine"] == "exudyn"]
     text_block(figure, lines, y=0.94)

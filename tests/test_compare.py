@@ -185,13 +185,19 @@ def test_bad_options_exit_with_a_message():
 
 
 def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_report):
-    """Exudyn at a quarter of its step and without numerical dissipation, beside the corrected method: the
-    deflection is insensitive (within 0.5 %), the moment is shown as it moves."""
+    """Exudyn at a quarter of its step, without numerical dissipation and at its accurate setting, beside the
+    corrected method: the deflection is insensitive (within 0.5 %), the moment is shown as it moves."""
+    from multibody.exudyn.model import ACCURATE_SPECTRAL_RADIUS, ACCURATE_STEP_DIVISOR
+
     folder, _ = quick_report
     data = json.loads((folder / "bump_audit.json").read_text())
     rows = data["integrator_convergence"]
-    assert [row["variant"] for row in rows] == ["default", "step / 4", "spectral radius 1", "step / 4, spectral radius 1",
-                                                "the corrected method"]
+    assert [row["variant"] for row in rows][:4] == ["default", "step / 4", "spectral radius 1",
+                                                    "step / 4, spectral radius 1"]
+    accurate = [row for row in rows if row.get("is_accurate_setting")]
+    assert len(accurate) == 1 and accurate[0]["spectral_radius"] == ACCURATE_SPECTRAL_RADIUS
+    assert accurate[0]["step_used_s"] <= rows[0]["step_used_s"] / ACCURATE_STEP_DIVISOR * (1 + 1e-9)
+    assert rows[-1]["variant"] == "the corrected method"
     assert all(abs(row["deflection_change"]) < 5e-3 and abs(row["moment_change"]) < 5e-2 for row in rows)
     key = height_key(rows[0]["height_m"])
     peaks = {model: data["peaks"][model][key]["peak_midspan_moment_Nm"] for model in ("exudyn", "analytic[mechanics]")}
@@ -208,3 +214,18 @@ def test_the_flag_count_on_page_one_is_the_count_of_what_it_lists():
     lines = _flag_lines(flags)
     assert lines[0].startswith("Flags (3 runs flagged in 2 kinds")
     assert lines[1:] == ["  WHEEL LIFT-OFF (2): exudyn h = 0.2 m, mujoco h = 0.2 m", "  UNCONVERGED (1): analytic[paper] h = 0.25 m"]
+
+
+def test_an_unconverged_integrator_is_flagged_against_the_accurate_setting():
+    """INTEGRATOR UNCONVERGED when the default peak moment is more than 0.5 % from the accurate setting's; the
+    flag gives the default's deviation from the accurate one (default / accurate - 1)."""
+    from compare.flags import INTEGRATOR_CONVERGED, integrator_flags
+
+    def row(change, accurate=True):
+        return {"engine": "exudyn", "height_m": 0.12, "variant": "accurate", "is_accurate_setting": accurate,
+                "moment_change": change}
+
+    assert integrator_flags([row(0.9 * INTEGRATOR_CONVERGED), row(0.02, accurate=False)]) == []
+    flags = integrator_flags([row(0.0142)])
+    assert [f["kind"] for f in flags] == ["integrator unconverged"]
+    assert f"{-0.0142 / 1.0142:+.2%}" in flags[0]["text"]

@@ -212,3 +212,22 @@ def test_the_default_step_holds_the_peak_moment_of_the_lightly_damped_high_modes
     reference = method.run(params, Drop(height), method.settings(mode_count=80, output_step_s=1e-4))
     response = simulate_drop(params, height, ExudynSettings())
     assert response.peak_midspan_moment_Nm == pytest.approx(reference.peak_midspan_moment_Nm, rel=MOMENT_AGAINST_METHOD)
+
+
+def test_the_accurate_setting_holds_the_peak_moment_where_the_default_step_does_not():
+    """The undamped 25 m user girder: its peak moment (at 0.34 s) carries modes 5-9, whose phases the default step
+    does not hold (-1.4 % against the corrected method, README); the report's accurate setting (the default
+    step / ACCURATE_STEP_DIVISOR at spectral radius 1) is within 0.5 % of it. Half a second covers the peak."""
+    from compare.registry import model_entry
+    from models import load_parameters
+    from models.scenario import Drop
+
+    params = replaced(load_parameters("tests/cases/user_girder_25m.toml"), "bridge", damping_ratio=0.0)
+    height = params.test.bump_heights_m[-1]
+    method = model_entry("analytic[mechanics]")
+    reference = method.run(params, Drop(height), method.settings(mode_count=80, output_step_s=1e-4, duration_s=0.5))
+    default = simulate_drop(params, height, ExudynSettings(duration_s=0.5))
+    accurate = model_entry("exudyn").accurate(default.settings["step_used_s"])
+    response = simulate_drop(params, height, ExudynSettings(duration_s=0.5, **accurate))
+    assert response.peak_midspan_moment_Nm == pytest.approx(reference.peak_midspan_moment_Nm, rel=MOMENT_AGAINST_METHOD)
+    assert abs(default.peak_midspan_moment_Nm / reference.peak_midspan_moment_Nm - 1) > MOMENT_AGAINST_METHOD

@@ -37,6 +37,12 @@ STATIC_RELATIVE_TOLERANCE = 1e-7
 STATIC_ABSOLUTE_TOLERANCE = 1e-4  # N; wheel loads are ~1e5 N
 MAX_STEP_S = 2.5e-4               # a drop's automatic step never exceeds this (its peak moment's convergence: README)
 CROSSING_MAX_STEP_S = 1e-3        # a crossing's (verified against VBI-2D and Fryba at this step: tests/)
+# The accurate setting of the report's integrator check: the default step / 16 at spectral radius 1. The
+# trapezoidal rule's period error (omega dt)^2 / 12 then keeps the phase of mode 9 of a 25 m girder (482 Hz) within
+# 0.2 rad over the 0.34 s to its peak moment; measured on the twelve drops of the README: -0.33 .. +0.24 % against
+# the corrected method, at about 15 times the default's cost.
+ACCURATE_STEP_DIVISOR = 16
+ACCURATE_SPECTRAL_RADIUS = 1.0
 STEPS_PER_CONTACT_PERIOD = 60     # automatic step: the shortest wheel-hop period / 60
 MIN_STEPS_PER_CONTACT_PERIOD = 20 # an explicit step coarser than period / 20 is refused
 LINEAR_SOLVERS = {"sparse": exu.LinearSolverType.EigenSparse, "dense": exu.LinearSolverType.EXUdense}
