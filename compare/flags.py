@@ -1,7 +1,7 @@
 """Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged (modes or
 integrator), engine failed, non-monotonic moment, models disagree."""
 
-from .method_audit import CONVERGED
+from compare.validation.method_audit import CONVERGED
 
 
 def contact_flags(responses: dict) -> list[dict]:

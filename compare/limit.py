@@ -16,7 +16,7 @@ from models.cli import (add_parameter_arguments, add_version_argument, argument_
 from models.errors import ParameterError
 from models.height_bound import height_bound
 
-from .registry import ENGINE_NAMES, check_engine_inputs, method_guide, model_entry
+from compare.registry import ENGINE_NAMES, check_engine_inputs, method_guide, model_entry
 
 DEFAULT_MODELS = ("paper", "mechanics", *ENGINE_NAMES)
 

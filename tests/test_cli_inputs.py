@@ -42,7 +42,7 @@ def test_zero_is_refused_with_the_option_named(option, extra):
     assert done.returncode == 2 and option in done.stderr and "expected" in done.stderr, done.stderr
 
 
-IN_PROCESS = {"compare.run": "compare.run", "compare.sweep": "compare.sweep", "multibody.mujoco": "multibody.mujoco.__main__",
+IN_PROCESS = {"compare.run": "compare.run", "compare.sweep": "compare.sweep.command", "multibody.mujoco": "multibody.mujoco.__main__",
               "multibody.exudyn": "multibody.exudyn.__main__"}
 
 
@@ -95,7 +95,7 @@ def test_a_sweep_entry_with_two_distributions_is_refused(tmp_path):
 
 
 def test_a_dead_scheduler_is_a_clear_error_within_seconds():
-    from compare.sweep import client_for
+    from compare.sweep.command import client_for
     from models.errors import ParameterError
 
     with pytest.raises(ParameterError, match=r"--scheduler 'tcp://127\.0\.0\.1:9': no dask scheduler answered within 1 s"):

@@ -8,11 +8,11 @@ import pytest
 from conftest import run_in_process
 
 from compare import run as run_module
-from compare import study as study_module
-from compare.baseline import BASELINE_PATH, live_errors
-from compare.errors import CLAIM_TOLERANCE, claim_verdict, compare_peaks
+from compare.validation import study as study_module
+from compare.validation.baseline import BASELINE_PATH, live_errors
+from compare.validation.errors import CLAIM_TOLERANCE, claim_verdict, compare_peaks
 from compare.keys import height_key
-from compare.validation_pages import VALIDATION_PAGES
+from compare.validation.pages import VALIDATION_PAGES
 from models import builtin_parameter_file, load_parameters
 from models.contact import contact_events
 from models.response import Response
@@ -206,7 +206,7 @@ def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_
 
 def test_the_flag_count_on_page_one_is_the_count_of_what_it_lists():
     """A run flagged twice for one kind (two lift-offs of one drop) is one entry; the header counts entries."""
-    from compare.verdict import _flag_lines
+    from compare.validation.verdict import _flag_lines
 
     flags = [{"kind": "wheel lift-off", "model": "exudyn", "height_m": 0.2}] * 2 + [
         {"kind": "wheel lift-off", "model": "mujoco", "height_m": 0.2},

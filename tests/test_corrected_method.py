@@ -11,7 +11,7 @@ from conftest import assert_same_events, engine_drop, replaced
 
 from analytic import AnalyticModel, MethodSettings, reading
 from analytic.solvers import ExactSolver
-from compare.output import write_json
+from compare.report.output import write_json
 from models import load_parameters
 from models.cli import print_summary
 

@@ -99,7 +99,7 @@ def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, spee
     """The report's block (ramp 0.6 m, top 0.3 m, vertical edge at c) at 10 km/h, and the fastest drop off its
     edge that the foot's step rule was measured on (0.25 m at 20 km/h): peak deflections within 1 %, the
     front wheel's lift-offs within 5 ms."""
-    from compare.crossing_study import crossing_case
+    from compare.crossing.study import crossing_case
 
     params = dataclasses.replace(section41, test=dataclasses.replace(
         section41.test, obstacle_up_ramp_m=0.6, obstacle_top_m=0.3, obstacle_down_ramp_m=0.0))

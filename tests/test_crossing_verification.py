@@ -95,7 +95,7 @@ def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m=0.1):
     0.3 m top, vertical edge) at 10 km/h the engines' peak deflections agree with the modal model's within
     0.2 % for h <= 0.1 m; the larger differences at h = 0.2 m (0.45-0.8 % at 10-20 km/h) come with six lift-offs
     per wheel, not with a theta^2 effect (0.11 % there)."""
-    from compare.crossing_study import crossing_case
+    from compare.crossing.study import crossing_case
 
     params = dataclasses.replace(section41, test=dataclasses.replace(
         section41.test, obstacle_up_ramp_m=0.6, obstacle_top_m=0.3, obstacle_down_ramp_m=0.0))

@@ -179,7 +179,7 @@ def test_engine_limits_on_the_non_monotonic_case_are_first_crossings(deck, engin
 def test_report_page_one_names_the_intervals(deck):
     """The validation study on the non-monotonic case (the method only): page 1's lines (the JSON's verdict)
     name every interval and the flag."""
-    from compare.study import Progress, StudyInputs, run_study
+    from compare.validation.study import Progress, StudyInputs, run_study
 
     inputs = StudyInputs(deck, (0.1, 0.2), (), ("paper", "mechanics"), quick=True,
                          design_moment_Nm=deck.bridge.design_moment_Nm, design_moment_source="the case file")
@@ -223,7 +223,7 @@ def test_a_tornado_end_on_another_branch_is_flagged():
     """The base crosses at 16 cm (interval 16-22 cm, again from 27 cm): a varied case crossing at 17 cm stays on
     the branch; one whose first interval vanished (first crossing 28 cm) or that gained an interval at 10 cm
     jumped."""
-    from compare.tornado import moved_branch
+    from compare.test_plan.tornado import moved_branch
 
     def result(*intervals):
         return limit_height(lambda h: DESIGN + 0.5 if any(a <= h < b for a, b in intervals) else DESIGN - 0.5,

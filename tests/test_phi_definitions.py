@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from analytic import AnalyticModel
-from compare.section_search import root_law_limit_height_m, search, sections, with_section
-from compare.slab_study import eq19_audit
+from compare.slab_bridge.section_search import root_law_limit_height_m, search, sections, with_section
+from compare.slab_bridge.study import eq19_audit
 from models import load_parameters
 from models.distribution import coefficient, most_unfavourable_coefficient
 from models.slab_bridge import HollowSlab, SectionSearch, influence_matrix, stiffness_parameter

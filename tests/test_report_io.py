@@ -224,7 +224,7 @@ def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
 
 WRITER = """
 import sys, time
-from compare.output import ReportSet
+from compare.report.output import ReportSet
 with ReportSet(sys.argv[1], "bump_audit") as files:
     files.path("who.txt").write_text(sys.argv[2])
     time.sleep(float(sys.argv[3]))
@@ -316,7 +316,7 @@ def test_the_suites_own_text_is_ascii():
 @pytest.mark.parametrize("name, embedded", [("Riverside overpass", False), ("Br\u00fccke \u00fcber die Ruhr \u2013 Feld 3", True)])
 def test_a_name_outside_ascii_is_printed_as_given(tmp_path, name, embedded):
     """An ASCII-only study is set in the standard fonts (nothing embedded); any other glyph in embedded DejaVu."""
-    from compare.report import write_report
+    from compare.report.frame import write_report
 
     data = {"meta": {"case": name, "git_commit": "0" * 12, "date": "today", "quick": False}}
     draw = lambda figure, data, _: figure.text(0.1, 0.5, f"Case: {data['meta']['case']}")

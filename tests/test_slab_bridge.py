@@ -7,9 +7,9 @@ import pytest
 
 from analytic import AnalyticModel
 from compare import run as run_module
-from compare.slab_study import engine_case, with_phi
+from compare.slab_bridge.study import engine_case, with_phi
 from models import load_parameters
-from compare.slab_report import SLAB_PAGES
+from compare.slab_bridge.pages import SLAB_PAGES
 from models.slab_bridge import (
     HollowSlab, SlabBridgeError, VehiclePlacement, check_given_coefficients, distribution_coefficient,
     influence_matrix,

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from analytic.beam import static_state
-from compare.animation import write_animation
+from compare.report.animation import write_animation
 from compare.registry import ENGINE_NAMES, model_entry
-from compare.span_results import critical_limit, critical_section
+from compare.validation.span_results import critical_limit, critical_section
 from models.errors import ParameterError
 from models.height_bound import HeightBound
 from models.loading import load_parameters

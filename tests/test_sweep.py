@@ -7,11 +7,11 @@ import time
 
 import pytest
 
-from compare.sweep import main as sweep_main
-from compare.sweep import run_sweep
-from compare.sweep_cases import Cache, run_case
-from compare.sweep_spec import case_specs, load_spec, sample
-from compare.sweep_summary import error_rows, summary
+from compare.sweep.command import main as sweep_main
+from compare.sweep.command import run_sweep
+from compare.sweep.cases import Cache, run_case
+from compare.sweep.spec import case_specs, load_spec, sample
+from compare.sweep.summary import error_rows, summary
 from models.errors import ParameterError
 
 READINGS = '["analytic[paper]", "analytic[mechanics]"]'
@@ -206,7 +206,7 @@ def test_a_cluster_without_workers_ends_the_sweep_with_an_error_and_keeps_the_ca
     """No worker for the stated time (here 1 s): a SweepError naming it, not a silent wait for ever."""
     from distributed import Client, LocalCluster
 
-    from compare.sweep import SweepError
+    from compare.sweep.command import SweepError
 
     spec = load_spec(write_spec(tmp_path, sampling='plan = "grid"', vary='"bridge.span_m" = { choice = [16.0, 20.0] }'))
     with LocalCluster(n_workers=0, processes=False, dashboard_address=":0") as cluster, Client(cluster) as empty:

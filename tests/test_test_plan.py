@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from conftest import engine_drop, replaced, run_in_process
 
-from compare.coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes
-from compare.identification import era, nearest, ssi_cov
-from compare.sensing import Criterion, SensorModel
-from compare.test_plan import PlanInputs, lowest_usable_height, window
+from compare.test_plan.coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes
+from compare.test_plan.identification import era, nearest, ssi_cov
+from compare.test_plan.sensing import Criterion, SensorModel
+from compare.test_plan.planning import PlanInputs, lowest_usable_height, window
 from multibody.exudyn import ExudynSettings
 from multibody.exudyn.checks import beam_free_decay as exudyn_free_decay
 from multibody.mujoco import MujocoSettings

@@ -2,14 +2,10 @@
 
 import numpy as np
 
-from .keys import height_key
-from .report import TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page
-from .span_pages import SPAN_PAGES
-
-
-def parameters_page(figure, data, _histories):
-    rows = [f"{p['key']:<44} {p['value']!s:<24} {p['unit']:<8} {p['source']}" for p in data["parameters"]]
-    text_block(figure, [f"{'parameter':<44} {'value':<24} {'unit':<8} source", *rows], y=0.94)
+from compare.keys import height_key
+from compare.report.frame import TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page
+from compare.report.parameters import parameters_page
+from compare.validation.span_pages import SPAN_PAGES
 
 
 def _models_at(histories, height):

@@ -3,8 +3,8 @@
 from analytic import AnalyticModel, MethodSettings
 from analytic.readings import CHOICES, DEFAULT_READING, reading as build_reading
 
-from .errors import compare_peaks
-from .keys import height_key
+from compare.validation.errors import compare_peaks
+from compare.keys import height_key
 
 CONVERGENCE_MODES = (2, 3, 5, 7, 10, 15, 20, 30, 40)
 CONVERGED = 1e-3  # a reading's peak moment is "converged" if it moves less than 0.1 % from n = 20 to 40

@@ -21,10 +21,10 @@ from models.cli import add_version_argument, argument_parser, fail, interruptibl
 from models.errors import ParameterError
 from models.runtime import THREAD_VARIABLES
 
-from .output import ReportSet, write_csv, write_json
-from .sweep_cases import Cache, batches, estimated_cost_s, run_batch
-from .sweep_spec import case_specs, load_spec, result_count
-from .sweep_summary import error_rows, summary
+from compare.report.output import ReportSet, write_csv, write_json
+from compare.sweep.cases import Cache, batches, estimated_cost_s, run_batch
+from compare.sweep.spec import case_specs, load_spec, result_count
+from compare.sweep.summary import error_rows, summary
 
 NAME = "bump_audit_sweep"
 
@@ -189,7 +189,7 @@ def main(argv=None) -> int:
     data = {"meta": _meta(spec, argv), "spec": spec.path, "name": spec.name, "computed": result["computed"],
             "cached": result["cached"], "run_time_s": time.perf_counter() - start,
             **summary(spec, result["records"], errors)}
-    from .sweep_report import write_sweep_report
+    from compare.sweep.pages import write_sweep_report
 
     try:
         with ReportSet(args.out, NAME) as files:
@@ -212,7 +212,7 @@ def main(argv=None) -> int:
 
 
 def _meta(spec, argv) -> dict:
-    from .provenance import git_commit, software_versions, tool_version, utc_now
+    from compare.report.provenance import git_commit, software_versions, tool_version, utc_now
 
     return {"case": f"sweep {spec.name} ({spec.path})", "git_commit": git_commit(), "date": utc_now(),
             "quick": spec.quick, "tool_version": tool_version(), "versions": software_versions(),

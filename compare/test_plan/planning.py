@@ -21,12 +21,12 @@ import numpy as np
 from analytic import AnalyticModel, MethodSettings
 from models.height_bound import height_bound
 
-from .coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
-from .sensing import ANTI_ALIAS_FRACTION
-from .registry import engine_runner
-from .flags import contact_flags
-from .identification import era, nearest, ssi_cov
-from .sensing import Criterion, SensorModel
+from compare.test_plan.coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
+from compare.test_plan.sensing import ANTI_ALIAS_FRACTION
+from compare.registry import engine_runner
+from compare.flags import contact_flags
+from compare.test_plan.identification import era, nearest, ssi_cov
+from compare.test_plan.sensing import Criterion, SensorModel
 
 IMPACT_SKIP_S = 0.1      # the identification window starts this long after the first landing
 SEARCH_LOW_M = 1e-3      # h_min is searched between this and the window's top (log bisection)

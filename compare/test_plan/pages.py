@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from .report import TEXT_PT, cover, model_style, text_block, verdict_page
-from .validation_pages import parameters_page
+from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page
+from compare.report.parameters import parameters_page
 
 
 def identification_page(figure, data, _histories):

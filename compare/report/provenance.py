@@ -30,7 +30,7 @@ def software_versions() -> dict[str, str]:
 
 def git_commit() -> str:
     """The checkout's commit (with '+changes' when the tree is dirty), or 'unknown'."""
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True).stdout.strip()
         dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
@@ -47,9 +47,9 @@ MODEL_PACKAGES = ("models", "analytic", "multibody")
 def model_code_sha256() -> str:
     """A hash of the source of every package a result depends on (models/, analytic/, multibody/,
     and the sweep's case runner): a cached result is reused only by the code that made it."""
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     files = sorted(path for package in MODEL_PACKAGES for path in (root / package).rglob("*.py"))
-    files += [root / "compare" / "sweep_cases.py", root / "compare" / "registry.py"]
+    files += [root / "compare" / "sweep" / "cases.py", root / "compare" / "registry.py"]
     digest = hashlib.sha256()
     for path in files:
         digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())

@@ -1,8 +1,8 @@
 """The test-plan study end to end: the limit height, the window, what the test identifies, the tornado."""
 
-from .registry import engine_runner, method_guide
-from .test_plan import run_test_plan
-from .tornado import tornado
+from compare.registry import engine_runner, method_guide
+from compare.test_plan.planning import run_test_plan
+from compare.test_plan.tornado import tornado
 
 
 def verified_limit(inputs, progress) -> dict:

@@ -14,7 +14,7 @@ from analytic.readings import DEFAULT_READING
 from models import interrupts
 from multibody.common import EngineError
 
-from .registry import GUIDE_MODEL, method_guide
+from compare.registry import GUIDE_MODEL, method_guide
 
 CURVE_POINTS = 11  # the method's peak moment against h: 0 .. the largest run height x CURVE_SPAN
 CURVE_SPAN = 2.0

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from models.scenario import Drop
 
-from .registry import model_entry
+from compare.registry import model_entry
 
 COST_S = {"analytic": 0.15, "exudyn": 0.18, "mujoco": 0.5}  # s: one drop (engines), one limit scan (analytic)
 ENGINE_LIMIT_EVALUATIONS = 11  # drops per engine limit search guided by the corrected method (the shipped sweep:

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from .report import TEXT_PT, model_style, text_block
-from .span_results import span_lines
+from compare.report.frame import TEXT_PT, model_style, text_block
+from compare.validation.span_results import span_lines
 
 SHAPE_STYLE = {"peak_deflection_s": "-", "peak_moment_s": "--"}
 

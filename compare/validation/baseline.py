@@ -14,11 +14,11 @@ from pathlib import Path
 from models import builtin_parameter_file, load_parameters
 from models.cli import add_version_argument, argument_parser
 
-from .registry import ENGINE_NAMES
-from .keys import height_key
-from .study import Progress, Study, StudyInputs, error_rows
+from compare.registry import ENGINE_NAMES
+from compare.keys import height_key
+from compare.validation.study import Progress, Study, StudyInputs, error_rows
 
-BASELINE_PATH = Path(__file__).resolve().parent.parent / "tests" / "baselines" / "section41_errors.json"
+BASELINE_PATH = Path(__file__).resolve().parents[2] / "tests" / "baselines" / "section41_errors.json"
 
 
 def live_errors(progress=None) -> dict:
@@ -34,7 +34,7 @@ def live_errors(progress=None) -> dict:
 
 
 def main(argv=None) -> None:
-    parser = argument_parser("compare.baseline", description=__doc__.splitlines()[0])
+    parser = argument_parser("compare.validation.baseline", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     parser.add_argument("--write", action="store_true", help=f"record the live errors in {BASELINE_PATH}")
     args = parser.parse_args(argv)

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from .report import TEXT_PT, model_style, text_block, write_report
-from .sweep_summary import WITHIN, error_names, varying_groups
+from compare.report.frame import TEXT_PT, model_style, text_block, write_report
+from compare.sweep.summary import WITHIN, error_names, varying_groups
 
 GROUP_LABELS = {"mass_ratio": "vehicle / bridge mass, phi m_v / (m l) [-]",
                 "frequency_ratio": "body bounce / bridge f1 [-]", "phi": "distribution coefficient phi [-]",

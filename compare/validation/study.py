@@ -6,7 +6,6 @@ a paper: a source's claims enter only through the parameter file's [reference] t
 """
 
 import dataclasses
-import sys
 import time
 from dataclasses import dataclass
 
@@ -16,35 +15,21 @@ from models import interrupts
 from models.height_bound import height_bound
 from multibody.common import EngineError
 
-from .registry import check_engine_inputs, engine_runner, model_entry
-from .errors import claim_verdict, compare_peaks
-from .flags import (
+from compare.report.progress import Progress
+from compare.registry import check_engine_inputs, engine_runner, model_entry
+from compare.validation.errors import claim_verdict, compare_peaks
+from compare.flags import (
     contact_flags, convergence_flags, disagreement_flags, failure_flags, integrator_flags, limit_flags,
 )
-from .keys import height_key
-from .limits import limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
-from .method_audit import assumptions, audit_rows, correction_ladder, energy_audit, modal_convergence
-from .span_results import critical_limit, span_section
-from .verdict import verdict
+from compare.keys import height_key
+from compare.validation.limits import limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
+from compare.validation.method_audit import assumptions, audit_rows, correction_ladder, energy_audit, modal_convergence
+from compare.validation.span_results import critical_limit, span_section
+from compare.validation.verdict import verdict
 
 TYPICAL_DAMPING_RATIO = 0.02
 DEFAULT_BEAM_DAMPING = "mass_proportional"      # both engines, as the method's Eq. 1 / eq5_damping default
 OTHER_BEAM_DAMPING = "stiffness_proportional"   # the damping-law sensitivity
-
-
-class Progress:
-    """Progress lines on stderr: elapsed time, then what is being done."""
-
-    def __init__(self, stream=None):
-        self.start = time.perf_counter()
-        self.stream = sys.stderr if stream is None else stream
-
-    def __call__(self, message: str) -> None:
-        print(f"[{time.perf_counter() - self.start:6.1f} s] {message}", file=self.stream, flush=True)
-
-    @property
-    def elapsed_s(self) -> float:
-        return time.perf_counter() - self.start
 
 
 @dataclass(frozen=True)

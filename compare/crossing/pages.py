@@ -1,8 +1,8 @@
 """Report pages of --study crossing (drawn from data["crossing"] and the crossing histories)."""
 
 
-from .report import TEXT_PT, cover, model_style, text_block, verdict_page
-from .validation_pages import parameters_page
+from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page
+from compare.report.parameters import parameters_page
 
 EVENT_STYLE = {"front": dict(color="0.35", ls="--"), "rear": dict(color="0.35", ls=":")}
 

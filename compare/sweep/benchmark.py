@@ -13,8 +13,8 @@ from pathlib import Path
 
 from models.cli import add_version_argument, argument_parser
 
-from .sweep import run_sweep
-from .sweep_spec import load_spec
+from compare.sweep.command import run_sweep
+from compare.sweep.spec import load_spec
 
 SHIPPED = Path(__file__).parent / "sweeps" / "girders.toml"
 
@@ -27,7 +27,7 @@ def timed_sweep_s(spec, workers: int) -> tuple[float, dict]:
 
 
 def main(argv=None) -> None:
-    parser = argument_parser("compare.sweep_benchmark", description=__doc__.splitlines()[0])
+    parser = argument_parser("compare.sweep.benchmark", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     parser.add_argument("--spec", type=Path, default=SHIPPED, help="sweep spec (default: the shipped one)")
     parser.add_argument("--subset-cases", type=int, default=100, help="cases of the 1-vs-2-worker subset")

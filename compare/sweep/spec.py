@@ -40,7 +40,7 @@ from models.files import read_toml, resolve_named_file, sha256_of
 from models.loading import load_parameters
 from models.schema import KEYS_BY_PATH
 
-from .registry import ENGINE_NAMES, model_entry
+from compare.registry import ENGINE_NAMES, model_entry
 
 DISTRIBUTIONS = ("uniform", "log_uniform", "choice", "fraction_of")
 PLANS = ("latin_hypercube", "grid")
@@ -100,7 +100,7 @@ class CaseSpec:
         """The hash of everything that decides the result: every resolved parameter value (after based_on and
         the case's values, so a changed parent file changes it), the model, the scenario, the settings and the
         model code."""
-        from .provenance import model_code_sha256
+        from compare.report.provenance import model_code_sha256
 
         try:
             resolved = sorted(self.parameters().values().items())

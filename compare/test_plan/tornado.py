@@ -10,7 +10,7 @@ import dataclasses
 
 from analytic import AnalyticModel
 
-from .registry import engine_runner
+from compare.registry import engine_runner
 
 RANGES = {
     "bridge.distribution_coefficient": (0.8, 1.2),

@@ -21,9 +21,9 @@ from models.distribution import PHI_DEFINITIONS
 from models.height_bound import height_bound
 from models.slab_bridge import influence_matrix
 
-from .flags import contact_flags
-from .registry import check_engine_inputs, engine_runner, method_guide
-from .section_search import search as section_search
+from compare.flags import contact_flags
+from compare.registry import check_engine_inputs, engine_runner, method_guide
+from compare.slab_bridge.section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
 METHOD_CURVE_HEIGHTS_M = tuple(np.round(np.arange(0.0, 0.51, 0.05), 3))

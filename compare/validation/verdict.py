@@ -7,8 +7,8 @@ conditioning, the reduction the engines imply, the recommended maximum bump heig
 and every flag raised.
 """
 
-from .keys import height_key
-from .span_results import span_lines
+from compare.keys import height_key
+from compare.validation.span_results import span_lines
 
 
 def verdict(results: dict, params, heights, engines) -> dict:

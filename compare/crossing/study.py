@@ -19,8 +19,8 @@ from models.errors import ParameterError
 from models.scenario import Crossing, Drop, Obstacle
 from multibody.common import EngineError
 
-from .flags import contact_flags, disagreement_flags, failure_flags
-from .registry import ENGINE_NAMES, model_entry
+from compare.flags import contact_flags, disagreement_flags, failure_flags
+from compare.registry import ENGINE_NAMES, model_entry
 
 START_CLEARANCE_M = 1.0
 RING_DOWN_S = 2.0

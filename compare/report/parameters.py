@@ -1,0 +1,20 @@
+"""The parameters of a run: its rows (key, value, unit from the key's suffix, source) and their page."""
+
+from compare.report.frame import text_block
+
+UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_N_m", "N/m"),
+                 ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"))
+
+
+def unit_of(key: str) -> str:
+    return next((unit for suffix, unit in UNIT_SUFFIXES if key.endswith(suffix)), "-")
+
+
+def parameter_rows(params) -> list[dict]:
+    return [{"key": key, "value": value, "unit": unit_of(key), "source": params.sources.get(key, "")}
+            for key, value in params.values().items() if value is not None]
+
+
+def parameters_page(figure, data, _histories):
+    rows = [f"{p['key']:<44} {p['value']!s:<24} {p['unit']:<8} {p['source']}" for p in data["parameters"]]
+    text_block(figure, [f"{'parameter':<44} {'value':<24} {'unit':<8} source", *rows], y=0.94)

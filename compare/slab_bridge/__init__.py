@@ -1,0 +1,1 @@
+"""The slab-bridge study (--study slab-bridge): Section 5's hinge-jointed slab deck through phi."""

@@ -1,0 +1,45 @@
+"""--study slab-bridge: limit heights of a hinge-jointed slab bridge's load cases (from --slabs)."""
+
+from pathlib import Path
+
+from models.cli import given, parameters_from_args
+from models.distribution import PHI_DEFINITIONS
+from models.slab_file import load_slab_bridge
+
+from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
+from compare.report.parameters import parameter_rows
+from compare.slab_bridge.pages import SLAB_PAGES
+from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags
+
+NAME = "slab-bridge"
+OPTIONS = {"slabs", "phi_definitions"}
+DEFAULT_SLABS = Path(__file__).resolve().parents[2] / "models" / "tan2017_section5_slabs.toml"
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--slabs", type=Path, default=None, metavar="FILE",
+                        help="slab-bridge description for --study slab-bridge (default: the paper's Sec. 5 bridge)")
+    parser.add_argument("--phi-definition", action="append", dest="phi_definitions", default=None,
+                        choices=tuple(PHI_DEFINITIONS), help="a phi definition for --study slab-bridge, repeatable "
+                        "(default: the slab file's slabs.phi_definition, else every one; models/distribution.py)")
+
+
+def prepare(args) -> Job:
+    bridge = load_slab_bridge(given(args.slabs, DEFAULT_SLABS))
+    args.params = given(args.params, bridge.parameter_file)
+    params = parameters_from_args(args, exit_on_error=False)
+    design, source = design_moment(args, params)
+    definitions = tuple(given(args.phi_definitions, [bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
+    inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions).check()
+    return Job(NAME, params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
+
+
+def run(job: Job, files, argv, progress) -> int:
+    slab = run_slab_study(job.inputs, progress)
+    data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.engines) | {
+                "readings": list(METHOD_READINGS), "heights_m": []},
+            "limit_heights_m": slab["limit_heights_m"], "phi": slab["phi"],
+            "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
+            "flags": slab_flags(slab["results_by_definition"]), "verdict": {"lines": slab["verdict"]}}
+    write_pdf_and_json(job, files, data, {}, SLAB_PAGES, progress)
+    return 1 if slab["failures"] else 0
