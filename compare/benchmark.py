@@ -131,7 +131,7 @@ def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     return rows
 
 
-LIMIT_CASES = (("tan2017_section41", 1155932.0), ("tests/cases/nonmonotonic_deck.toml", None))
+LIMIT_CASES = (("tan2017_section41", 1155932.0), ("models/data/cases/nonmonotonic_deck.toml", None))
 
 
 def limit_rows() -> list[tuple[str, float, str]]:

@@ -2,7 +2,7 @@
 
 Every input file of the suite (parameter sets, slab-bridge descriptions) is TOML in
 UTF-8 and goes through read_toml; a file may name another (based_on, parameters) by a
-path relative to itself or by the name of a set shipped in models/ (resolve_named_file).
+path relative to itself or by the name of a set shipped in models/data/ (resolve_named_file).
 """
 
 import hashlib
@@ -11,15 +11,21 @@ from pathlib import Path
 
 from .errors import ParameterError
 
-SHIPPED_DIR = Path(__file__).resolve().parent
+DATA_DIR = Path(__file__).resolve().parent / "data"
+SHIPPED_DIR = DATA_DIR / "papers"      # the published cases (each value with its source in the paper)
+CASES_DIR = DATA_DIR / "cases"         # verification cases and a user's bridge (tests/ runs them)
+SWEEPS_DIR = DATA_DIR / "sweeps"       # sweep specs (python -m compare.sweep --spec)
+NAMED_DIRS = (SHIPPED_DIR, CASES_DIR)  # where a file is found by its name alone
 
 
 def shipped_file(name: str) -> Path:
-    """Path of a file shipped in models/ (e.g. "tan2017_section41"), or a ParameterError listing them."""
-    path = SHIPPED_DIR / f"{name.removesuffix('.toml')}.toml"
-    if not path.is_file():
-        shipped = sorted(p.stem for p in SHIPPED_DIR.glob("*.toml"))
-        raise ParameterError(f"no parameter set named {name!r}; shipped (in {SHIPPED_DIR}): {', '.join(shipped)}")
+    """Path of a parameter file shipped in models/data/ by its name (e.g. "tan2017_section41",
+    "nonmonotonic_deck"), or a ParameterError listing them."""
+    stem = name.removesuffix(".toml")
+    path = next((folder / f"{stem}.toml" for folder in NAMED_DIRS if (folder / f"{stem}.toml").is_file()), None)
+    if path is None:
+        shipped = sorted(p.stem for folder in NAMED_DIRS for p in folder.glob("*.toml"))
+        raise ParameterError(f"no parameter set named {name!r}; shipped (in {DATA_DIR}): {', '.join(shipped)}")
     return path
 
 

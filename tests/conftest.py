@@ -6,7 +6,7 @@ import os
 from threadpoolctl import threadpool_limits
 
 # Test workers on two cores: BLAS pinned to one thread each, here and in the runs the tests start (two
-# threads per process make the small SVDs of the identification pathologically slow: compare/sweep.py pins
+# threads per process make the small SVDs of the identification pathologically slow: compare/sweep/command.py pins
 # its workers for the same reason).
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_name] = "1"

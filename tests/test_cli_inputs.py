@@ -150,7 +150,7 @@ def test_an_interrupted_sweep_exits_130_and_keeps_its_cache(tmp_path):
 
 @pytest.mark.parametrize("module, args", [("compare.run", ["--quick"]), ("multibody.exudyn", ["--height", "0.2"]),
                                           ("analytic", ["--height", "0.2"]),
-                                          ("compare.sweep", ["--spec", str(ROOT / "compare" / "sweeps" / "girders.toml")])])
+                                          ("compare.sweep", ["--spec", str(ROOT / "models" / "data" / "sweeps" / "girders.toml")])])
 def test_a_signal_while_a_command_starts_exits_130_without_a_traceback(tmp_path, module, args):
     """Every package's __init__ guards a command's start (models.interrupts.guard_start)."""
     import signal
@@ -170,7 +170,7 @@ def test_a_signal_while_a_command_starts_exits_130_without_a_traceback(tmp_path,
 
 
 def test_a_slab_file_given_as_params_says_where_it_belongs():
-    done = run("--params", str(ROOT / "models" / "tan2017_section5_slabs.toml"), "--out", "/nonexistent")
+    done = run("--params", str(ROOT / "models" / "data" / "papers" / "tan2017_section5_slabs.toml"), "--out", "/nonexistent")
     assert done.returncode == 2 and "a slab-bridge file" in done.stderr and "--slabs" in done.stderr, done.stderr
 
 

@@ -59,7 +59,7 @@ def live():
 def test_method_error_matches_the_recorded_baseline(live):
     """Live errors (the report's own function) against tests/baselines/section41_errors.json.
 
-    A change that moves them fails here until `python -m compare.baseline --write` records it.
+    A change that moves them fails here until `python -m compare.validation.baseline --write` records it.
     """
     recorded = json.loads(BASELINE_PATH.read_text())["method_error"]
     assert set(live) == set(recorded)

@@ -15,7 +15,7 @@ from compare.report.output import write_json
 from models import load_parameters
 from models.cli import print_summary
 
-CASES_DIR = "tests/cases"
+CASES_DIR = "models/data/cases"
 DEFLECTION = 5e-3      # the bounds against both engines: 0.5 % peak deflection,
 MOMENT = 1e-2          # 1 % peak moment,
 MODES = 20             # with 20 modes (the mode-acceleration moment is converged there, see below)

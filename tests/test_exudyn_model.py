@@ -195,8 +195,8 @@ def test_cli_json_summary():
 MOMENT_AGAINST_METHOD = 5e-3  # the bound on Exudyn's peak moment against the corrected method (exact in time)
 
 
-@pytest.mark.parametrize("case, zeta", [("tan2017_section41", 0.0), ("tests/cases/nonmonotonic_deck.toml", 0.0),
-                                        ("tests/cases/heavy_long_girder.toml", 0.02), ("tests/cases/high_drop.toml", 0.0)])
+@pytest.mark.parametrize("case, zeta", [("tan2017_section41", 0.0), ("models/data/cases/nonmonotonic_deck.toml", 0.0),
+                                        ("models/data/cases/heavy_long_girder.toml", 0.02), ("models/data/cases/high_drop.toml", 0.0)])
 def test_the_default_step_holds_the_peak_moment_of_the_lightly_damped_high_modes(case, zeta):
     """At damping 0 and 0.02 (mass-proportional: the high modes nearly undamped) the peak moment carries their
     free vibration; at the default step (at most MAX_STEP_S) Exudyn's is within 0.5 % of the corrected method's
@@ -222,7 +222,7 @@ def test_the_accurate_setting_holds_the_peak_moment_where_the_default_step_does_
     from models import load_parameters
     from models.scenario import Drop
 
-    params = replaced(load_parameters("tests/cases/user_girder_25m.toml"), "bridge", damping_ratio=0.0)
+    params = replaced(load_parameters("models/data/cases/user_girder_25m.toml"), "bridge", damping_ratio=0.0)
     height = params.test.bump_heights_m[-1]
     method = model_entry("analytic[mechanics]")
     reference = method.run(params, Drop(height), method.settings(mode_count=80, output_step_s=1e-4, duration_s=0.5))

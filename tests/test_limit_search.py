@@ -17,7 +17,7 @@ from models.errors import ParameterError
 from models.height_bound import HeightBound, height_bound
 from models.scenario import Drop
 
-CASES = Path(__file__).parent / "cases"
+CASES = Path(__file__).parent.parent / "models" / "data" / "cases"
 BOUND = HeightBound(1.0, "a test bound")
 DESIGN = 1.0
 

@@ -14,7 +14,7 @@ from models.distribution import coefficient, most_unfavourable_coefficient
 from models.slab_bridge import HollowSlab, SectionSearch, influence_matrix, stiffness_parameter
 from models.slab_file import load_slab_bridge
 
-SLABS = "models/tan2017_section5_slabs.toml"
+SLABS = "models/data/papers/tan2017_section5_slabs.toml"
 
 
 def displacement_method_shares(count: int, width_m: float, bending: float, torsion: float) -> np.ndarray:

@@ -12,7 +12,7 @@ import pypdf
 import pytest
 from conftest import run_in_process
 
-USER = "tests/cases/user_girder_25m.toml"
+USER = "models/data/cases/user_girder_25m.toml"
 PAPER_MARKERS = (r"(?<![\d.])9\.02 ?%", r"(?<![\d.])9\.12 ?%", r"\b0\.0902\b", r"\b0\.0912\b", r"90 %", r"Sec\. 4\.1", r"Section 4\.1", r"\bTan\b", r"Figs?\. \d", r"kept as printed",
                  r"A = 1 m\^2", r"2500 kg/m", r"4\.08 Hz", r"Mulcahy", r"Vibroengineering", r"0\.2 against")
 RUN = [sys.executable, "-m", "compare.run"]
@@ -111,7 +111,7 @@ INPUT_ERRORS = {
     "based_on a directory": (lambda t: ["--params", write(t, "c.toml", '[case]\nbased_on = "."\n')], "is a directory"),
     "case not a table": (lambda t: ["--params", write(t, "c.toml", 'case = "text"\n')], "case = 'text'"),
     "heights with slab-bridge": (lambda t: ["--study", "slab-bridge", "--heights", "0.2"], "--heights does not apply"),
-    "slabs with validation": (lambda t: ["--slabs", "models/tan2017_section5_slabs.toml"], "--slabs does not apply"),
+    "slabs with validation": (lambda t: ["--slabs", "models/data/papers/tan2017_section5_slabs.toml"], "--slabs does not apply"),
     "no engines": (lambda t: ["--engines", ""], "expected engine names"),
     "engine twice": (lambda t: ["--engines", "exudyn,exudyn"], "given twice"),
     "height twice": (lambda t: ["--heights", "0.2,0.2"], "given twice"),
@@ -132,7 +132,7 @@ def _binary(tmp_path):
 
 
 def _slabs(tmp_path, old, new):
-    text = Path("models/tan2017_section5_slabs.toml").read_text()
+    text = Path("models/data/papers/tan2017_section5_slabs.toml").read_text()
     assert old in text
     text = text.replace(old, new).replace('parameters = "tan2017_section5.toml"',
                                           'parameters = "tan2017_section5"') if new else text.replace(old, new)
@@ -307,7 +307,7 @@ def test_a_signal_inside_the_engines_solver_is_an_interrupt_not_an_engine_failur
 
 
 def test_the_suites_own_text_is_ascii():
-    """compare/report.py sets an all-ASCII study in the PDF's standard fonts: it may, because a page draws only
+    """compare/report/frame.py sets an all-ASCII study in the PDF's standard fonts: it may, because a page draws only
     the study's data and the suite's own text, which is ASCII."""
     for source in Path("compare").rglob("*.py"):
         assert source.read_text(encoding="utf-8").isascii(), source

@@ -106,7 +106,7 @@ def test_the_parabolic_envelope_is_not_judged_at_the_supports(section41):
 ])
 def test_a_bad_design_envelope_is_named(override, message):
     with pytest.raises(ParameterError, match=message):
-        load_parameters("models/tan2017_section41.toml", override)
+        load_parameters("models/data/papers/tan2017_section41.toml", override)
 
 
 def test_the_animation_has_a_frame_per_10_ms(tmp_path, section41):

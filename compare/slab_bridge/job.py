@@ -4,6 +4,7 @@ from pathlib import Path
 
 from models.cli import given, parameters_from_args
 from models.distribution import PHI_DEFINITIONS
+from models.files import SHIPPED_DIR
 from models.slab_file import load_slab_bridge
 
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
@@ -13,7 +14,7 @@ from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_stud
 
 NAME = "slab-bridge"
 OPTIONS = {"slabs", "phi_definitions"}
-DEFAULT_SLABS = Path(__file__).resolve().parents[2] / "models" / "tan2017_section5_slabs.toml"
+DEFAULT_SLABS = SHIPPED_DIR / "tan2017_section5_slabs.toml"
 
 
 def add_arguments(parser) -> None:

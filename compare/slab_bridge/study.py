@@ -5,7 +5,7 @@ method and a named definition, models/distribution.py); the limit height solves 
 against the design moment with each model. Engine searches run in worker processes,
 one per (engine, phi): definitions that give a case the same phi share it; an interrupt
 terminates them at once. Where the slab file carries them: the source's Eq. 19 audited,
-and the section search (compare/section_search.py).
+and the section search (compare/slab_bridge/section_search.py).
 """
 
 import dataclasses

@@ -1,6 +1,6 @@
-"""python -m compare.sweep_benchmark: the sweep's speed figures, measured in one run (not a test).
+"""python -m compare.sweep.benchmark: the sweep's speed figures, measured in one run (not a test).
 
-Target: the shipped spec (compare/sweeps/girders.toml: 1000 cases of three method readings,
+Target: the shipped spec (models/data/sweeps/girders.toml: 1000 cases of three method readings,
 50 of each engine, every model at its own limit height) in <= 10 min on 2 cores; the
 speed-up of 2 workers over 1, measured on a subset of the same spec in the same run.
 Every run starts from an empty cache.
@@ -12,11 +12,12 @@ import time
 from pathlib import Path
 
 from models.cli import add_version_argument, argument_parser
+from models.files import SWEEPS_DIR
 
 from compare.sweep.command import run_sweep
 from compare.sweep.spec import load_spec
 
-SHIPPED = Path(__file__).parent / "sweeps" / "girders.toml"
+SHIPPED = SWEEPS_DIR / "girders.toml"
 
 
 def timed_sweep_s(spec, workers: int) -> tuple[float, dict]:

@@ -107,7 +107,7 @@ def run_batch(cases) -> list[dict]:
 
 
 def estimated_cost_s(case) -> float:
-    """Rough seconds of one case x model (compare.sweep_benchmark measures the real figures)."""
+    """Rough seconds of one case x model (compare.sweep.benchmark measures the real figures)."""
     analytic = case.model.startswith("analytic[")
     per = COST_S["analytic"] if analytic else COST_S.get(case.model, 1.0)
     count = (1 if analytic else ENGINE_LIMIT_EVALUATIONS) if case.heights == "limit" else len(case.heights)

@@ -1,8 +1,8 @@
 """python -m compare.sweep: a population of bridges and trucks, on dask.distributed, cached case by case.
 
-    python -m compare.sweep --spec compare/sweeps/girders.toml [--workers 2] [--scheduler ADDRESS] [--out reports]
+    python -m compare.sweep --spec models/data/sweeps/girders.toml [--workers 2] [--scheduler ADDRESS] [--out reports]
 
-Runs every case x model of the spec (compare/sweep_spec.py) on a LocalCluster of --workers
+Runs every case x model of the spec (compare/sweep/spec.py) on a LocalCluster of --workers
 processes (one thread each, BLAS pinned to one thread), or on the cluster at --scheduler;
 tasks hold about a second of work; every result is cached on disk by its CaseSpec's hash
 (OUT/sweep_cache/), so a re-run or an extended spec computes only the new cases; a case
@@ -32,7 +32,7 @@ NAME = "bump_audit_sweep"
 def parse_args(argv):
     parser = argument_parser("compare.sweep", description=__doc__.splitlines()[0])
     add_version_argument(parser)
-    parser.add_argument("--spec", type=Path, required=True, help="sweep spec (TOML; compare/sweep_spec.py)")
+    parser.add_argument("--spec", type=Path, required=True, help="sweep spec (TOML; compare/sweep/spec.py)")
     parser.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS", help="an existing dask scheduler to use")
     parser.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default reports/)")
@@ -44,7 +44,7 @@ def parse_args(argv):
 class ProgressBar:
     """[#####-----] done/total cases, elapsed and the time left, on one stderr line.
 
-    The time left is the elapsed time scaled by the estimated work left (compare/sweep_cases.py:
+    The time left is the elapsed time scaled by the estimated work left (compare/sweep/cases.py:
     an engine case costs far more than a reading), not by the count of cases left.
     """
 

@@ -1,9 +1,9 @@
 """The recorded method-vs-engine errors that CI guards (tests/baselines/section41_errors.json).
 
-    python -m compare.baseline          # print the live errors
-    python -m compare.baseline --write  # record them on purpose, after a model change
+    python -m compare.validation.baseline          # print the live errors
+    python -m compare.validation.baseline --write  # record them on purpose, after a model change
 
-The errors are computed by compare.study.error_rows, the function the report uses.
+The errors are computed by compare.validation.study.error_rows, the function the report uses.
 """
 
 import io
