@@ -1,7 +1,7 @@
 """Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged (modes or
 integrator), engine failed, non-monotonic moment, models disagree."""
 
-from compare.validation.method_audit import CONVERGED
+CONVERGED = 1e-3  # a reading's peak moment is "converged" if it moves less than 0.1 % from n = 20 to 40
 
 
 def contact_flags(responses: dict) -> list[dict]:

@@ -1,7 +1,7 @@
 """python -m compare.limit: the limit bump height (Eq. 18) by every model, as a table or JSON.
 
     python -m compare.limit --params my_bridge.toml --design-moment 1.5e6
-    python -m compare.limit --params tan2017_section5 --model paper --model mechanics --model exudyn --json
+    python -m compare.limit --params tan2017_section5 --model analytic[paper] --model exudyn --json
 
 M_s is the girder's design live-load moment [N m]: it is compared with the vehicle-induced
 mid-span moment (static + dynamic), the girder's self-weight excluded (Eq. 18).
@@ -10,15 +10,16 @@ mid-span moment (static + dynamic), the girder's self-weight excluded (Eq. 18).
 import json
 import sys
 
-from analytic import PRESETS, reading as build_reading
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
                         json_default, parameters_from_args)
 from models.errors import ParameterError
 from models.height_bound import height_bound
 
-from compare.registry import ENGINE_NAMES, check_engine_inputs, method_guide, model_entry
+from compare.registry import (
+    ENGINE_NAMES, PRESETS, check_model_inputs, checked_model_name, method_guide, method_name, model_entry,
+)
 
-DEFAULT_MODELS = ("paper", "mechanics", *ENGINE_NAMES)
+DEFAULT_MODELS = (method_name("paper"), method_name("mechanics"), *ENGINE_NAMES)
 
 
 def parse_args(argv):
@@ -29,8 +30,8 @@ def parse_args(argv):
                         help="design moment M_s [N m] (default: bridge.design_moment_Nm of the parameter file)")
     parser.add_argument("--model", action="append", dest="models", default=None, metavar="MODEL",
                         help=f"a model, repeatable (default: {', '.join(DEFAULT_MODELS)}): an engine "
-                        f"({', '.join(ENGINE_NAMES)}) or a reading of the method (a preset of {', '.join(PRESETS)}, "
-                        "optionally with choices, e.g. consistent,eq16_impact=continuous)")
+                        f"({', '.join(ENGINE_NAMES)}) or a reading of the method, analytic[<reading>] (a preset of "
+                        f"{', '.join(PRESETS)}, optionally with choices, e.g. analytic[consistent,eq16_impact=continuous])")
     parser.add_argument("--max-height", type=float, default=None, metavar="H",
                         help="upper end of the search [m] (default and largest: the models' range, a sin(0.245 rad), "
                         "where the initial pitch leaves the linear half-car)")
@@ -49,14 +50,13 @@ def check_inputs(args):
     if not 0 < design < float("inf"):
         raise ParameterError(f"--design-moment {design}: expected a finite moment > 0 N m")
     height_bound(params, args.max_height)
-    models = tuple(given(args.models, DEFAULT_MODELS))
+    models = tuple(checked_model_name(name) for name in given(args.models, DEFAULT_MODELS))
     if len(set(models)) != len(models):
         raise ParameterError(f"--model: {list(models)} names a model twice")
     for model in models:
-        if model in ENGINE_NAMES:
-            check_engine_inputs(model, params, args.quick)
-        else:
-            build_reading(model)
+        if model_entry(model).simulate is None:
+            raise ParameterError(f"--model {model}: runs crossings only, not the drop the limit height is of")
+        check_model_inputs(model, params, args.quick)
     return params, design, models
 
 
@@ -64,10 +64,10 @@ def limits(params, design: float, models, quick: bool = False, max_height_m=None
     """{model: LimitHeight summary}: each model's first crossing and every interval above M_s; the engines
     guided by the corrected method's scan (computed once)."""
     bound = height_bound(params, max_height_m)
-    guide = method_guide(params, design, bound) if any(m in ENGINE_NAMES for m in models) else None
+    guided = [model_entry(name) for name in models if model_entry(name).limit is None]
+    guide = method_guide(params, design, bound) if guided else None
     result = {}
-    for model in models:
-        name = model if model in ENGINE_NAMES else f"analytic[{model}]"
+    for name in models:
         entry = model_entry(name)
         result[name] = entry.limit_height(params, design, entry.settings(quick), bound, guide).summary()
     return result

@@ -13,8 +13,12 @@ simulate says so. compare/ asks the registry, never an if-chain of names.
 
 from dataclasses import dataclass
 
+from analytic.readings import DEFAULT_READING, PRESETS, reading as check_reading  # the one reading syntax
 from models.height_bound import height_bound
 from models.scenario import Crossing, Drop
+
+__all__ = ["CROSSING_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
+           "check_reading", "checked_model_name", "method_guide", "method_model", "method_name", "reading_of", "model_entry", "model_runner", "model_settings"]
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
@@ -48,31 +52,60 @@ class ModelEntry:
             raise ValueError(f"{self.name}: scenario {type(scenario).__name__}: expected one of {', '.join(offered)}")
         return runner()
 
-    def limit_height(self, params, design_Nm: float, settings, bound=None, guide=None):
+    def limit_height(self, params, design_Nm: float, settings, bound=None, guide=None, run=None):
         """Eq. 18 for this model (analytic/limit.py): the first height that reaches design_Nm and every interval
         where it is exceeded, searched up to `bound` (a HeightBound; default the models' range). A model with its
         own search (a reading of the method) scans its curve; any other is guided by `guide` (default the
-        corrected method's scan of the same case) and confirms every crossing with its own runs."""
+        corrected method's scan of the same case) and confirms every crossing with its own runs, each by
+        `run` (h -> Response: the caller's, to record, reuse or report the runs; default this model's drop)."""
         from analytic.limit import limit_height
 
         bound = height_bound(params) if bound is None else bound
         if self.limit is not None:
             return self.limit(params, design_Nm, settings, bound)
         guide = method_guide(params, design_Nm, bound) if guide is None else guide
-        return limit_height(lambda h: self.simulate(params, h, settings).peak_midspan_moment_Nm, design_Nm, bound,
-                            guide)
+        run = run or (lambda h: self.simulate(params, h, settings))
+        return limit_height(lambda h: run(h).peak_midspan_moment_Nm, design_Nm, bound, guide)
 
 
-GUIDE_MODEL = "analytic[mechanics]"
+def method_name(reading: str) -> str:
+    """The registry's name of a reading of the method: analytic[<reading>]."""
+    return f"analytic[{reading}]"
+
+
+def reading_of(name: str) -> str | None:
+    """The reading of a model name analytic[<reading>], else None."""
+    return name[len("analytic["):-1] if name.startswith("analytic[") and name.endswith("]") else None
+
+
+def checked_model_name(name: str, option: str = "--model") -> str:
+    """A model name in the one syntax (an engine, modal, or analytic[<reading>] with a valid reading); a bare
+    reading, the syntax before it, is read as analytic[<reading>] with a deprecation note on stderr (for one
+    release). A ValueError names a name that is neither."""
+    import sys
+
+    if name in BUILDERS or reading_of(name) is not None:
+        model_entry(name)  # an unknown reading is refused here
+        return name
+    try:
+        check_reading(name)
+    except ValueError:
+        raise ValueError(f"{option} {name!r}: expected a model name: {', '.join(BUILDERS)} or analytic[<reading>] "
+                         f"(a reading in the one reading syntax, e.g. analytic[{DEFAULT_READING}])") from None
+    print(f"note: {option} {name}: a bare reading is deprecated; write {option} {method_name(name)}", file=sys.stderr)
+    return method_name(name)
+
+
+GUIDE_READING = "mechanics"
+GUIDE_MODEL = method_name(GUIDE_READING)
 
 
 def method_guide(params, design_Nm: float, bound=None):
     """The corrected method's scan of M(h) for this case (up to `bound`, default the models' range), as the guide
     of a slow model's limit search."""
-    from analytic import AnalyticModel
     from analytic.limit import Guide
 
-    model = AnalyticModel(params, "mechanics")
+    model = method_model(params, GUIDE_READING)
     return Guide(GUIDE_MODEL, model.peak_midspan_moment_Nm, model.limit_height(design_Nm, bound))
 
 
@@ -131,24 +164,34 @@ def model_entry(name: str) -> ModelEntry:
     """The registry's entry for a model name: an engine, or "analytic[<reading>]"."""
     if name in BUILDERS:
         return BUILDERS[name]()
-    if name.startswith("analytic[") and name.endswith("]"):
-        return _analytic(name[len("analytic["):-1])
+    if reading_of(name) is not None:
+        return _analytic(reading_of(name))
     raise ValueError(f"model {name!r}: expected one of {', '.join(BUILDERS)} or analytic[<reading>]")
 
 
-def engine_settings(name: str, quick: bool = False, **overrides):
+def model_settings(name: str, quick: bool = False, **overrides):
     """The settings of model `name` (quick: coarser, for a fast look; every page made with them says so)."""
     return model_entry(name).settings(quick, **overrides)
 
 
-def engine_runner(name: str, quick: bool = False, **overrides):
-    """A function (params, height_m) -> Response for model `name`."""
+def model_runner(name: str, quick: bool = False, **overrides):
+    """A function (params, height_m) -> Response for model `name` (any: an engine or analytic[<reading>]), with
+    its limit search (runner.limit_height)."""
     entry = model_entry(name)
     settings = entry.settings(quick, **overrides)
     return _Runner(entry, settings)
 
 
-def check_engine_inputs(name: str, params, quick: bool = False) -> None:
+def method_model(params, reading: str, **settings):
+    """The method's own object for a reading (analytic.AnalyticModel: its stages and energy audit, its static
+    state, its M(h) curve) with MethodSettings(**settings), for the studies that audit the method itself; a
+    model's responses and limit heights go through model_runner like every other model's."""
+    from analytic import AnalyticModel, MethodSettings
+
+    return AnalyticModel(params, reading, MethodSettings(**settings))
+
+
+def check_model_inputs(name: str, params, quick: bool = False) -> None:
     """What a model would refuse for this parameter set, raised before any computation (ValueError)."""
     entry = model_entry(name)
     entry.check_inputs(params, entry.settings(quick))
@@ -162,6 +205,6 @@ class _Runner:
     def __call__(self, params, height_m):
         return self.entry.run(params, Drop(height_m), self.settings)
 
-    def limit_height(self, params, design_Nm: float, bound=None, guide=None):
+    def limit_height(self, params, design_Nm: float, bound=None, guide=None, run=None):
         """The entry's limit search (ModelEntry.limit_height) with this runner's settings."""
-        return self.entry.limit_height(params, design_Nm, self.settings, bound, guide)
+        return self.entry.limit_height(params, design_Nm, self.settings, bound, guide, run)

@@ -15,13 +15,13 @@ import tempfile
 from pathlib import Path
 
 from models.cli import (
-    INTERRUPTED, add_parameter_arguments, add_version_argument, argument_parser, fail, interruptible,
+    INTERRUPTED, add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
 )
 from models.errors import ParameterError
 
 from compare.crossing import job as crossing_job
 from compare.jobs import REPORT_NAME, Job
-from compare.registry import ENGINE_NAMES
+from compare.registry import ENGINE_NAMES, checked_model_name, method_name, reading_of
 from compare.report.output import ReportSet
 from compare.report.progress import Progress
 from compare.slab_bridge import job as slab_bridge_job
@@ -42,8 +42,12 @@ def parse_args(argv):
                         "heights of a hinge-jointed slab bridge's load cases (from --slabs); test-plan: the bump-height "
                         "window and what the test identifies; crossing: the truck driving over the block at the "
                         "speeds of test.crossing_speeds_m_s against the stationary drop")
-    parser.add_argument("--engines", type=_engines, default=ENGINE_NAMES, metavar="E1,E2",
-                        help=f"engines to run, of {', '.join(ENGINE_NAMES)} (default: all)")
+    parser.add_argument("--model", action="append", dest="models", default=None, metavar="MODEL",
+                        help=f"a model to run, repeatable, in the registry's names: an engine ({', '.join(ENGINE_NAMES)}) "
+                        "or a reading of the method, analytic[<reading>] (e.g. analytic[consistent,eq16_impact="
+                        "vehicle_at_rest]); a kind not named keeps its default (both engines; the presets' readings)")
+    parser.add_argument("--engines", type=_engines, default=None, metavar="E1,E2",
+                        help="deprecated alias of --model for engines (engines to run, comma-separated)")
     parser.add_argument("--design-moment", type=float, default=None, metavar="M",
                         help="design moment M_s [N m] of Eq. 18, the girder's design live-load moment (overrides "
                         "bridge.design_moment_Nm); without one no limit height is computed")
@@ -68,6 +72,31 @@ def _engines(text):
     return names
 
 
+def _resolve_models(args) -> None:
+    """--model into the studies' engines and readings (the deprecated --engines and --reading as before, with a
+    note); a ParameterError for a name that is no model, a model named twice, or a model given both ways."""
+    if args.engines is not None:
+        print(f"note: --engines is deprecated; write {' '.join(f'--model {e}' for e in args.engines)}", file=sys.stderr)
+    names = [checked_model_name(name) for name in given(args.models, ())]
+    if len(set(names)) != len(names):
+        raise ParameterError(f"--model: {names} names a model twice")
+    readings = [reading_of(name) for name in names if reading_of(name) is not None]
+    engines = tuple(name for name in names if name in ENGINE_NAMES)
+    other = [name for name in names if reading_of(name) is None and name not in ENGINE_NAMES]
+    if other:
+        raise ParameterError(f"--model {other[0]}: runs crossings only (--study crossing runs it with the engines)")
+    if readings and args.readings is not None or engines and args.engines is not None:
+        raise ParameterError("--model with --reading or --engines: give the models one way (--model)")
+    if readings:
+        if "readings" not in STUDIES[args.study].OPTIONS:
+            raise ParameterError(f"--model {method_name(readings[0])}: --study {args.study} chooses its own readings")
+        args.readings = readings
+    elif args.readings is not None:
+        print(f"note: --reading is deprecated; write {' '.join(f'--model {method_name(r)}' for r in args.readings)}",
+              file=sys.stderr)
+    args.engines = engines or args.engines or ENGINE_NAMES
+
+
 def check_output_folder(out: Path) -> None:
     """--out must be a folder (or not exist yet) under folders only, and writable."""
     if out.exists() and not out.is_dir():
@@ -90,6 +119,7 @@ def prepare(args) -> Job:
     ignored = sorted(name for name in others if getattr(args, name) is not None)
     if ignored:
         raise ParameterError(f"--{ignored[0].replace('_', '-')} does not apply to --study {args.study}")
+    _resolve_models(args)
     check_output_folder(args.out)
     if args.design_moment is not None and not (0 < args.design_moment < float("inf")):
         raise ParameterError(f"--design-moment {args.design_moment}: expected a finite moment > 0 N m")

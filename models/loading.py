@@ -267,3 +267,24 @@ def _check_geometry(origins: dict, bridge: Bridge, vehicle: Vehicle, test: BumpT
             f"{origins['test.rear_axle_position_m']}: test.rear_axle_position_m = {rear}: the axles at "
             f"x = {rear} m and x = {front} m must lie on the span [0, {bridge.span_m}] m"
         )
+
+
+def check_values(params: ParameterSet, values) -> dict:
+    """{"section.key": value} checked for ParameterSet.with_values: a known key, a value of its kind (None for an
+    optional one: not given), and the changed set's geometry (as a file's); a ParameterError names the first bad one."""
+    checked = {}
+    for key_path, value in values.items():
+        key = KEYS_BY_PATH.get(key_path)
+        if key is None:
+            raise ParameterError(f"{key_path}: expected a parameter key of models/README.md")
+        if value is None and key.optional:
+            checked[key_path] = None
+            continue
+        checked[key_path] = _checked_value(key, list(value) if isinstance(value, tuple) else value, "with_values")
+    changed = {section: dict(getattr(params, section).__dict__) for section in ("bridge", "vehicle", "test")}
+    for key_path, value in checked.items():
+        section, name = key_path.split(".")
+        changed[section][name] = value
+    origins = {key_path: ("with_values" if key_path in checked else "the parameter set") for key_path in KEYS_BY_PATH}
+    _check_geometry(origins, Bridge(**changed["bridge"]), Vehicle(**changed["vehicle"]), BumpTest(**changed["test"]))
+    return checked

@@ -4,6 +4,7 @@ Geometry: x runs along the span from the pin (x = 0) to the roller (x = l).
 The rear axle stands at x = c, the front axle at x = c + a.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -153,6 +154,20 @@ class ParameterSet:
             raise ParameterError(f"bump height h = {height_m!r} m: expected a finite number in [0, {a}) m "
                                  f"(0 up to the axle spacing vehicle.axle_spacing_m = {a} m)")
         return float(height_m)
+
+    def with_values(self, values: Mapping[str, object], source: str = "varied by the study") -> "ParameterSet":
+        """This set with some "section.key" values replaced, each checked against its key's kind
+        (models/schema.py) and the geometry; their source becomes `source`. A ParameterError names a bad one."""
+        from .loading import check_values
+
+        checked = check_values(self, values)
+        sections = {}
+        for key_path, value in checked.items():
+            section, name = key_path.split(".")
+            sections.setdefault(section, {})[name] = value
+        replaced = {section: dataclasses.replace(getattr(self, section), **changes) for section, changes in sections.items()}
+        sources = dict(self.sources) | {key_path: source for key_path in checked}
+        return dataclasses.replace(self, **replaced, sources=sources)
 
     def values(self) -> dict[str, float | tuple | None]:
         """Flat "section.key" -> value mapping, in schema order."""

@@ -23,20 +23,11 @@ import math
 import numpy as np
 
 from models.contact import contact_events
+from models.errors import EngineError
 from models.response import HISTORIES, Response
 
 BEAM_DAMPING = ("mass_proportional", "stiffness_proportional")
 TIRE_LAWS = ("compression_only", "two_sided")
-
-
-class EngineError(RuntimeError):
-    """An engine failed; the message names the engine and the time it reached."""
-
-    def __init__(self, engine: str, time_s: float, reason: str):
-        super().__init__(f"{engine}: {reason} (simulation reached t = {time_s:.6g} s)")
-        self.engine = engine
-        self.time_s = time_s
-        self.reason = reason
 
 
 def equivalent_beam(params) -> tuple[float, float]:

@@ -29,8 +29,8 @@ def section5():
 
 
 def replaced(params, section, **values):
-    """The parameter set with some values of one section changed."""
-    return dataclasses.replace(params, **{section: dataclasses.replace(getattr(params, section), **values)})
+    """The parameter set with some values of one section changed (ParameterSet.with_values: checked)."""
+    return params.with_values({f"{section}.{name}": value for name, value in values.items()}, "the test")
 
 
 def assert_phi_is_a_beam_of_m_over_phi(simulate, params, settings):
@@ -48,12 +48,12 @@ _ENGINE_RUNS = {}
 
 def engine_drop(engine: str, params, height_m: float, **settings):
     """An engine's drop, run once per test session for the same inputs (tests share the slow runs)."""
-    from compare.registry import engine_runner, engine_settings
+    from compare.registry import model_runner, model_settings
 
-    chosen = engine_settings(engine, **settings)
+    chosen = model_settings(engine, **settings)
     key = (params.name, tuple(params.values().items()), height_m, chosen)
     if key not in _ENGINE_RUNS:
-        _ENGINE_RUNS[key] = engine_runner(engine, **settings)(params, height_m)
+        _ENGINE_RUNS[key] = model_runner(engine, **settings)(params, height_m)
     return _ENGINE_RUNS[key]
 
 

@@ -1,5 +1,6 @@
 """compare/: the one comparison path, the CI guard on the method-vs-engine error, the report end to end."""
 
+import dataclasses
 import json
 import re
 
@@ -16,7 +17,7 @@ from compare.validation.pages import VALIDATION_PAGES
 from models import builtin_parameter_file, load_parameters
 from models.contact import contact_events
 from models.response import Response
-from multibody.common import EngineError
+from models.errors import EngineError
 
 BASELINE_TOLERANCE = 1e-3  # 0.1 percentage point: any real model change moves the error by more
 PARAMS = load_parameters(builtin_parameter_file("tan2017_section41"))
@@ -155,16 +156,18 @@ def test_no_design_moment_means_no_limit_height(quick_report):
 
 
 def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch):
-    real = study_module.engine_runner
+    real = study_module.model_runner
+
+    def broken(params, height_m, settings):
+        raise EngineError("mujoco", 0.123, "forced failure for the test")
 
     def failing(name, quick=False, **overrides):
-        if name == "mujoco":
-            def broken(params, height):
-                raise EngineError("mujoco", 0.123, "forced failure for the test")
-            return broken
-        return real(name, quick, **overrides)
+        runner = real(name, quick, **overrides)
+        if name == "mujoco":  # the registry's runner, its entry's drop failing
+            return dataclasses.replace(runner, entry=dataclasses.replace(runner.entry, simulate=broken))
+        return runner
 
-    monkeypatch.setattr(study_module, "engine_runner", failing)
+    monkeypatch.setattr(study_module, "model_runner", failing)
     code = run_module.main(["--quick", "--heights", "0.2", "--design-moment", "1.2e6", "--out", str(tmp_path)])
     assert code == 1
     data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())

@@ -6,7 +6,6 @@
 4. The engines agree on a crossing of the report.
 """
 
-import dataclasses
 import json
 import math
 
@@ -47,7 +46,7 @@ def _run(name, params, scenario):
 
 @pytest.fixture(scope="module")
 def undamped(section41):
-    return dataclasses.replace(section41, bridge=dataclasses.replace(section41.bridge, damping_ratio=0.0))
+    return section41.with_values({"bridge.damping_ratio": 0.0})
 
 
 @pytest.mark.parametrize("name", CROSSING_MODELS)
@@ -101,8 +100,8 @@ def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, spee
     front wheel's lift-offs within 5 ms."""
     from compare.crossing.study import crossing_case
 
-    params = dataclasses.replace(section41, test=dataclasses.replace(
-        section41.test, obstacle_up_ramp_m=0.6, obstacle_top_m=0.3, obstacle_down_ramp_m=0.0))
+    params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
+                                    "test.obstacle_down_ramp_m": 0.0})
     crossing = crossing_case(params, height_m, speed_km_h / 3.6)
     responses = {name: _run(name, params, crossing) for name in CROSSING_MODELS}
     reference = responses["exudyn"]

@@ -2,7 +2,6 @@
 low block over many links, a smooth slope change rolled over without a zero tire-force sample, and the
 engines' finite pitch against the modal model's linear one."""
 
-import dataclasses
 
 import numpy as np
 import pytest
@@ -25,12 +24,10 @@ def _run(name, params, scenario):
 
 @pytest.fixture(scope="module")
 def vbi_girder(section41):
-    b = section41.bridge
-    bridge = dataclasses.replace(b, span_m=25.0, youngs_modulus_Pa=3.5e10, second_moment_of_area_m4=1.3901,
-                                 density_kg_m3=2500.0, cross_section_area_m2=18358.0 / 2500.0, damping_ratio=0.0,
-                                 distribution_coefficient=1.0)
-    test = dataclasses.replace(section41.test, rear_axle_position_m=12.5)
-    return dataclasses.replace(section41, bridge=bridge, test=test)
+    return section41.with_values({
+        "bridge.span_m": 25.0, "bridge.youngs_modulus_Pa": 3.5e10, "bridge.second_moment_of_area_m4": 1.3901,
+        "bridge.density_kg_m3": 2500.0, "bridge.cross_section_area_m2": 18358.0 / 2500.0, "bridge.damping_ratio": 0.0,
+        "bridge.distribution_coefficient": 1.0, "test.rear_axle_position_m": 12.5})
 
 
 def vbi_crossing(params, ramp: bool) -> Crossing:
@@ -97,8 +94,8 @@ def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m=0.1):
     per wheel, not with a theta^2 effect (0.11 % there)."""
     from compare.crossing.study import crossing_case
 
-    params = dataclasses.replace(section41, test=dataclasses.replace(
-        section41.test, obstacle_up_ramp_m=0.6, obstacle_top_m=0.3, obstacle_down_ramp_m=0.0))
+    params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
+                                    "test.obstacle_down_ramp_m": 0.0})
     crossing = crossing_case(params, height_m, 10 / 3.6)
     modal = _run("modal", params, crossing).peak_midspan_deflection_m
     for name in ("exudyn", "mujoco"):

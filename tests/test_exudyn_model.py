@@ -10,7 +10,7 @@ import pytest
 from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
 
 from analytic.beam import static_state
-from multibody.common import EngineError
+from models.errors import EngineError
 from multibody.exudyn import ExudynSettings, simulate_drop
 from multibody.exudyn.checks import (
     beam_free_decay, beam_natural_frequencies_hz, beam_point_load_deflection_m, simulate_dropped_mass,

@@ -213,7 +213,7 @@ def test_a_design_moment_never_reached_runs_no_engine_beyond_the_bound():
     assert found.status == "not reached" and found.searched_up_to_m == pytest.approx(bound.height_m)
     assert max(heights) <= bound.height_m and len(heights) == found.evaluations <= 6
     done = subprocess.run([sys.executable, "-m", "compare.limit", "--params", str(SHORT), "--design-moment", "1e9",
-                           "--model", "mechanics", "--json"], capture_output=True, text=True)
+                           "--model", "analytic[mechanics]", "--json"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     method = json.loads(done.stdout)["limits"]["analytic[mechanics]"]
     assert method["text"] == f"not reached up to h = {bound.height_m:.3g} m" and "pitch" in method["bound_reason"]
@@ -233,3 +233,18 @@ def test_a_tornado_end_on_another_branch_is_flagged():
     assert not moved_branch(base, result((0.17, 0.22), (0.27, 1.0)))
     assert moved_branch(base, result((0.28, 1.0)))
     assert moved_branch(base, result((0.10, 0.12), (0.16, 0.22), (0.27, 1.0)))
+
+
+def test_compare_limit_names_models_in_the_one_syntax(capsys):
+    """--model takes the registry's names; a bare reading (the syntax before) still works for one release, with a
+    deprecation note naming the new spelling; a crossing-only model and an unknown name are refused by name."""
+    from compare.limit import main
+
+    code = main(["--params", str(SHORT), "--design-moment", "1e9", "--model", "mechanics", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0 and "write --model analytic[mechanics]" in captured.err
+    assert list(json.loads(captured.out)["limits"]) == ["analytic[mechanics]"]
+    for name, message in (("modal", "runs crossings only"), ("ansys", "expected a model name")):
+        with pytest.raises(SystemExit) as stop:
+            main(["--params", str(SHORT), "--design-moment", "1e9", "--model", name])
+        assert stop.value.code == 2 and message in capsys.readouterr().err

@@ -12,7 +12,7 @@ from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
 
 from analytic.beam import static_state
 from multibody.mujoco import MujocoSettings, simulate_drop
-from multibody.common import EngineError
+from models.errors import EngineError
 from multibody.mujoco.model import CONTACT_IMPEDANCE
 from multibody.mujoco.checks import (
     beam_modes, beam_natural_frequencies_hz, beam_point_load_deflection_m, resting_on_contact,
@@ -107,8 +107,8 @@ def test_undamped_chain_at_a_fine_step_passes_the_stability_check(section41):
 def test_short_stiff_undamped_girder_gets_a_stable_step(section41):
     """12 m light girder, damping 0: the default largest step (0.25 ms) is unstable for the default chain; the
     model halves it and says so."""
-    light = replaced(replaced(section41, "bridge", span_m=12.0, density_kg_m3=1000.0, damping_ratio=0.0),
-                     "test", rear_axle_position_m=6.0)
+    light = section41.with_values({"bridge.span_m": 12.0, "bridge.density_kg_m3": 1000.0, "bridge.damping_ratio": 0.0,
+                                   "test.rear_axle_position_m": 6.0})
     with pytest.raises(EngineError, match="unstable"):
         simulate_drop(light, 0.2, MujocoSettings(step_s=MujocoSettings().max_step_s, duration_s=0.01))
     response = simulate_drop(light, 0.2, MujocoSettings(duration_s=0.3))

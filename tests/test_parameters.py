@@ -139,3 +139,18 @@ def test_bump_height_check_names_the_limit(section41):
     for bad in (-0.01, 4.27, float("nan"), "0.2"):
         with pytest.raises(ParameterError, match=r"expected a finite number in \[0, 4\.27\) m"):
             section41.check_bump_height(bad)
+
+
+def test_with_values_replaces_checked_values_and_names_a_bad_one(section41):
+    """ParameterSet.with_values: the one way a study varies a parameter; each value checked by its key's kind
+    and the changed set's geometry, its source recorded; the set it came from unchanged."""
+    changed = section41.with_values({"bridge.damping_ratio": 0.0, "test.rear_axle_position_m": 2.0}, "a study")
+    assert changed.bridge.damping_ratio == 0.0 and changed.test.rear_axle_position_m == 2.0
+    assert changed.sources["bridge.damping_ratio"] == "a study" and section41.bridge.damping_ratio != 0.0
+    for values, message in (({"bridge.damping_ratio": 1.0}, "bridge.damping_ratio = 1.0"),
+                            ({"bridge.span_m": 5.0}, "must lie on the span"),
+                            ({"bridge.spam_m": 5.0}, "bridge.spam_m: expected a parameter key"),
+                            ({"test.bump_heights_m": 0.1}, "expected a non-empty list of numbers"),
+                            ({"bridge.design_moment_envelope": "linear"}, "expected one of")):
+        with pytest.raises(ParameterError, match=re.escape(message)):
+            section41.with_values(values)

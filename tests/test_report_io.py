@@ -79,7 +79,7 @@ def test_file_modes_follow_the_umask(user_report):
 def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
     from compare.run import main
 
-    done = run_in_process(main, "--quick", "--engines", "exudyn", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
+    done = run_in_process(main, "--quick", "--model", "exudyn", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
                           "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
@@ -117,6 +117,12 @@ INPUT_ERRORS = {
     "height twice": (lambda t: ["--heights", "0.2,0.2"], "given twice"),
     "height at the axle spacing": (lambda t: ["--heights", "4.27"], "vehicle.axle_spacing_m"),
     "bad reading": (lambda t: ["--reading", "paper,eq16_impact=bouncy"], "eq16_impact = 'bouncy'"),
+    "bad model reading": (lambda t: ["--model", "analytic[paper,eq16_impact=bouncy]"], "eq16_impact = 'bouncy'"),
+    "no such model": (lambda t: ["--model", "ansys"], "--model 'ansys': expected a model name"),
+    "model twice": (lambda t: ["--model", "exudyn", "--model", "exudyn"], "names a model twice"),
+    "model both ways": (lambda t: ["--model", "exudyn", "--engines", "mujoco"], "give the models one way"),
+    "modal in a drop": (lambda t: ["--model", "modal"], "runs crossings only"),
+    "reading in a test plan": (lambda t: ["--study", "test-plan", "--model", "analytic[paper]"], "chooses its own readings"),
     "negative design moment": (lambda t: ["--design-moment", "-1"], "--design-moment -1.0"),
     "slab width text": (lambda t: ["--study", "slab-bridge", "--slabs", _slabs(t, 'width_m = { value = 1.25', 'width_m = { value = "wide"')],
                         "slabs.width_m = 'wide' is not a number"),
@@ -197,7 +203,7 @@ def manifest_is_whole(folder: Path) -> dict:
     return manifest
 
 
-FAST = ["--quick", "--engines", "exudyn", "--heights", "0.2"]
+FAST = ["--quick", "--model", "exudyn", "--heights", "0.2"]
 
 
 def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):

@@ -123,7 +123,7 @@ def test_bad_slab_file_names_file_and_key(tmp_path):
 
 
 def test_slab_study_report_quick(tmp_path):
-    code = run_module.main(["--study", "slab-bridge", "--quick", "--engines", "exudyn", "--phi-definition", "wheel_lines",
+    code = run_module.main(["--study", "slab-bridge", "--quick", "--model", "exudyn", "--phi-definition", "wheel_lines",
                             "--out", str(tmp_path)])
     assert code == 0
     folder = tmp_path / "bump_audit_slab_bridge"

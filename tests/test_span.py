@@ -1,13 +1,13 @@
 """The whole span: stations, span outputs of every model, the design envelope, Eq. 18 at every section,
 the animation."""
 
-import dataclasses
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from analytic.beam import static_state
+from conftest import replaced
 from compare.report.animation import write_animation
 from compare.registry import ENGINE_NAMES, model_entry
 from compare.validation.span_results import critical_limit, critical_section
@@ -61,7 +61,7 @@ def fake_response(stations, moments):
 
 
 def with_bridge(params, **values):
-    return dataclasses.replace(params, bridge=dataclasses.replace(params.bridge, **values))
+    return replaced(params, "bridge", **values)
 
 
 def test_the_critical_section_is_where_the_ratio_is_largest_not_mid_span(section41):

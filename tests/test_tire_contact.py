@@ -13,7 +13,8 @@ from conftest import EVENT_TIME_S, assert_same_events, engine_drop, replaced
 
 from models.contact import contact_events
 from models.response import Response
-from multibody.common import EngineError, engine_response
+from models.errors import EngineError
+from multibody.common import engine_response
 from multibody.exudyn import ExudynSettings
 from multibody.exudyn import simulate_drop as exudyn_drop
 from multibody.exudyn.model import MAX_STEP_S, STEPS_PER_CONTACT_PERIOD, contact_period_s

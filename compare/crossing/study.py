@@ -13,14 +13,13 @@ conservative at a speed when the drop's peak moment is at least the crossing's (
 
 from dataclasses import dataclass
 
-from analytic import AnalyticModel
 from models import interrupts
 from models.errors import ParameterError
 from models.scenario import Crossing, Drop, Obstacle
-from multibody.common import EngineError
+from models.errors import EngineError
 
 from compare.flags import contact_flags, disagreement_flags, failure_flags
-from compare.registry import ENGINE_NAMES, model_entry
+from compare.registry import ENGINE_NAMES, GUIDE_MODEL, model_entry, model_runner
 
 START_CLEARANCE_M = 1.0
 RING_DOWN_S = 2.0
@@ -178,7 +177,7 @@ def _drop_limits(inputs, progress, failures) -> dict:
     if inputs.design_moment_Nm is None:
         return {"design_moment_Nm": None, "text": "no design moment: no limit height (peak moments are shown)"}
     progress("stationary drop: the corrected method's limit height")
-    found = AnalyticModel(inputs.params, "mechanics").limit_height(inputs.design_moment_Nm)
+    found = model_runner(GUIDE_MODEL).limit_height(inputs.params, inputs.design_moment_Nm)
     return {"design_moment_Nm": inputs.design_moment_Nm, "source": inputs.design_moment_source,
             "analytic[mechanics]": found.summary()}
 

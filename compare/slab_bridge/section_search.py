@@ -15,14 +15,14 @@ h_lim = ((M_s - M_0) / D)^2 from one response: the same number the first-crossin
 finds (a test checks it), three orders faster.
 """
 
-import dataclasses
 import itertools
 
 import numpy as np
 
-from analytic import AnalyticModel
 from models.distribution import PHI_DEFINITIONS
 from models.slab_bridge import HollowSlab
+
+from compare.registry import method_model
 
 SEARCH_READING = "paper"
 
@@ -40,14 +40,14 @@ def sections(search) -> list[HollowSlab]:
 
 def with_section(params, slab: HollowSlab, phi: float):
     """The girder of one slab of this section, carrying phi of the vehicle."""
-    bridge = dataclasses.replace(params.bridge, second_moment_of_area_m4=slab.second_moment_of_area_m4,
-                                 cross_section_area_m2=slab.area_m2, distribution_coefficient=phi)
-    return dataclasses.replace(params, bridge=bridge)
+    return params.with_values({"bridge.second_moment_of_area_m4": slab.second_moment_of_area_m4,
+                               "bridge.cross_section_area_m2": slab.area_m2, "bridge.distribution_coefficient": phi},
+                              "the section search's slab")
 
 
 def root_law_limit_height_m(params, design_Nm: float) -> float | None:
     """h_lim of the paper reading by M(h) = M_0 + D sqrt(h); None if M_s <= M_0 (exceeded at rest)."""
-    model = AnalyticModel(params, SEARCH_READING)
+    model = method_model(params, SEARCH_READING)
     static = model.static_midspan()[1]
     per_root = model.peak_midspan_moment_Nm(1.0) - static
     if design_Nm <= static:

@@ -14,15 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic import AnalyticModel, practical_limit_height_m
-from analytic.limit import limit_height
-from analytic.readings import DEFAULT_READING
+from analytic import practical_limit_height_m
 from models.distribution import PHI_DEFINITIONS
 from models.height_bound import height_bound
 from models.slab_bridge import influence_matrix
 
 from compare.flags import contact_flags
-from compare.registry import check_engine_inputs, engine_runner, method_guide
+from compare.registry import DEFAULT_READING, check_model_inputs, method_guide, method_model, method_name, model_runner
 from compare.slab_bridge.section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
@@ -53,12 +51,13 @@ class SlabInputs:
         for definition in self.phi_definitions:
             for phi in self.bridge.coefficients(self.params, definition).values():
                 for name in self.engines:
-                    check_engine_inputs(name, with_phi(self.params, phi), self.quick)
+                    check_model_inputs(name, with_phi(self.params, phi), self.quick)
         return self
 
 
 def with_phi(params, phi: float):
-    return dataclasses.replace(params, bridge=dataclasses.replace(params.bridge, distribution_coefficient=phi))
+    """The girder carrying phi of the vehicle."""
+    return params.with_values({"bridge.distribution_coefficient": phi}, "the study's phi")
 
 
 def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
@@ -66,7 +65,7 @@ def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
 
     Runs in a worker process; failures come back as text.
     """
-    run = engine_runner(engine, quick)
+    run = model_runner(engine, quick)
     responses = {}
 
     def response(h):
@@ -79,8 +78,7 @@ def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
         for h in CURVE_HEIGHTS_M:
             if h <= bound.height_m:
                 response(h)
-        found = limit_height(lambda h: response(h).peak_midspan_moment_Nm, design_Nm, bound,
-                             method_guide(params, design_Nm, bound))
+        found = run.limit_height(params, design_Nm, bound, method_guide(params, design_Nm, bound), run=response)
         at_limit = response(found.height_m) if found.reached else None
     except Exception as error:  # an engine or search failure is reported, not raised
         return {"error": f"{engine}: {error}"}
@@ -89,7 +87,7 @@ def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
 
 
 def method_case(params, design_Nm: float, reading: str) -> dict:
-    model = AnalyticModel(params, reading)
+    model = method_model(params, reading)
     found = model.limit_height(design_Nm)
     at_limit = model.run(found.height_m) if found.reached else None
     curve = [(float(h), model.peak_midspan_moment_Nm(float(h))) for h in METHOD_CURVE_HEIGHTS_M]
@@ -286,5 +284,6 @@ def _fit(points) -> dict | None:
 
 def method_sensitivity(params, design) -> dict:
     """The method's limit height against phi (default reading; None where not reached)."""
-    heights = [AnalyticModel(with_phi(params, phi)).limit_height(design).height_m for phi in SENSITIVITY_PHI]
+    method = model_runner(method_name(DEFAULT_READING))
+    heights = [method.limit_height(with_phi(params, phi), design).height_m for phi in SENSITIVITY_PHI]
     return {"phi": list(SENSITIVITY_PHI), "limit_height_m": heights}

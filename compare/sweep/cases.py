@@ -16,7 +16,7 @@ from pathlib import Path
 
 from models.scenario import Drop
 
-from compare.registry import model_entry
+from compare.registry import DEFAULT_READING, method_model, model_entry
 
 COST_S = {"analytic": 0.15, "exudyn": 0.18, "mujoco": 0.5}  # s: one drop (engines), one limit scan (analytic)
 ENGINE_LIMIT_EVALUATIONS = 11  # drops per engine limit search guided by the corrected method (the shipped sweep:
@@ -31,8 +31,6 @@ def derived_groups(params) -> dict[str, float]:
     against the girder's f_1; phi: the distribution coefficient; static_deflection_m: the girder's mid-span
     deflection under the vehicle at rest (h / it is each record's height_over_static_deflection).
     """
-    from analytic import AnalyticModel
-
     b, v = params.bridge, params.vehicle
     series = sum(k_t * k_a / (k_t + k_a) for k_t, k_a in ((v.front_suspension_stiffness_N_m, v.front_tire_stiffness_N_m),
                                                        (v.rear_suspension_stiffness_N_m, v.rear_tire_stiffness_N_m)))
@@ -40,7 +38,7 @@ def derived_groups(params) -> dict[str, float]:
     return {"mass_ratio": b.distribution_coefficient * v.total_mass_kg / (b.mass_per_length_kg_m * b.span_m),
             "frequency_ratio": body / (b.natural_frequency_rad_s(1) / (2 * math.pi)),
             "phi": b.distribution_coefficient,
-            "static_deflection_m": AnalyticModel(params).static_midspan()[0]}
+            "static_deflection_m": method_model(params, DEFAULT_READING).static_midspan()[0]}
 
 
 def design_moment_Nm(case, params) -> float:
@@ -49,9 +47,7 @@ def design_moment_Nm(case, params) -> float:
     if case.design_moment_Nm is not None:
         return case.design_moment_Nm
     if case.design_moment_over_static is not None:
-        from analytic import AnalyticModel
-
-        return case.design_moment_over_static * AnalyticModel(params).static_midspan()[1]
+        return case.design_moment_over_static * method_model(params, DEFAULT_READING).static_midspan()[1]
     if params.bridge.design_moment_Nm is None:
         raise ValueError("bridge.design_moment_Nm: missing; the limit height needs a design moment")
     return params.bridge.design_moment_Nm

@@ -9,8 +9,9 @@ the share of its modal kinetic energy in the girder's coordinates.
 
 import numpy as np
 
-from analytic import AnalyticModel, MethodSettings
 from analytic.system import BOTH_IN_CONTACT, VEHICLE_DOFS
+
+from compare.registry import GUIDE_READING, method_model
 
 MODES = 20
 
@@ -29,7 +30,7 @@ def bare_bridge_modes(params, count: int = 3, law: str = "mass_proportional") ->
 
 def coupled_modes(params, mode_count: int = MODES) -> list[dict]:
     """Every oscillating mode of the truck standing on the bridge: frequency, damping ratio, girder share."""
-    model = AnalyticModel(params, "mechanics", MethodSettings(mode_count=mode_count))
+    model = method_model(params, GUIDE_READING, mode_count=mode_count)
     system = model.system
     eigenvalues, vectors = np.linalg.eig(system.configuration(BOTH_IN_CONTACT).state_matrix)
     n = system.size

@@ -4,7 +4,7 @@ from models.cli import DEFAULT_PARAMETER_SET, given, parameters_from_args, posit
 from models.errors import ParameterError
 
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
-from compare.registry import check_engine_inputs
+from compare.registry import check_model_inputs
 from compare.report.parameters import parameter_rows
 from compare.test_plan.pages import PLAN_PAGES
 from compare.test_plan.planning import PlanInputs
@@ -40,7 +40,7 @@ def prepare(args) -> Job:
     margin = given(args.margin, 1.0)
     if not 0 < margin <= 1:
         raise ParameterError(f"--margin {margin}: expected a number in (0, 1]")
-    check_engine_inputs(args.engines[0], params, args.quick)
+    check_model_inputs(args.engines[0], params, args.quick)
     inputs = PlanInputs(params, sensor, engine=args.engines[0], design_moment_Nm=design, design_moment_source=source,
                         margin=margin, quick=args.quick)
     return Job(NAME, params, inputs, args.out, f"{REPORT_NAME}_test_plan", params.files)

@@ -18,12 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic import AnalyticModel, MethodSettings
 from models.height_bound import height_bound
 
 from compare.test_plan.coupled_modes import bare_bridge_modes, bridge_mode, coupled_modes, second_bridge_mode
 from compare.test_plan.sensing import ANTI_ALIAS_FRACTION
-from compare.registry import engine_runner
+from compare.registry import GUIDE_MODEL, model_runner
 from compare.flags import contact_flags
 from compare.test_plan.identification import era, nearest, ssi_cov
 from compare.test_plan.sensing import Criterion, SensorModel
@@ -67,9 +66,10 @@ def record_modes(params, sampling_rate_Hz: float) -> int:
 def method_record(inputs: PlanInputs, height_m: float):
     """The corrected method's response with the station accelerations, at NATIVE_RATE_FACTOR fs."""
     fs = inputs.sensor.sampling_rate_Hz
-    settings = MethodSettings(mode_count=record_modes(inputs.params, fs), output_step_s=1.0 / (NATIVE_RATE_FACTOR * fs),
-                              duration_s=2.0 + inputs.sensor.record_length_s, acceleration_stations_m=inputs.stations())
-    return AnalyticModel(inputs.params, "mechanics", settings).run(height_m)
+    run = model_runner(GUIDE_MODEL, mode_count=record_modes(inputs.params, fs),
+                       output_step_s=1.0 / (NATIVE_RATE_FACTOR * fs), duration_s=2.0 + inputs.sensor.record_length_s,
+                       acceleration_stations_m=inputs.stations())
+    return run(inputs.params, height_m)
 
 
 def window_start_s(response) -> float:
@@ -182,7 +182,7 @@ def run_test_plan(inputs: PlanInputs, limit_height_m: float | None, progress) ->
 def engine_confirmation(inputs: PlanInputs, height_m: float, target_Hz: float) -> dict:
     """One engine's record at the test height, identified (noise-free) by ERA and SSI-cov."""
     duration = 2.0 + inputs.sensor.record_length_s
-    run = engine_runner(inputs.engine, inputs.quick, duration_s=duration, acceleration_stations_m=inputs.stations())
+    run = model_runner(inputs.engine, inputs.quick, duration_s=duration, acceleration_stations_m=inputs.stations())
     response = run(inputs.params, height_m)
     signals = window(response, inputs)
     fs = inputs.sensor.sampling_rate_Hz

@@ -1,6 +1,6 @@
 """The test-plan study end to end: the limit height, the window, what the test identifies, the tornado."""
 
-from compare.registry import engine_runner, method_guide
+from compare.registry import model_runner, method_guide
 from compare.test_plan.planning import run_test_plan
 from compare.test_plan.tornado import tornado
 
@@ -13,7 +13,7 @@ def verified_limit(inputs, progress) -> dict:
     guide = method_guide(inputs.params, design)
     method = guide.scan
     progress(f"test plan: {inputs.engine} limit-height search (guided by the corrected method)")
-    engine = engine_runner(inputs.engine, inputs.quick).limit_height(inputs.params, design, guide=guide)
+    engine = model_runner(inputs.engine, inputs.quick).limit_height(inputs.params, design, guide=guide)
     chosen = engine if engine.reached else method
     return {"height_m": chosen.height_m, "by": inputs.engine if engine.reached else "analytic[mechanics]",
             "mechanics": method.summary(), "engine": engine.summary(), "text": chosen.text()}

@@ -6,11 +6,9 @@ are confirmed by one engine. RANGES are this suite's statement of typical uncert
 before a test, not data of any bridge: (low, high) multipliers of the input's value.
 """
 
-import dataclasses
 
-from analytic import AnalyticModel
 
-from compare.registry import engine_runner
+from compare.registry import GUIDE_MODEL, model_runner
 
 RANGES = {
     "bridge.distribution_coefficient": (0.8, 1.2),
@@ -32,7 +30,7 @@ def varied(params, key: str, factor: float):
         value = min(value, 0.99)
     if key == "test.rear_axle_position_m":
         value = min(value, params.bridge.span_m - params.vehicle.axle_spacing_m - 1e-3)
-    return dataclasses.replace(params, **{section: dataclasses.replace(getattr(params, section), **{name: value})})
+    return params.with_values({key: value}, f"the tornado's {key} x {factor:g}")
 
 
 def tornado(params, design_Nm: float, engine: str | None = None, quick: bool = False) -> dict:
@@ -42,14 +40,15 @@ def tornado(params, design_Nm: float, engine: str | None = None, quick: bool = F
     are not each other's nearest up-crossings moved to another branch of a non-monotonic M(h): its bar is
     flagged (moved_branch), since its swing is a jump, not a sensitivity.
     """
-    base_scan = AnalyticModel(params, "mechanics").limit_height(design_Nm)
+    method = model_runner(GUIDE_MODEL)
+    base_scan = method.limit_height(params, design_Nm)
     base = base_scan.height_m
     bars = []
     for key, (low, high) in RANGES.items():
         ends, moved = [], []
         for factor in (low, high):
             case, moment = _case(params, design_Nm, key, factor)
-            found = AnalyticModel(case, "mechanics").limit_height(moment)
+            found = method.limit_height(case, moment)
             ends.append(found.height_m)
             moved.append(moved_branch(base_scan, found))
         swing = None if None in ends else abs(ends[1] - ends[0])
@@ -83,7 +82,7 @@ def moved_branch(base, found) -> bool:
 
 def confirm(params, design_Nm: float, bar: dict, engine: str, quick: bool) -> dict:
     """The widest bar's two ends by an engine's limit search (guided by the corrected method)."""
-    run = engine_runner(engine, quick)
+    run = model_runner(engine, quick)
     ends = []
     for factor in (bar["low"], bar["high"]):
         case, moment = _case(params, design_Nm, bar["input"], factor)

@@ -2,9 +2,9 @@
 
 import argparse
 
-from analytic import PRESETS, reading as build_reading
 from models.cli import DEFAULT_PARAMETER_SET, given, parameters_from_args
 
+from compare.registry import PRESETS, check_reading
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
 from compare.report.animation import FRAME_STEP_S, write_animation
 from compare.report.output import write_csv
@@ -20,8 +20,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--heights", type=_heights, default=None, metavar="H1,H2",
                         help="bump heights [m] (default: the parameter file's test.bump_heights_m)")
     parser.add_argument("--reading", action="append", dest="readings", default=None, metavar="READING",
-                        help=f"a reading of the method, repeatable (default: the presets {', '.join(PRESETS)}), in the "
-                        "one reading syntax, e.g. --reading consistent,eq16_impact=vehicle_at_rest")
+                        help=f"deprecated alias of --model analytic[READING] (default: the presets {', '.join(PRESETS)})")
     parser.add_argument("--max-height", type=float, default=None, metavar="H",
                         help="upper end of the limit-height search [m] (default and largest: the models' range, "
                         "a sin(0.245 rad), where the initial pitch leaves the linear half-car)")
@@ -44,7 +43,7 @@ def prepare(args) -> Job:
     params = parameters_from_args(args, exit_on_error=False)
     readings = tuple(given(args.readings, PRESETS))
     for spec in readings:
-        build_reading(spec)
+        check_reading(spec)
     design, source = design_moment(args, params)
     inputs = StudyInputs(params, given(args.heights, params.test.bump_heights_m), args.engines, readings, args.quick,
                          design, source, args.max_height).check()

@@ -9,12 +9,10 @@ limit height is computed and the report says so; nothing is invented.
 
 import numpy as np
 
-from analytic.limit import Guide, limit_height
-from analytic.readings import DEFAULT_READING
 from models import interrupts
-from multibody.common import EngineError
+from models.errors import EngineError
 
-from compare.registry import GUIDE_MODEL, method_guide
+from compare.registry import DEFAULT_READING, method_guide, method_model, method_name
 
 CURVE_POINTS = 11  # the method's peak moment against h: 0 .. the largest run height x CURVE_SPAN
 CURVE_SPAN = 2.0
@@ -24,13 +22,9 @@ def limit_heights(study) -> dict:
     """{model: LimitHeight summary} for every method reading and engine (engine: None if it failed); every
     engine's search is guided by the corrected method's scan of the same case."""
     design, bound = study.inputs.design_moment_Nm, study.inputs.bound
-    scans = {f"analytic[{name}]": model.limit_height(design, bound) for name, model in study.method.items()}
-    result = {name: found.summary() for name, found in scans.items()}
-    guide = None
-    if study.engines:
-        corrected = scans.get(GUIDE_MODEL)
-        guide = (Guide(GUIDE_MODEL, study.method["mechanics"].peak_midspan_moment_Nm, corrected) if corrected
-                 else method_guide(study.params, design, bound))
+    result = {name: study.models[name].limit_height(study.params, design, bound).summary()
+              for name in map(method_name, study.readings)}
+    guide = method_guide(study.params, design, bound) if study.engines else None
     for engine in study.engines:
         result[engine] = engine_limit_height(study, engine, design, bound, guide)
     return result
@@ -40,15 +34,15 @@ def engine_limit_height(study, engine: str, design_Nm: float, bound, guide):
     """The engine's LimitHeight summary, with the linear-tire flags of the run nearest the limit."""
     tire_flags = {}
 
-    def peak(h):
-        response = study.run_engine(engine, study.params, h, purpose="limit-height search")
-        if response is None:
+    def response(h):
+        found = study.run_model(engine, study.params, h, purpose="limit-height search")
+        if found is None:
             raise EngineError(engine, 0.0, f"failed during the limit-height search at h = {h:.4g} m")
-        tire_flags[h] = response.contact.outside_linear_range()
-        return response.peak_midspan_moment_Nm
+        tire_flags[h] = found.contact.outside_linear_range()
+        return found
 
     try:
-        found = limit_height(peak, design_Nm, bound, guide)
+        found = study.models[engine].limit_height(study.params, design_Nm, bound, guide, run=response)
     except EngineError as error:
         interrupts.raise_if_requested(error)
         study.failures.append({"engine": engine, "height_m": None, "purpose": "limit-height search", "error": str(error)})
@@ -98,8 +92,10 @@ def moment_curves(study) -> dict:
     """Peak mid-span moment against h: every method reading on a grid, every engine at its run heights."""
     grid = np.linspace(0.0, CURVE_SPAN * max(study.heights), CURVE_POINTS)
     grid = grid[grid <= study.inputs.bound.height_m]
-    curves = {f"analytic[{name}]": [[float(h), model.peak_midspan_moment_Nm(float(h))] for h in grid]
-              for name, model in study.method.items()}
+    curves = {}
+    for reading in study.readings:
+        model = method_model(study.params, reading, span_outputs=True)
+        curves[method_name(reading)] = [[float(h), model.peak_midspan_moment_Nm(float(h))] for h in grid]
     for engine in study.engines:
-        curves[engine] = [[h, r.peak_midspan_moment_Nm] for h, r in study.engine[engine].items() if r is not None]
+        curves[engine] = [[h, r.peak_midspan_moment_Nm] for h, r in study.runs[engine].items() if r is not None]
     return curves

@@ -1,13 +1,12 @@
 """The audit of the method itself: modal convergence, energy, the corrections one at a time, each reading's effect."""
 
-from analytic import AnalyticModel, MethodSettings
-from analytic.readings import CHOICES, DEFAULT_READING, reading as build_reading
+from analytic.readings import CHOICES
 
-from compare.validation.errors import compare_peaks
 from compare.keys import height_key
+from compare.registry import DEFAULT_READING, check_reading, method_model, method_name, model_runner, model_settings
+from compare.validation.errors import compare_peaks
 
 CONVERGENCE_MODES = (2, 3, 5, 7, 10, 15, 20, 30, 40)
-CONVERGED = 1e-3  # a reading's peak moment is "converged" if it moves less than 0.1 % from n = 20 to 40
 CORRECTION_STEPS = (  # from the consistent reading to the method done as mechanics, one change at a time
     ("consistent: Eqs. 9-10 corrected, plastic impact", ""),
     ("+ no impulse at landing", "eq16_impact=continuous"),
@@ -22,7 +21,7 @@ ASSUMPTIONS = (  # what the code assumes for every bridge (case-specific assumpt
     ("Sign convention", "Eqs. 6-7", "all displacements down from the static equilibrium; pitch positive rear-down"),
     ("Error base", "-", "a source's 'FEM larger by' has no base: both (method - engine)/engine and "
      "(engine - method)/method are given"),
-    ("Mode count", "Eq. 3", f"n = {MethodSettings.mode_count} modes (modal convergence page)"),
+    ("Mode count", "Eq. 3", f"n = {model_settings(method_name(DEFAULT_READING)).mode_count} modes (modal convergence page)"),
     ("Design moment", "Eq. 18", "compared with the vehicle-induced moment (static + dynamic), the girder's "
      "self-weight excluded: the girder's design live-load moment"),
     ("Engine beam damping", "Eq. 1", "both engines mass-proportional (Eq. 1's C dy/dt, as the method's eq5_damping "
@@ -40,7 +39,7 @@ def modal_convergence(study) -> dict:
     """Peak deflection and moment of every reading against the mode count n."""
     result = {"modes": list(CONVERGENCE_MODES), "readings": {}}
     for name in study.readings:
-        models = [AnalyticModel(study.params, name, MethodSettings(mode_count=n)) for n in CONVERGENCE_MODES]
+        models = [method_model(study.params, name, mode_count=n) for n in CONVERGENCE_MODES]
         by_height = {}
         for h in study.heights:
             runs = [model.run(h) for model in models]
@@ -54,8 +53,8 @@ def modal_convergence(study) -> dict:
 
 def energy_audit(study) -> list[dict]:
     """Drop energy, kinetic energy at landing and after stage II, per reading and height [J]."""
-    return [{"reading": name, "height_m": h, **model.energy_audit(h)}
-            for name, model in study.method.items() for h in study.heights]
+    models = {name: method_model(study.params, name, span_outputs=True) for name in study.readings}
+    return [{"reading": name, "height_m": h, **model.energy_audit(h)} for name, model in models.items() for h in study.heights]
 
 
 def correction_ladder(study) -> list[dict]:
@@ -63,11 +62,11 @@ def correction_ladder(study) -> list[dict]:
     rows, spec = [], "consistent"
     for label, change in CORRECTION_STEPS:
         spec = f"{spec},{change}" if change else spec
-        model = AnalyticModel(study.params, spec)
+        run = model_runner(method_name(spec))
         for h in study.heights:
-            response = model.run(h)
+            response = run(study.params, h)
             errors = {e: compare_peaks(response, r)[0].method_error
-                      for e, r in ((e, study.engine[e][h]) for e in study.engines) if r is not None}
+                      for e, r in ((e, study.runs[e][h]) for e in study.engines) if r is not None}
             rows.append({"step": label, "reading": spec, "height_m": h,
                          "peak_deflection_m": response.peak_midspan_deflection_m,
                          "peak_moment_Nm": response.peak_midspan_moment_Nm, "deflection_error": errors})
@@ -82,11 +81,11 @@ def audit_rows(study) -> list[dict]:
         for option, description in choice.options.items():
             needed = "".join(f",{other}={value}" for other, value in choice.needs(option).items())
             spec = f"{DEFAULT_READING}{needed},{choice.name}={option}"
-            model = AnalyticModel(study.params, spec)
-            peaks = {height_key(h): model.run(h).peak_midspan_deflection_m for h in study.heights}
+            run = model_runner(method_name(spec))
+            peaks = {height_key(h): run(study.params, h).peak_midspan_deflection_m for h in study.heights}
             rows.append({
                 "choice": choice.name, "equation": choice.equation, "issue": choice.issue, "option": option,
-                "description": description, "is_paper": option == getattr(build_reading(DEFAULT_READING), choice.name),
+                "description": description, "is_paper": option == getattr(check_reading(DEFAULT_READING), choice.name),
                 "reading": spec, "peak_deflection_m": peaks,
                 "change_vs_paper": {height_key(h): peaks[height_key(h)] / baseline[h] - 1 for h in study.heights},
             })

@@ -5,18 +5,17 @@ the JSON written beside the PDF holds every figure in it. Nothing here is specif
 a paper: a source's claims enter only through the parameter file's [reference] table.
 """
 
-import dataclasses
 import time
 from dataclasses import dataclass
 
-from analytic import AnalyticModel, MethodSettings
-from analytic.readings import DEFAULT_READING
 from models import interrupts
 from models.height_bound import height_bound
-from multibody.common import EngineError
+from models.errors import EngineError
 
 from compare.report.progress import Progress
-from compare.registry import check_engine_inputs, engine_runner, model_entry
+from compare.registry import (
+    DEFAULT_READING, GUIDE_MODEL, check_model_inputs, method_model, method_name, model_entry, model_runner,
+)
 from compare.validation.errors import claim_verdict, compare_peaks
 from compare.flags import (
     contact_flags, convergence_flags, disagreement_flags, failure_flags, integrator_flags, limit_flags,
@@ -55,7 +54,7 @@ class StudyInputs:
         if len(set(self.heights_m)) != len(self.heights_m):
             raise ValueError(f"heights {list(self.heights_m)}: each height once, please")
         for name in self.engines:
-            check_engine_inputs(name, self.params, self.quick)
+            check_model_inputs(name, self.params, self.quick)
         height_bound(self.params, self.max_height_m)
         return self
 
@@ -65,31 +64,34 @@ class StudyInputs:
         return height_bound(self.params, self.max_height_m)
 
 
-def with_damping(params, damping_ratio: float):
-    return dataclasses.replace(params, bridge=dataclasses.replace(params.bridge, damping_ratio=damping_ratio))
-
-
 class Study:
-    """Runs the models once each and keeps their responses for every section."""
+    """Runs every model once at each height, through the registry, and keeps the responses for every section.
+
+    models: {name: runner} (the readings as analytic[<reading>], then the engines); runs: {name: {h: Response,
+    or None for an engine that failed (the failure recorded)}}.
+    """
 
     def __init__(self, inputs: StudyInputs, progress: Progress):
         self.inputs = inputs.check()
         self.params, self.heights, self.engines, self.quick = inputs.params, inputs.heights_m, inputs.engines, inputs.quick
         self.readings = inputs.readings if DEFAULT_READING in inputs.readings else (DEFAULT_READING, *inputs.readings)
         self.progress = progress
-        self.runners = {name: engine_runner(name, self.quick, span_outputs=True) for name in self.engines}
+        names = [method_name(r) for r in self.readings] + list(self.engines)
+        self.models = {name: model_runner(name, self.quick, span_outputs=True) for name in names}
         self.engine_time_s = {name: 0.0 for name in self.engines}
         self.failures = []
-        self.method = {name: AnalyticModel(self.params, name, MethodSettings(span_outputs=True)) for name in self.readings}
-        self.analytic = {name: {h: model.run(h) for h in self.heights} for name, model in self.method.items()}
-        self.engine = {name: {h: self.run_engine(name, self.params, h) for h in self.heights} for name in self.engines}
+        self.runs = {name: {h: self.run_model(name, self.params, h) for h in self.heights} for name in names}
 
-    def run_engine(self, name, params, height_m, purpose="drop", runner=None):
-        """The engine's Response (by `runner`, default the study's settings), or None with the failure recorded."""
+    def run_model(self, name, params, height_m, purpose="drop", runner=None):
+        """The model's Response (by `runner`, default the study's settings); an engine that fails gives None with
+        the failure recorded (a reading's error is an error)."""
+        runner = runner or self.models[name]
+        if name not in self.engines:
+            return runner(params, height_m)
         self.progress(f"{name}: {purpose} at h = {height_m:.4g} m")
         start = time.perf_counter()
         try:
-            return (runner or self.runners[name])(params, height_m)
+            return runner(params, height_m)
         except EngineError as error:
             interrupts.raise_if_requested()  # a signal inside the solver is an interrupt, not a failure
             self.failures.append({"engine": name, "height_m": height_m, "purpose": purpose, "error": str(error)})
@@ -98,23 +100,24 @@ class Study:
         finally:
             self.engine_time_s[name] += time.perf_counter() - start
 
+    def reading_runs(self) -> dict:
+        """{reading: {h: Response}} of the method's readings."""
+        return {reading: self.runs[method_name(reading)] for reading in self.readings}
+
     def default_method(self, height_m):
-        return self.analytic[DEFAULT_READING][height_m]
+        return self.runs[method_name(DEFAULT_READING)][height_m]
 
     def responses(self) -> dict:
         """{model: {height: Response}} of every reading and every engine run that succeeded."""
-        result = {f"analytic[{name}]": by_height for name, by_height in self.analytic.items()}
-        for engine in self.engines:
-            result[engine] = {h: r for h, r in self.engine[engine].items() if r is not None}
-        return result
+        return {name: {h: r for h, r in by_height.items() if r is not None} for name, by_height in self.runs.items()}
 
 
 def error_rows(study: Study) -> list[dict]:
     """Peak deflection and moment: the method (each reading) against each engine."""
     rows = []
-    for reading_name, by_height in study.analytic.items():
+    for reading_name, by_height in study.reading_runs().items():
         for height, method in by_height.items():
-            for engine, response in ((e, study.engine[e][height]) for e in study.engines):
+            for engine, response in ((e, study.runs[e][height]) for e in study.engines):
                 if response is None:
                     continue
                 for comparison in compare_peaks(method, response):
@@ -147,12 +150,12 @@ def damping_sensitivity(study: Study) -> list[dict]:
     rows = []
     given = study.params.bridge.damping_ratio
     for ratio in dict.fromkeys((given, TYPICAL_DAMPING_RATIO)):
-        params = with_damping(study.params, ratio)
+        params = study.params.with_values({"bridge.damping_ratio": ratio}, "damping sensitivity")
         for h in study.heights:
-            models = {f"analytic[{DEFAULT_READING}]": AnalyticModel(params).run(h)}
+            models = {method_name(DEFAULT_READING): model_runner(method_name(DEFAULT_READING))(params, h)}
             for engine in study.engines:
                 same = ratio == given
-                models[engine] = study.engine[engine][h] if same else study.run_engine(engine, params, h, f"damping {ratio}")
+                models[engine] = study.runs[engine][h] if same else study.run_model(engine, params, h, f"damping {ratio}")
             for name, response in models.items():
                 if response is not None:
                     rows.append({"model": name, "damping_ratio": ratio, "height_m": h, "is_input": ratio == given,
@@ -165,10 +168,10 @@ def damping_law_sensitivity(study: Study) -> list[dict]:
     """Each engine with the other beam damping law: its own item, not an engine disagreement."""
     rows = []
     for engine in study.engines:
-        other = engine_runner(engine, study.quick, beam_damping=OTHER_BEAM_DAMPING)
+        other = model_runner(engine, study.quick, beam_damping=OTHER_BEAM_DAMPING)
         for h in study.heights:
-            default = study.engine[engine][h]
-            response = study.run_engine(engine, study.params, h, f"beam damping {OTHER_BEAM_DAMPING}", other)
+            default = study.runs[engine][h]
+            response = study.run_model(engine, study.params, h, f"beam damping {OTHER_BEAM_DAMPING}", other)
             if default is None or response is None:
                 continue
             rows.append({
@@ -190,11 +193,11 @@ def integrator_convergence(study: Study) -> list[dict]:
     integrator (the phases of those modes) while the deflection does not (README: the Exudyn model). The last
     variant is the accurate setting (multibody/exudyn/model.py: ACCURATE_STEP_DIVISOR): within 0.5 % of the method
     on every drop measured, where the default is not on all."""
-    if "exudyn" not in study.engines or "mechanics" not in study.method:
+    if "exudyn" not in study.engines or GUIDE_MODEL not in study.runs:
         return []
     h = max(study.heights)
-    default = study.engine["exudyn"][h]
-    method = study.analytic["mechanics"][h]
+    default = study.runs["exudyn"][h]
+    method = study.runs[GUIDE_MODEL][h]
     if default is None or method is None:
         return []
     step = default.settings["step_used_s"]
@@ -205,8 +208,8 @@ def integrator_convergence(study: Study) -> list[dict]:
                     accurate}
     rows = []
     for label, change in variants.items():
-        response = default if change is None else study.run_engine(
-            "exudyn", study.params, h, f"integrator check: {label}", engine_runner("exudyn", study.quick, **change))
+        response = default if change is None else study.run_model(
+            "exudyn", study.params, h, f"integrator check: {label}", model_runner("exudyn", study.quick, **change))
         if response is not None:
             rows.append({"engine": "exudyn", "height_m": h, "variant": label, **(change or {}),
                          "is_accurate_setting": change is accurate, "step_used_s": response.settings["step_used_s"],
@@ -250,26 +253,31 @@ def limit_section(study: Study) -> dict:
     return section
 
 
+def _response_of(runner, params):
+    """h -> the runner's Response for params."""
+    return lambda h: runner(params, h)
+
+
 def whole_span(study: Study) -> dict:
     """Envelopes, shapes and the critical section of every run; Eq. 18 at every section when the design
     envelope is more than a mid-span moment (the method's readings, then each engine guided by `mechanics`)."""
     inputs = study.inputs
     section = span_section(study.responses(), study.params, inputs.design_moment_Nm)
     limits = {}
-    for name, model in study.method.items():
-        found = critical_limit(model.run, study.params, inputs.design_moment_Nm, inputs.bound, name=f"analytic[{name}]")
+    for name in map(method_name, study.readings):
+        found = critical_limit(_response_of(study.models[name], study.params), study.params, inputs.design_moment_Nm,
+                               inputs.bound, name=name)
         if found is None:
             break
-        limits[f"analytic[{name}]"] = found
-    guide = limits.get("analytic[mechanics]", {}).get("_guide")
+        limits[name] = found
+    guide = limits.get(GUIDE_MODEL, {}).get("_guide")
     if limits and guide is None and study.engines:  # the engines' guide, when the readings leave mechanics out
-        corrected = AnalyticModel(study.params, "mechanics", MethodSettings(span_outputs=True))
-        guide = critical_limit(corrected.run, study.params, inputs.design_moment_Nm, inputs.bound,
-                               name="analytic[mechanics]")["_guide"]
+        guide = critical_limit(_response_of(model_runner(GUIDE_MODEL, span_outputs=True), study.params), study.params,
+                               inputs.design_moment_Nm, inputs.bound, name=GUIDE_MODEL)["_guide"]
     for engine in study.engines if limits else ():
         study.progress(f"{engine}: Eq. 18 at every section")
         try:
-            limits[engine] = critical_limit(lambda h: study.runners[engine](study.params, h), study.params,
+            limits[engine] = critical_limit(_response_of(study.models[engine], study.params), study.params,
                                             inputs.design_moment_Nm, inputs.bound, guide, engine)
         except EngineError as error:
             interrupts.raise_if_requested(error)
@@ -307,7 +315,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
         "audit": audit_rows(study),
         "span": whole_span(study),
         "assumptions": assumptions(study.params),
-        "readings": {name: model.reading.choices() for name, model in study.method.items()},
+        "readings": {name: method_model(study.params, name).reading.choices() for name in study.readings},
         "reference": study.params.reference.summary(),
     }
     results["failures"] = study.failures

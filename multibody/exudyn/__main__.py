@@ -5,7 +5,9 @@ import sys
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, interruptible,
                         parameters_from_args, print_engine_summary)
 
-from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
+from models.errors import EngineError
+
+from ..common import BEAM_DAMPING, TIRE_LAWS
 from .model import ExudynSettings, simulate_drop
 
 

@@ -20,12 +20,13 @@ from exudyn.itemInterface import (
 )
 
 from models import interrupts
+from models.errors import EngineError
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
 from models.span import span_stations_m
 
 from ..common import (
-    BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
+    BEAM_DAMPING, TIRE_LAWS, attached_tires, check_axles_inside_span, check_positive, engine_response,
 )
 from .beam import ExudynBeam, build_beam
 

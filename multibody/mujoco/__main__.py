@@ -6,7 +6,9 @@ from pathlib import Path
 from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
                         parameters_from_args, print_engine_summary)
 
-from ..common import BEAM_DAMPING, TIRE_LAWS, EngineError
+from models.errors import EngineError
+
+from ..common import BEAM_DAMPING, TIRE_LAWS
 from .mjcf import SOLVERS
 from .model import MujocoSettings, simulate_drop
 from .viewer import viewer_mjcf

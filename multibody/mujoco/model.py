@@ -16,12 +16,13 @@ from dataclasses import asdict, dataclass
 import mujoco
 import numpy as np
 
+from models.errors import EngineError
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
 from models.span import SpanHistories, interpolated, span_stations_m
 
 from ..common import (
-    BEAM_DAMPING, TIRE_LAWS, EngineError, attached_tires, check_axles_inside_span, check_positive, engine_response,
+    BEAM_DAMPING, TIRE_LAWS, attached_tires, check_axles_inside_span, check_positive, engine_response,
     equivalent_beam,
 )
 from .mjcf import BODY_HEIGHT_M, SOLVERS, WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
