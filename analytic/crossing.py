@@ -250,7 +250,8 @@ def _response(system, coupling, states, per_output, settings) -> Response:
                     front_tire_compression_m=compressions["front"], rear_tire_compression_m=compressions["rear"],
                     contact=contact, peak_midspan_deflection_m=float(deflection.max()),
                     peak_midspan_moment_Nm=float(moment.max()),
-                    settings={"model": MODEL, **asdict(settings), "crossing": _crossing_summary(system.crossing)})
+                    settings={"model": MODEL, **asdict(settings), "scenario": "crossing",
+                              "crossing": _crossing_summary(system.crossing)})
 
 
 def _crossing_summary(crossing: Crossing) -> dict:

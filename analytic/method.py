@@ -17,6 +17,7 @@ import numpy as np
 from models.contact import ContactEvents, TireEvents, negative_intervals
 from models.height_bound import height_bound
 from models.sensors import check_stations, sensor_columns
+from models.settings import ModelSettings, check_choice, check_positive
 from models.span import SpanHistories, span_stations_m
 from models.parameters import ParameterSet
 from models.response import Response
@@ -36,28 +37,22 @@ HISTORY_NAMES = ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_
 
 
 @dataclass(frozen=True)
-class MethodSettings:
-    """Numerical settings of the method (not physics)."""
+class MethodSettings(ModelSettings):
+    """Numerical settings of the method (not physics; the shared fields: models/settings.py)."""
 
     mode_count: int = 10
-    duration_s: float = 2.0
     output_step_s: float = 5e-4
     solver: str = "exact"
     rk4_step_s: float = 1e-4
-    acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
-    span_outputs: bool = False                       # deflection and moment at every span station (models/span.py)
 
     def __post_init__(self):
-        if not isinstance(self.mode_count, int) or self.mode_count < 1:
-            raise ValueError(f"mode_count = {self.mode_count!r}: expected an integer >= 1")
-        for name in ("duration_s", "output_step_s", "rk4_step_s"):
-            value = getattr(self, name)
-            if not np.isfinite(value) or value <= 0:
-                raise ValueError(f"{name} = {value!r}: expected a finite number > 0")
+        super().__post_init__()
+        check_positive("mode_count", self.mode_count, integer=True)
+        for name in ("output_step_s", "rk4_step_s"):
+            check_positive(name, getattr(self, name))
         if self.output_step_s > self.duration_s:
             raise ValueError(f"output_step_s = {self.output_step_s} exceeds duration_s = {self.duration_s}")
-        if self.solver not in SOLVERS:
-            raise ValueError(f"solver = {self.solver!r}: expected one of {SOLVERS}")
+        check_choice("solver", self.solver, SOLVERS)
         ratio = self.output_step_s / self.rk4_step_s
         if self.solver == "rk4" and abs(ratio - round(ratio)) > 1e-9 * ratio:
             raise ValueError(

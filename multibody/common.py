@@ -18,16 +18,12 @@ Shared settings, with one meaning in both engines:
   what the unilateral law changes).
 """
 
-import math
-
 import numpy as np
 
 from models.contact import contact_events
 from models.errors import EngineError
 from models.response import HISTORIES, Response
 
-BEAM_DAMPING = ("mass_proportional", "stiffness_proportional")
-TIRE_LAWS = ("compression_only", "two_sided")
 
 
 def equivalent_beam(params) -> tuple[float, float]:
@@ -98,11 +94,3 @@ def engine_response(engine: str, params, height_m: float, histories: dict, setti
 def attached_tires(front_tire: str) -> tuple[str, ...]:
     """The tires a front tire law keeps attached to the deck."""
     return ("front",) if front_tire == "two_sided" else ()
-
-
-def check_positive(name: str, value, integer: bool = False) -> None:
-    """Raise ValueError naming the setting unless value is a finite number > 0 (an int if asked)."""
-    if integer and (not isinstance(value, int) or isinstance(value, bool)):
-        raise ValueError(f"{name} = {value!r}: expected a whole number > 0")
-    if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} = {value!r}: expected a finite number > 0")

@@ -5,11 +5,13 @@ Euler-Bernoulli two-point-load state), result fields and their sign conventions,
 that adds to the static state, and bad input refused with the parameter named.
 """
 
+import re
+
 import numpy as np
 import pytest
 
 from analytic.beam import static_state
-from compare.registry import ENGINE_NAMES, model_entry
+from compare.registry import CROSSING_MODELS, ENGINE_NAMES, model_entry
 from models.response import HISTORIES
 from models.scenario import Drop
 
@@ -76,3 +78,42 @@ def test_a_drop_adds_to_the_static_state_and_a_bad_height_is_named(name, section
     assert dropped.peak_midspan_deflection_m > 1.2 * closed_form_static(section41)[0]
     with pytest.raises(ValueError, match=r"h = -0\.1|height"):
         _run(name, section41, -0.1)
+
+
+@pytest.fixture(scope="module")
+def crossings(section41):
+    """Every crossing model of the registry over a 5 cm block at 36 km/h (quick settings): {name: Response}."""
+    from compare.crossing.study import crossing_case
+
+    params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
+                                    "test.obstacle_down_ramp_m": 0.0})
+    crossing = crossing_case(params, 0.05, 10.0)
+    return {name: model_entry(name).run(params, crossing, model_entry(name).settings(quick=True))
+            for name in CROSSING_MODELS}
+
+
+@pytest.mark.parametrize("name", CROSSING_MODELS)
+def test_a_crossing_gives_every_model_the_same_fields_units_and_flags(name, crossings):
+    """The crossing's Response has the drop's fields, time base and signs in every model, and the same contact
+    record (the flags of every study are made from it)."""
+    response = crossings[name]
+    assert response.settings["scenario"] == "crossing"
+    assert response.time_s[0] == 0.0 and np.all(np.diff(response.time_s) > 0)
+    for history in HISTORIES:
+        assert getattr(response, history).shape == response.time_s.shape
+    assert response.peak_midspan_deflection_m > 0 and response.peak_midspan_moment_Nm > 0  # downward, sagging
+    assert set(response.contact.summary()) == set(crossings["exudyn"].contact.summary())
+    assert [tire.tire for tire in response.contact.tires] == ["front", "rear"]
+
+
+@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("field, value, message", [
+    ("duration_s", 0.0, "duration_s = 0.0: expected a finite number > 0"),
+    ("acceleration_stations_m", (float("nan"),), "acceleration_stations_m = (nan,): expected a sequence"),
+    ("span_outputs", 1, "span_outputs = 1: expected True or False"),
+])
+def test_the_shared_settings_are_checked_once_with_one_message(name, field, value, message):
+    """duration, acceleration stations and span outputs: declared and checked in models/settings.py for every
+    drop model, the same message from each."""
+    with pytest.raises(ValueError, match=re.escape(message)):
+        model_entry(name).settings(**{field: value})

@@ -79,7 +79,8 @@ def test_phi_scales_the_moment_not_the_definition(section41):
 @pytest.mark.parametrize("settings, message", [
     (dict(link_count=3), "expected 6 to 400 links"),
     (dict(link_count=0), "link_count"),
-    (dict(step_s=3.0), "output_step_s"),
+    (dict(step_s=3.0), "step_s = 3.0 s is larger than duration_s"),
+    (dict(step_s=1.5e-3), "output_step_s"),
     (dict(output_step_s=1.5e-4, step_s=1e-4), "multiple of step_s"),
     (dict(beam_damping="rayleigh"), "beam_damping"),
     (dict(front_tire="sticky"), "front_tire"),

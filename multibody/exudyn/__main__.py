@@ -6,8 +6,8 @@ from models.cli import (add_parameter_arguments, add_version_argument, argument_
                         parameters_from_args, print_engine_summary)
 
 from models.errors import EngineError
+from models.settings import BEAM_DAMPING, TIRE_LAWS
 
-from ..common import BEAM_DAMPING, TIRE_LAWS
 from .model import ExudynSettings, simulate_drop
 
 

@@ -23,10 +23,11 @@ from models import interrupts
 from models.errors import EngineError
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
+from models.settings import EngineSettings, check_choice, check_positive
 from models.span import span_stations_m
 
 from ..common import (
-    BEAM_DAMPING, TIRE_LAWS, attached_tires, check_axles_inside_span, check_positive, engine_response,
+    attached_tires, check_axles_inside_span, engine_response,
 )
 from .beam import ExudynBeam, build_beam
 
@@ -65,39 +66,30 @@ MAX_ELEMENTS = 160  # tested: 160 elements solve; 200 fail in the static step
 
 
 @dataclass(frozen=True)
-class ExudynSettings:
-    """Numerical settings of the Exudyn model (see the convergence test for the defaults).
+class ExudynSettings(EngineSettings):
+    """Numerical settings of the Exudyn model (see the convergence test for the defaults; the shared fields:
+    models/settings.py; the acceleration sensors are vertical node accelerations).
 
     step_s None: chosen per parameter set by step_for (the contact period / 60, at most max_step_s;
     max_step_s None: the scenario's own, MAX_STEP_S for a drop, CROSSING_MAX_STEP_S for a crossing).
     """
 
     element_count: int = 40
-    step_s: float | None = None
     max_step_s: float | None = None
-    duration_s: float = 2.0
     output_step_s: float | None = None  # None: every time step
-    beam_damping: str = "mass_proportional"
-    front_tire: str = "compression_only"
-    acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical node acceleration at these x [m]
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
-    span_outputs: bool = False     # deflection and moment at every span station (models/span.py)
     tire_function: str = "symbolic"  # the released tire law as an exudyn.symbolic function, or "python"
 
     def __post_init__(self):
+        super().__post_init__()
         check_positive("element_count", self.element_count, integer=True)
         if not 4 <= self.element_count <= MAX_ELEMENTS:
             raise ValueError(f"element_count = {self.element_count}: expected 4 to {MAX_ELEMENTS} elements (from about "
                              "200 the ANCF cable's static solve fails: its axial stiffness over ever shorter elements)")
-        check_positive("duration_s", self.duration_s)
         if self.max_step_s is not None:
             check_positive("max_step_s", self.max_step_s)
-        if self.step_s is not None:
-            check_positive("step_s", self.step_s)
-            if self.step_s > self.duration_s:
-                raise ValueError(f"step_s = {self.step_s} s is larger than duration_s = {self.duration_s} s")
         if self.output_step_s is not None:
             check_positive("output_step_s", self.output_step_s)
             if not (self.step_s or 0.0) <= self.output_step_s <= self.duration_s:
@@ -105,17 +97,11 @@ class ExudynSettings:
                     f"output_step_s = {self.output_step_s} s: expected between step_s = {self.step_s} s "
                     f"and duration_s = {self.duration_s} s"
                 )
-        if self.beam_damping not in BEAM_DAMPING:
-            raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
-        if self.front_tire not in TIRE_LAWS:
-            raise ValueError(f"front_tire = {self.front_tire!r}: expected one of {TIRE_LAWS}")
         if not 0 <= self.spectral_radius <= 1:
             raise ValueError(f"spectral_radius = {self.spectral_radius!r}: expected a number in [0, 1]")
         check_positive("newton_relative_tolerance", self.newton_relative_tolerance)
-        if self.tire_function not in TIRE_FUNCTIONS:
-            raise ValueError(f"tire_function = {self.tire_function!r}: expected one of {TIRE_FUNCTIONS}")
-        if self.linear_solver not in LINEAR_SOLVERS:
-            raise ValueError(f"linear_solver = {self.linear_solver!r}: expected one of {tuple(LINEAR_SOLVERS)}")
+        check_choice("tire_function", self.tire_function, TIRE_FUNCTIONS)
+        check_choice("linear_solver", self.linear_solver, tuple(LINEAR_SOLVERS))
 
     def check_inputs(self, params) -> None:
         """A ValueError for what this model refuses in a parameter set (before any computation)."""

@@ -19,10 +19,11 @@ import numpy as np
 from models.errors import EngineError
 from models.response import Response
 from models.sensors import check_stations, sensor_columns
+from models.settings import EngineSettings, check_choice, check_positive
 from models.span import SpanHistories, interpolated, span_stations_m
 
 from ..common import (
-    BEAM_DAMPING, TIRE_LAWS, attached_tires, check_axles_inside_span, check_positive, engine_response,
+    attached_tires, check_axles_inside_span, engine_response,
     equivalent_beam,
 )
 from .mjcf import BODY_HEIGHT_M, SOLVERS, WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
@@ -48,8 +49,9 @@ MAX_LINKS = 400  # the chain is nested bodies: 450 links load, 600 exceed the XM
 
 
 @dataclass(frozen=True)
-class MujocoSettings:
-    """Numerical settings of the MuJoCo model (see the convergence test for the defaults).
+class MujocoSettings(EngineSettings):
+    """Numerical settings of the MuJoCo model (see the convergence test for the defaults; the shared fields:
+    models/settings.py; the span outputs are linear between the hinges).
 
     step_s None: the largest output_step_s / (n 2^k) <= max_step_s whose one-step
     transition is stable (spectral radius <= 1 + STABILITY_TOLERANCE); a given step that
@@ -57,40 +59,29 @@ class MujocoSettings:
     """
 
     link_count: int = 34
-    step_s: float | None = None
     max_step_s: float = FIRST_STEP_S
-    duration_s: float = 2.0
     output_step_s: float = 1e-3
-    beam_damping: str = "mass_proportional"
-    front_tire: str = "compression_only"
-    acceleration_stations_m: tuple[float, ...] = ()  # sensors: vertical acceleration at these x [m]
-    span_outputs: bool = False  # deflection and moment at every span station (models/span.py), linear between hinges
     curvature_armature_ratio: float = CURVATURE_ARMATURE_RATIO  # mass scaling (mjcf.curvature_armature_mjcf); 0: none
     solver: str = "PGS"         # MuJoCo's constraint solver: "PGS" or "Newton" (the same forces, tests)
 
     def __post_init__(self):
+        super().__post_init__()
         check_positive("link_count", self.link_count, integer=True)
         if not 6 <= self.link_count <= MAX_LINKS:
             raise ValueError(f"link_count = {self.link_count}: expected 6 to {MAX_LINKS} links (fewer cannot bend like "
                              "the beam; a chain of nested bodies deeper than about 500 exceeds the MJCF parser's depth)")
-        for name in ("duration_s", "output_step_s", "max_step_s"):
+        for name in ("output_step_s", "max_step_s"):
             check_positive(name, getattr(self, name))
         if self.output_step_s > self.duration_s:
             raise ValueError(f"output_step_s = {self.output_step_s} s: expected at most duration_s = {self.duration_s} s")
         if self.step_s is not None:
-            check_positive("step_s", self.step_s)
             ratio = self.output_step_s / self.step_s
             if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
                 raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
-        if self.beam_damping not in BEAM_DAMPING:
-            raise ValueError(f"beam_damping = {self.beam_damping!r}: expected one of {BEAM_DAMPING}")
         if not (math.isfinite(self.curvature_armature_ratio) and self.curvature_armature_ratio >= 0):
             raise ValueError(f"curvature_armature_ratio = {self.curvature_armature_ratio}: "
                              "expected a finite number >= 0")
-        if self.solver not in SOLVERS:
-            raise ValueError(f"solver = {self.solver!r}: expected one of {SOLVERS}")
-        if self.front_tire not in TIRE_LAWS:
-            raise ValueError(f"front_tire = {self.front_tire!r}: expected one of {TIRE_LAWS}")
+        check_choice("solver", self.solver, SOLVERS)
 
     def check_inputs(self, params) -> None:
         """A ValueError for what this model refuses in a parameter set (before any computation)."""
