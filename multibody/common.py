@@ -24,6 +24,9 @@ from models.contact import contact_events
 from models.errors import EngineError
 from models.response import HISTORIES, Response
 
+WHEEL_HEIGHT_M = 0.5   # wheel centre above the deck line in the reference state (geometry only; MuJoCo's tire sphere radius)
+BODY_HEIGHT_M = 1.5    # body mass centre above the deck line in the reference state
+
 
 
 def equivalent_beam(params) -> tuple[float, float]:

@@ -231,3 +231,18 @@ def test_the_accurate_setting_holds_the_peak_moment_where_the_default_step_does_
     response = simulate_drop(params, height, ExudynSettings(duration_s=0.5, **accurate))
     assert response.peak_midspan_moment_Nm == pytest.approx(reference.peak_midspan_moment_Nm, rel=MOMENT_AGAINST_METHOD)
     assert abs(default.peak_midspan_moment_Nm / reference.peak_midspan_moment_Nm - 1) > MOMENT_AGAINST_METHOD
+
+
+def test_the_python_and_the_symbolic_tire_law_are_one_law(section41):
+    """released_tire_force is the one definition of the compression-only law: pressed and compressive, pressed
+    but pulling (the damper never pulls), lifted off; the Python and the symbolic user function give the same
+    drop (peak deflection and moment within 1e-9, the same landings)."""
+    from multibody.exudyn.model import released_tire_force
+
+    assert released_tire_force(0.01, 0.5, 1e6, 1e3) == pytest.approx(1e6 * 0.01 + 1e3 * 0.5)
+    assert released_tire_force(0.01, -20.0, 1e6, 1e3) == 0.0 and released_tire_force(-0.01, 0.0, 1e6, 1e3) == 0.0
+    runs = {law: simulate_drop(section41, 0.2, ExudynSettings(duration_s=0.6, tire_function=law))
+            for law in ("python", "symbolic")}
+    for quantity in ("peak_midspan_deflection_m", "peak_midspan_moment_Nm"):
+        assert getattr(runs["python"], quantity) == pytest.approx(getattr(runs["symbolic"], quantity), rel=1e-9)
+    assert runs["python"].contact.rear.landings_s == pytest.approx(runs["symbolic"].contact.rear.landings_s, abs=1e-9)

@@ -10,10 +10,10 @@ import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBodyMass
 
-from ..common import engine_response
+from ..common import WHEEL_HEIGHT_M, engine_response
 from .beam import build_beam
 from .model import (
-    ENGINE, WHEEL_HEIGHT_M, UnilateralTire, _connector_sensor, _simulation_settings, _solve_dynamic,
+    ENGINE, UnilateralTire, _connector_sensor, _simulation_settings, _solve_dynamic,
     _solve_static, _vertical_spring, _wheel, stored_data,
 )
 

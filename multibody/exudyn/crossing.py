@@ -26,11 +26,11 @@ from exudyn.itemInterface import (
 from models.response import Response
 from models.scenario import Crossing, MovingForce, SprungMass
 
-from ..common import engine_response
+from ..common import WHEEL_HEIGHT_M, engine_response
 from .beam import build_beam
 from .model import (
-    CROSSING_MAX_STEP_S, ENGINE, WHEEL_HEIGHT_M, ExudynSettings, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
-    _solve_static, _vertical_spring, stored_data,
+    CROSSING_MAX_STEP_S, ENGINE, ExudynSettings, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
+    _solve_static, _vertical_spring, released_tire_force, stored_data,
 )
 
 FOLLOWER_MASS_KG = 1.0   # the contact point's own mass (it moves with the deck: negligible against m l)
@@ -53,9 +53,8 @@ class ProfileTire:
         x = float(self.crossing.rear_axle_x_m(0.0 if self.two_sided else t)) + self.offset_m  # static: t = 0
         compression = float(self.crossing.profile_at(x)) - displacement[1]
         rate = float(self.crossing.profile_slope_at(x)) * self.crossing.speed_m_s - velocity[1]
-        force = stiffness[1] * compression + damping[1] * rate
-        if not self.two_sided and (compression <= 0.0 or force < 0.0):
-            force = 0.0
+        force = (stiffness[1] * compression + damping[1] * rate if self.two_sided
+                 else released_tire_force(compression, rate, stiffness[1], damping[1]))
         return [0.0, -force, 0.0]
 
 

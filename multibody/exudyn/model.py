@@ -27,14 +27,12 @@ from models.settings import EngineSettings, check_choice, check_positive
 from models.span import span_stations_m
 
 from ..common import (
-    attached_tires, check_axles_inside_span, engine_response,
+    BODY_HEIGHT_M, WHEEL_HEIGHT_M, attached_tires, check_axles_inside_span, engine_response,
 )
 from .beam import ExudynBeam, build_beam
 
 ENGINE = "exudyn"
 esym = exu.symbolic
-WHEEL_HEIGHT_M = 0.5   # wheel centre above the deck line in the reference state (geometry only)
-BODY_HEIGHT_M = 1.5    # body mass centre above the deck line in the reference state
 STATIC_RELATIVE_TOLERANCE = 1e-7
 STATIC_ABSOLUTE_TOLERANCE = 1e-4  # N; wheel loads are ~1e5 N
 MAX_STEP_S = 2.5e-4               # a drop's automatic step never exceeds this (its peak moment's convergence: README)
@@ -129,6 +127,20 @@ class ExudynSettings(EngineSettings):
         return step
 
 
+def float_sign(value: float) -> float:
+    """sign(x) of a float: 1, 0 or -1 (exudyn.symbolic's sign, for the Python law)."""
+    return float((value > 0.0) - (value < 0.0))
+
+
+def released_tire_force(compression, rate, stiffness, damping, sign=float_sign):
+    """The compression-only tire law, one definition for the Python and the symbolic user functions and the
+    crossing's profile tire: f = (k c + d c') (sign(c) + 1)(sign(f) + 1) / 4 [N], c the compression [m] (positive
+    pressed), c' its rate [m/s]: k c + d c' while compressed and compressive, else 0 (the damper never pulls).
+    `sign` is float_sign for floats, exudyn.symbolic.sign for a symbolic law (which has no branches)."""
+    force = stiffness * compression + damping * rate
+    return force * (sign(compression) + 1.0) * (sign(force) + 1.0) * 0.25
+
+
 class UnilateralTire:
     """Spring-damper between the deck and a wheel that can only push once released.
 
@@ -148,10 +160,9 @@ class UnilateralTire:
         self.two_sided = False
 
     def __call__(self, mbs, t, item, displacement, velocity, stiffness, damping, offset):
-        compression = self.obstacle_m - displacement[1]
-        force = stiffness[1] * compression - damping[1] * velocity[1]
-        if not self.two_sided and (compression <= 0.0 or force < 0.0):
-            force = 0.0
+        compression, rate = self.obstacle_m - displacement[1], -velocity[1]
+        force = (stiffness[1] * compression + damping[1] * rate if self.two_sided
+                 else released_tire_force(compression, rate, stiffness[1], damping[1]))
         return [0.0, -force, 0.0]
 
 
@@ -194,12 +205,8 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
 
 
 def _unilateral_law(mbs, t, item, displacement, velocity, stiffness, damping, offset):
-    """UnilateralTire's released law in arithmetic (exudyn.symbolic has no branches): the force k c - d u'
-    times (sign(c) + 1)(sign(force) + 1) / 4, one while compressed and compressive, else zero."""
-    compression = -displacement[1]
-    force = stiffness[1] * compression - damping[1] * velocity[1]
-    on = (esym.sign(compression) + 1.0) * (esym.sign(force) + 1.0) * 0.25
-    return [0.0, -force * on, 0.0]
+    """UnilateralTire's released law (released_tire_force) with exudyn.symbolic's sign."""
+    return [0.0, -released_tire_force(-displacement[1], -velocity[1], stiffness[1], damping[1], esym.sign), 0.0]
 
 
 def symbolic_unilateral_tire(mbs, connector):

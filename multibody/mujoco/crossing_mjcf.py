@@ -14,8 +14,10 @@ driven at constant speed; the tires are not geometry but a law (crossing_tires.p
 
 from models.scenario import Crossing, MovingForce, SprungMass
 
+from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M
+
 from .mjcf import (
-    BODY_HEIGHT_M, CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, WHEEL_HEIGHT_M, ChainLayout, _n, beam_mjcf,
+    CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, ChainLayout, _n, beam_mjcf,
     curvature_armature_mjcf,
     body_name, damper_anchors_mjcf, damper_tendons_mjcf,
 )

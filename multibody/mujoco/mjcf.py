@@ -35,10 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..common import equivalent_beam, stations_with_nodes_at
+from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M, equivalent_beam, stations_with_nodes_at
 
-WHEEL_HEIGHT_M = 0.5   # wheel centre above the deck = tire sphere radius (geometry only)
-BODY_HEIGHT_M = 1.5    # body mass centre above the deck in the reference state
 DECK_GEOM_HALF_SIZE_M = (0.05, 0.5, 0.05)
 CONNECT_TIMECONST_STEPS = 2.0  # equality solref time constant, in time steps (MuJoCo's minimum)
 NEAR_HARD_IMPEDANCE = 0.9999   # solimp of the pin: the equality is nearly hard

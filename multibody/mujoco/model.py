@@ -23,10 +23,10 @@ from models.settings import EngineSettings, check_choice, check_positive
 from models.span import SpanHistories, interpolated, span_stations_m
 
 from ..common import (
-    attached_tires, check_axles_inside_span, engine_response,
+    BODY_HEIGHT_M, WHEEL_HEIGHT_M, attached_tires, check_axles_inside_span, engine_response,
     equivalent_beam,
 )
-from .mjcf import BODY_HEIGHT_M, SOLVERS, WHEEL_HEIGHT_M, ChainLayout, body_name, chain_layout, model_mjcf
+from .mjcf import SOLVERS, ChainLayout, body_name, chain_layout, model_mjcf
 
 ENGINE = "mujoco"
 TIRES = ("front", "rear")

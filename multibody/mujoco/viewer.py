@@ -17,7 +17,8 @@ The simulated document (model.bump_mjcf, tires calibrated) with, through mujoco.
 import mujoco
 import numpy as np
 
-from .mjcf import BODY_HEIGHT_M, WHEEL_HEIGHT_M, body_name
+from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M
+from .mjcf import body_name
 from .model import MujocoSettings, bump_mjcf, static_model
 
 KEYFRAME = "static_on_obstacle"
