@@ -33,6 +33,7 @@ from models.response import Response
 from models.scenario import Crossing, MovingForce, SprungMass
 
 from .beam import mode_curvature_factors, mode_shapes, static_state
+from .half_car import FRONT_WHEEL, REAR_WHEEL, gravity_N, masses, suspension_matrices
 
 MODEL = "analytic[crossing]"
 MAX_ACTIVE_SET_ITERATIONS = 8
@@ -102,22 +103,12 @@ class ModalCrossing:
         if isinstance(load, SprungMass):
             tire = _Tire("rear", 0.0, self.n, load.stiffness_N_m, load.damping_N_s_m)
             return (np.array([load.mass_kg]), np.zeros((1, 1)), np.zeros((1, 1)), np.array([load.mass_kg * g]), [tire])
-        v = params.vehicle
-        # coordinates: u_f, u_r, u_b, theta
-        masses = np.array([v.front_wheel_mass_kg, v.rear_wheel_mass_kg, v.body_mass_kg, v.body_pitch_inertia_kg_m2])
-        stiffness, damping = np.zeros((4, 4)), np.zeros((4, 4))
-        for wheel, lever, k, c in ((0, -v.front_axle_to_body_centre_m, v.front_suspension_stiffness_N_m,
-                                    v.front_suspension_damping_N_s_m),
-                                   (1, v.rear_axle_to_body_centre_m, v.rear_suspension_stiffness_N_m,
-                                    v.rear_suspension_damping_N_s_m)):
-            s = np.zeros(4)
-            s[wheel], s[2], s[3] = -1.0, 1.0, lever  # suspension compression s = u_b + lever theta - u_wheel
-            stiffness += k * np.outer(s, s)
-            damping += c * np.outer(s, s)
-        gravity = g * np.array([v.front_wheel_mass_kg, v.rear_wheel_mass_kg, v.body_mass_kg, 0.0])
-        tires = [_Tire("front", v.axle_spacing_m, self.n, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                 _Tire("rear", 0.0, self.n + 1, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)]
-        return masses, stiffness, damping, gravity, tires
+        v = params.vehicle  # the half-car's coordinates (analytic/half_car.py) after the n modes
+        stiffness, damping = suspension_matrices(v)
+        tires = [_Tire("front", v.axle_spacing_m, self.n + FRONT_WHEEL, v.front_tire_stiffness_N_m,
+                       v.front_tire_damping_N_s_m),
+                 _Tire("rear", 0.0, self.n + REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)]
+        return masses(v), stiffness, damping, gravity_N(v, g), tires
 
     def coupling(self, times_s: np.ndarray) -> dict[str, np.ndarray]:
         """Per time and tire: x [m], g and h of d = g.x + r, d' = g.x' + h.x + v r', r and v r'.

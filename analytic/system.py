@@ -25,10 +25,8 @@ import numpy as np
 import scipy.linalg
 
 from .beam import mode_shapes
+from .half_car import FRONT_WHEEL, REAR_WHEEL, VEHICLE_DOFS, masses, suspensions
 from .readings import Reading
-
-VEHICLE_DOFS = 4
-FRONT_WHEEL, REAR_WHEEL, BODY, PITCH = range(VEHICLE_DOFS)
 
 
 BOTH_IN_CONTACT = (True, True)
@@ -154,11 +152,7 @@ def coupled_system(params, mode_count: int, reading: Reading) -> CoupledSystem:
     stiffness = sum(s.stiffness_N_m * np.outer(s.compression, s.compression) for s in springs)
     damping = sum(s.damping_N_s_m * np.outer(s.compression, s.compression) for s in springs)
     modal_mass, modal_damping, modal_stiffness = _girder_modal_terms(params, mode_count, reading)
-    v = params.vehicle
-    mass = np.diag(np.concatenate([
-        [v.front_wheel_mass_kg, v.rear_wheel_mass_kg, v.body_mass_kg, v.body_pitch_inertia_kg_m2],
-        modal_mass,
-    ]))
+    mass = np.diag(np.concatenate([masses(params.vehicle), modal_mass]))
     girder = slice(VEHICLE_DOFS, size)
     stiffness[girder, girder] += np.diag(modal_stiffness)
     damping[girder, girder] += np.diag(modal_damping)
@@ -195,16 +189,13 @@ def _vehicle_springs(params, mode_count: int) -> list[Spring]:
         b[VEHICLE_DOFS:] = -mode_shapes(x_m, span, mode_count)
         return b
 
-    def suspension(wheel, pitch_arm_m):
+    def suspension(row):
         b = np.zeros(size)
-        b[[BODY, PITCH, wheel]] = [1.0, pitch_arm_m, -1.0]
+        b[:VEHICLE_DOFS] = row
         return b
 
     return [
         Spring(v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, tire(FRONT_WHEEL, params.front_axle_x_m), front_load),
         Spring(v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, tire(REAR_WHEEL, params.rear_axle_x_m), rear_load),
-        Spring(v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m,
-               suspension(FRONT_WHEEL, -v.front_axle_to_body_centre_m)),
-        Spring(v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m,
-               suspension(REAR_WHEEL, v.rear_axle_to_body_centre_m)),
+        *(Spring(k, c, suspension(row)) for row, k, c in suspensions(v)),
     ]
