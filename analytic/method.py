@@ -27,7 +27,7 @@ from .outputs import OUTPUT_NAMES, AffineRows, acceleration_rows, monitor_rows, 
 from .peaks import refined_maximum
 from .phases import TIRES, contact_status, integrate
 from .readings import DEFAULT_READING, Reading, reading as build_reading
-from .solvers import ExactSolver, rk4_outputs, rk4_stability_check
+from .solvers import ExactSolver, RK4Solution, rk4_stability_check, rk4_states
 from .stages import obstacle_state, rigid_vehicle_velocity, stage_one, stage_two
 from .system import BOTH_IN_CONTACT, coupled_system
 
@@ -132,23 +132,23 @@ class AnalyticModel:
         return state, BOTH_IN_CONTACT, summary
 
     def solve(self, height_m: float, x_m: float | None = None, names=("moment",)):
-        """The piecewise solution (phases, contact changes, the outputs `names` at x sampled on the grid)."""
+        """The run's solution (the settings' solver): its contact changes, its outputs at any rows, and the outputs
+        `names` at x sampled on the grid (`samples`). The exact solver's is piecewise (phases between contact
+        changes); RK4's integrates the system with both tires in contact (the attached readings)."""
         x_m = self.midspan_m if x_m is None else x_m
         state, in_contact, _ = self.initial_conditions(height_m)
+        times = self.settings.times_s
+        if self.settings.solver == "rk4":
+            states = rk4_states(self.system.state_matrix(), state, self.settings.rk4_step_s, times)  # both in contact
+            return RK4Solution(BOTH_IN_CONTACT, states, times, lambda c: self.rows_for(x_m, c, names))
         return integrate(self.solver_for, lambda c: self.rows_for(x_m, c, names, monitored=True), state,
-                         in_contact, self.settings.times_s, self.switching, self.max_changes)
+                         in_contact, times, self.switching, self.max_changes)
 
     def outputs_at(self, solution, x_m: float, names, times_s) -> np.ndarray:
         return solution.outputs(lambda c: self.rows_for(x_m, c, names), times_s)
 
     def _samples(self, height_m: float, x_m: float, names):
-        """(solution or None for RK4, samples (len(names), T)) on the output grid."""
-        if self.settings.solver == "rk4":
-            state, _, _ = self.initial_conditions(height_m)
-            rows = self.rows_for(x_m, BOTH_IN_CONTACT, names)
-            values = rk4_outputs(self.system.state_matrix(), state, rows.rows, self.settings.rk4_step_s,
-                                 self.settings.times_s)
-            return None, values + rows.offsets[:, None]
+        """(solution, samples (len(names), T)) on the output grid."""
         solution = self.solve(height_m, x_m, names)
         return solution, solution.samples
 
@@ -175,16 +175,13 @@ class AnalyticModel:
         )
 
     def _span(self, solution, height_m: float) -> SpanHistories:
-        """Deflection and moment at every span station, from the same phases (or by RK4)."""
+        """Deflection and moment at every span station, from the same solution."""
         stations = span_stations_m(self.params)
-        values = [self._samples(height_m, x, ("deflection", "moment"))[1] if solution is None
-                  else self.outputs_at(solution, x, ("deflection", "moment"), self.settings.times_s) for x in stations]
+        values = [self.outputs_at(solution, x, ("deflection", "moment"), self.settings.times_s) for x in stations]
         return SpanHistories(stations, np.column_stack([v[0] for v in values]), np.column_stack([v[1] for v in values]))
 
     def _station_samples(self, solution, height_m: float, x_m: float) -> np.ndarray:
-        """The acceleration at x on the grid, from the same phases (or by RK4)."""
-        if solution is None:
-            return self._samples(height_m, x_m, ("acceleration",))[1][0]
+        """The acceleration at x on the grid, from the same solution."""
         return self.outputs_at(solution, x_m, ("acceleration",), self.settings.times_s)[0]
 
     def peak_midspan_moment_Nm(self, height_m: float) -> float:
@@ -200,15 +197,15 @@ class AnalyticModel:
                             height_bound(self.params) if bound is None else bound)
 
     def _peak(self, solution, name: str, samples) -> float:
-        """Largest value of a mid-span output; refined between samples by the exact solution."""
-        if solution is None:
+        """Largest value of a mid-span output; refined between samples where the solution is exact there."""
+        if not solution.exact_between_samples:
             return float(np.max(samples))
         return refined_maximum(lambda t: self.outputs_at(solution, self.midspan_m, (name,), t)[0],
                                self.settings.times_s, samples)[1]
 
     def _contact(self, solution, in_contact, times, histories) -> ContactEvents:
         """Landings and lift-offs at the exact change times; tensile intervals of attached tires."""
-        changes = solution.changes if solution is not None else []
+        changes = solution.changes
         after_landing = ("front", "rear") if not self.switching or self.max_changes == 1 else ()
         compressions = self.params.static_tire_compressions_m()
         tires = []
@@ -227,7 +224,7 @@ class AnalyticModel:
         return ContactEvents(tires[0], tires[1], v.tire_linear_force_ratio_max, v.tire_linear_compression_ratio_max)
 
     def _settings_summary(self, solution, stages: dict) -> dict:
-        changes = [asdict(c) for c in solution.changes] if solution is not None else []
+        changes = [asdict(c) for c in solution.changes]
         return {"reading": self.reading.name, "choices": self.reading.choices(), **asdict(self.settings),
                 **stages, "contact_changes": changes,
                 "eigenvector_solver": all(s.uses_eigenvectors for s in self._solvers.values())}

@@ -42,8 +42,11 @@ class Phase:
 class PiecewiseSolution:
     """The phases of one run; outputs at any times, each from the phase that holds it.
 
-    samples: the outputs recorded on the grid while integrating (rows after the monitors).
+    samples: the outputs recorded on the grid while integrating (rows after the monitors); exact between the
+    samples too (a peak may be refined there).
     """
+
+    exact_between_samples = True
 
     def __init__(self, phases: list[Phase], changes: list[ContactChange], samples: np.ndarray):
         self.phases, self.changes, self.samples = phases, changes, samples

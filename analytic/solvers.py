@@ -8,8 +8,9 @@
   a polynomial of second degree in t, so the remaining eigenvectors stay well
   conditioned. Where they are not (cond > EIGENVECTOR_CONDITION_LIMIT), the matrix
   exponential of the augmented system [[A, f], [0, 0]] is used at each time instead.
-- rk4_outputs: the paper's fixed-step classical 4th-order Runge-Kutta (Section 3.5),
-  refused where the step is unstable for the fastest eigenvalue.
+- rk4_states / RK4Solution: the paper's fixed-step classical 4th-order Runge-Kutta (Section 3.5),
+  refused where the step is unstable for the fastest eigenvalue (rk4_stability_check); its solution has
+  the contract of the exact one (phases.PiecewiseSolution) on the output grid.
 """
 
 import numpy as np
@@ -160,20 +161,41 @@ def rk4_stability_check(state_matrix: np.ndarray, step_s: float) -> None:
         )
 
 
-def rk4_outputs(state_matrix, initial_state, rows, step_s: float, times_s) -> np.ndarray:
-    """Classical RK4 with a fixed step; outputs r . x at times_s (multiples of the step)."""
-    rows = np.atleast_2d(rows)
+class RK4Solution:
+    """A run by RK4 in one contact configuration, in the contract of phases.PiecewiseSolution: the states on the
+    output grid, outputs by rows at grid times, no contact changes; `samples` the outputs it was asked for. Not
+    exact between samples: a peak is its largest sample (exact_between_samples False)."""
+
+    exact_between_samples = False
+
+    def __init__(self, in_contact, states: np.ndarray, times_s: np.ndarray, rows_for):
+        self.in_contact, self.states, self.times_s = in_contact, states, np.asarray(times_s, float)
+        self.changes = []
+        self.samples = self.outputs(rows_for, self.times_s)
+
+    def outputs(self, rows_for, times_s) -> np.ndarray:
+        """rows_for(in_contact) -> AffineRows; the outputs at times_s, which must lie on the output grid."""
+        times = np.atleast_1d(np.asarray(times_s, float))
+        index = np.clip(np.searchsorted(self.times_s, times), 0, len(self.times_s) - 1)
+        if not np.allclose(self.times_s[index], times, rtol=0, atol=1e-9 * max(1.0, self.times_s[-1])):
+            raise ValueError("an RK4 solution has outputs on its output grid only")
+        rows = rows_for(self.in_contact)
+        return rows.rows @ self.states[:, index] + rows.offsets[:, None]
+
+
+def rk4_states(state_matrix, initial_state, step_s: float, times_s) -> np.ndarray:
+    """Classical RK4 with a fixed step: the states x' = A x at times_s (multiples of the step), (size, T)."""
     times_s = np.asarray(times_s, float)
     steps_at = np.rint(times_s / step_s).astype(int)
     if not np.allclose(steps_at * step_s, times_s, rtol=0, atol=1e-9 * max(1.0, times_s[-1])):
         raise ValueError(f"RK4 step {step_s} s does not divide the output times")
     state = np.asarray(initial_state, float).copy()
-    out = np.empty((rows.shape[0], len(times_s)))
+    out = np.empty((len(state), len(times_s)))
     sample, step = 0, 0
     a = state_matrix
     while sample < len(times_s):
         while sample < len(times_s) and steps_at[sample] == step:
-            out[:, sample] = rows @ state
+            out[:, sample] = state
             sample += 1
         k1 = a @ state
         k2 = a @ (state + 0.5 * step_s * k1)
