@@ -13,7 +13,7 @@ from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
 from analytic.beam import static_state
 from multibody.mujoco import MujocoSettings, simulate_drop
 from models.errors import EngineError
-from multibody.mujoco.model import CONTACT_IMPEDANCE
+from multibody.mujoco.bump import CONTACT_IMPEDANCE
 from multibody.mujoco.checks import (
     beam_modes, beam_natural_frequencies_hz, beam_point_load_deflection_m, resting_on_contact,
 )
@@ -202,7 +202,8 @@ def test_pgs_and_newton_solvers_give_the_same_drop(section41):
 def test_sampling_reuses_the_steps_forward_pass(section41):
     """sampled_steps (the sample's forward evaluation is its first Euler step's) visits the states of plain
     mj_step stepping, to round-off."""
-    from multibody.mujoco.model import sampled_steps, static_model
+    from multibody.mujoco.static import static_model
+    from multibody.mujoco.stepping import sampled_steps
 
     states = []
     for sampled in (True, False):

@@ -20,7 +20,7 @@ from multibody.exudyn import simulate_drop as exudyn_drop
 from multibody.exudyn.model import MAX_STEP_S, STEPS_PER_CONTACT_PERIOD, contact_period_s
 from multibody.mujoco import MujocoSettings
 from multibody.mujoco import simulate_drop as mujoco_drop
-from multibody.mujoco.model import CONTACT_IMPEDANCE
+from multibody.mujoco.bump import CONTACT_IMPEDANCE
 
 CROSS_ENGINE_PEAK = 5e-3     # 0.5 % on the peak mid-span deflection
 CONVERGED = 2e-3             # 0.2 %: halved step and doubled elements / links

@@ -1,5 +1,6 @@
 """MuJoCo model: chain-of-links beam, spring-damper half-car, contact rear tire."""
 
-from .model import ENGINE, MujocoSettings, simulate_drop
+from .model import simulate_drop
+from .settings import ENGINE, MujocoSettings
 
 __all__ = ["ENGINE", "MujocoSettings", "simulate_drop"]

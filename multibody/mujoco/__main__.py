@@ -10,7 +10,8 @@ from models.errors import EngineError
 from models.settings import BEAM_DAMPING, TIRE_LAWS
 
 from .mjcf import SOLVERS
-from .model import MujocoSettings, simulate_drop
+from .model import simulate_drop
+from .settings import MujocoSettings
 from .viewer import viewer_mjcf
 
 

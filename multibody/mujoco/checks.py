@@ -7,7 +7,7 @@ from .mjcf import (
     CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n, beam_mjcf, body_name, chain_layout, curvature_armature_mjcf,
     damper_anchors_mjcf, damper_tendons_mjcf,
 )
-from .model import solve_static
+from .static import solve_static
 
 START_PENETRATION_M = 0.01
 
@@ -92,7 +92,8 @@ def resting_on_contact(params, settings) -> dict:
     Returns tire compressions [m] (contact penetrations, or the front tendon's if it is
     two-sided), the tire forces [N] and the mid-span deflection [m], down.
     """
-    from .model import BumpModel, calibrate_tires
+    from .bump import BumpModel
+    from .tires import calibrate_tires
 
     bump = BumpModel(params, 0.0, settings)
     calibrate_tires(bump)

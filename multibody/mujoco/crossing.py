@@ -22,13 +22,12 @@ from ..common import engine_response, equivalent_beam, stations_with_nodes_at
 from .crossing_mjcf import crossing_mjcf
 from .crossing_tires import TireLaw
 from .mjcf import ChainLayout, body_name
-from .model import (
-    ENGINE, MujocoSettings, at_stable_step, sampled_steps, solve_static,
-)
+from .settings import ENGINE, MujocoSettings
+from .static import solve_static
+from .stepping import STABILITY_TOLERANCE, at_stable_step, sampled_steps
 
 TIRES = ("front", "rear")
 STATIC_TOLERANCE_M = 1e-9
-STABILITY_TOLERANCE = 1e-6      # as the drop's: an undamped system sits at a radius of 1 up to round-off
 CROSSING_MAX_STEP_S = 2.5e-4   # the crossing's step, at most (the drop's): with the tire law, 1/16 ms moves the
                                 # report's block crossings (0.2-0.25 m, 10-30 km/h) by at most 0.02 % in peak
                                 # deflection and moment

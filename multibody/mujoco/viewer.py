@@ -19,7 +19,9 @@ import numpy as np
 
 from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M
 from .mjcf import body_name
-from .model import MujocoSettings, bump_mjcf, static_model
+from .bump import bump_mjcf
+from .settings import MujocoSettings
+from .static import static_model
 
 KEYFRAME = "static_on_obstacle"
 DECK_RGBA = [0.62, 0.62, 0.6, 1.0]
