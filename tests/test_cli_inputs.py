@@ -134,8 +134,8 @@ def test_an_interrupted_sweep_exits_130_and_keeps_its_cache(tmp_path):
     import time
 
     spec = tmp_path / "spec.toml"
-    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["exudyn"]\nheights_m = [0.2, 0.25]\n'
-                    '[sampling]\ncases = 40\n[vary]\n"bridge.span_m" = { uniform = [15.0, 30.0] }\n')
+    spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[mechanics]"]\n'
+                    'heights_m = [0.2, 0.25]\n[sampling]\ncases = 2000\n[vary]\n"bridge.span_m" = { uniform = [15.0, 30.0] }\n')
     process = subprocess.Popen([sys.executable, "-m", "compare.sweep", "--spec", str(spec), "--workers", "1",
                                 "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
     deadline = time.perf_counter() + 60
