@@ -4,8 +4,8 @@ In each contact configuration the system is linear time-invariant (system.py) an
 propagated exactly (solvers.AffineSolver). A tire is in contact while its compression
 and its linear force W + k b.u + c b.u' are both positive, the compression-only law of
 the engines. Each change of contact is located on the output grid, then refined by
-REFINE_ROUNDS rounds of vectorised sub-sampling (REFINE_POINTS points each) to well
-below EVENT_TOLERANCE_S; the next phase starts there from the state at that instant
+REFINE_ROUNDS rounds of vectorised sub-sampling (REFINE_POINTS points each: 1.2e-7 s at a
+0.5 ms output step), then interpolated linearly; the next phase starts there from the state at that instant
 (displacements and velocities continuous: a spring passes no impulse).
 """
 
@@ -16,7 +16,6 @@ import numpy as np
 from .outputs import MONITOR_NAMES as MONITORS
 
 TIRES = ("front", "rear")
-EVENT_TOLERANCE_S = 1e-6
 REFINE_POINTS = 65
 REFINE_ROUNDS = 2            # 0.5 ms / 64^2 = 1.2e-7 s, then linear interpolation of the crossing
 WINDOW_SAMPLES = (256, 1024)   # grid samples per monitoring call: doubling from the first to the second

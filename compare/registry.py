@@ -126,7 +126,7 @@ def _mujoco() -> ModelEntry:
     from multibody.mujoco import MujocoSettings, simulate_drop
     from multibody.mujoco.crossing import simulate_crossing
 
-    # quick (--quick, a sweep spec's quick = true): 20 links at 0.2 ms without the curvature armature, as before it
+    # quick (--quick, a sweep spec's quick = true): 20 links at 0.2 ms without the curvature armature
     quick = {"link_count": 20, "max_step_s": 2e-4, "duration_s": 1.5, "curvature_armature_ratio": 0.0}
     return ModelEntry("mujoco", MujocoSettings, quick,
                       simulate_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_crossing)

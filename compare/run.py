@@ -73,7 +73,7 @@ def _engines(text):
 
 
 def _resolve_models(args) -> None:
-    """--model into the studies' engines and readings (the deprecated --engines and --reading as before, with a
+    """--model into the studies' engines and readings (the deprecated --engines and --reading still taken, with a
     note); a ParameterError for a name that is no model, a model named twice, or a model given both ways."""
     if args.engines is not None:
         print(f"note: --engines is deprecated; write {' '.join(f'--model {e}' for e in args.engines)}", file=sys.stderr)

@@ -3,7 +3,7 @@
 A signal becomes a KeyboardInterrupt in the main thread; but a solver that calls back into
 Python (Exudyn's user functions) may catch it and report its own error instead ("returned a
 result with an exception set"). The handler therefore records the request first, and every
-place that turns an engine's exception into an EngineError asks `requested()`: an interrupt
+place that turns an engine's exception into an EngineError calls `raise_if_requested()`: an interrupt
 is never disguised as an engine failure.
 """
 
@@ -16,11 +16,6 @@ _state = {"requested": None, "deferring": 0}
 COMMANDS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
 INTERRUPTED = 130
 PACKAGES = ("models", "analytic", "multibody", "compare")  # a command is `python -m` one of these (is_command)
-
-
-def requested() -> str | None:
-    """The signal that interrupted this process ('signal 15'), or None."""
-    return _state["requested"]
 
 
 def _handler(signum, _frame):

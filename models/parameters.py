@@ -10,8 +10,10 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Mapping
 
+from .checks import check_geometry, checked_value
 from .errors import ParameterError
 from .reference import Reference
+from .schema import KEYS_BY_PATH
 
 
 @dataclass(frozen=True)
@@ -156,18 +158,23 @@ class ParameterSet:
         return float(height_m)
 
     def with_values(self, values: Mapping[str, object], source: str = "varied by the study") -> "ParameterSet":
-        """This set with some "section.key" values replaced, each checked against its key's kind
-        (models/schema.py) and the geometry; their source becomes `source`. A ParameterError names a bad one."""
-        from .loading import check_values
-
-        checked = check_values(self, values)
+        """This set with some "section.key" values replaced, each checked against its key's kind (models/schema.py:
+        None only for an optional key) and the changed set against the geometry, as a file's; their source
+        becomes `source`. A ParameterError names the first bad one."""
         sections = {}
-        for key_path, value in checked.items():
+        for key_path, value in values.items():
+            key = KEYS_BY_PATH.get(key_path)
+            if key is None:
+                raise ParameterError(f"{key_path}: expected a parameter key of models/README.md")
+            checked = None if value is None and key.optional else checked_value(
+                key, list(value) if isinstance(value, tuple) else value, "with_values")
             section, name = key_path.split(".")
-            sections.setdefault(section, {})[name] = value
+            sections.setdefault(section, {})[name] = checked
         replaced = {section: dataclasses.replace(getattr(self, section), **changes) for section, changes in sections.items()}
-        sources = dict(self.sources) | {key_path: source for key_path in checked}
-        return dataclasses.replace(self, **replaced, sources=sources)
+        changed = dataclasses.replace(self, **replaced, sources=dict(self.sources) | {k: source for k in values})
+        origins = {key_path: "with_values" if key_path in values else "the parameter set" for key_path in KEYS_BY_PATH}
+        check_geometry(origins, changed.bridge, changed.vehicle, changed.test)
+        return changed
 
     def values(self) -> dict[str, float | tuple | None]:
         """Flat "section.key" -> value mapping, in schema order."""

@@ -9,7 +9,8 @@ from pathlib import Path
 from .distribution import PHI_DEFINITIONS
 from .errors import check_known_keys
 from .files import read_toml, resolve_named_file, sha256_of
-from .loading import check_number, unpack_entry
+from .checks import check_number
+from .loading import unpack_entry
 from .schema import NON_NEGATIVE, POSITIVE, SHARE
 from .slab_bridge import (
     PLACEMENTS, Eq19, HollowSlab, LoadCase, Placement, SectionSearch, SlabBridge, SlabBridgeError, VehiclePlacement,

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 import numpy as np
 
 SPAN_DIVISIONS = 20
-ENVELOPES = ("midspan", "constant", "parabolic", "table")
 
 
 def span_stations_m(params, divisions: int = SPAN_DIVISIONS) -> np.ndarray:

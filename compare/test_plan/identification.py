@@ -22,7 +22,6 @@ import numpy as np
 os.environ.setdefault("TQDM_DISABLE", "1")  # pyOMA2's progress bars: not in a report's log
 
 ERA_BLOCK_ROWS = 40
-MIN_CYCLES_IN_WINDOW = 1.0
 
 
 @dataclass(frozen=True)
