@@ -9,15 +9,17 @@ Exudyn and <= 0.3 s in MuJoCo, each speed measure shown with its time and its pe
 against a finer reference; one crossing of the 20 m span at 10 km/h (about 10 s simulated)
 <= 3 s per engine, beside its drop; the whole default run of compare.run <= 30 s. Each figure is
 the best of several repeats (wall time), ratios are measured in the same run. The sweep's
-figures: python -m compare.sweep_benchmark.
+figures: python -m compare.sweep.benchmark.
 """
 
 import argparse
 import time
 
-from analytic import AnalyticModel, MethodSettings
 from models import builtin_parameter_file, load_parameters
 from models.cli import add_version_argument, argument_parser
+from models.scenario import Drop
+
+from compare.registry import method_model, model_entry
 
 
 def best_time_s(function, repeats: int) -> float:
@@ -30,15 +32,15 @@ def best_time_s(function, repeats: int) -> float:
 
 
 def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
-    settings = MethodSettings(mode_count=10, duration_s=2.0)
-    exact = AnalyticModel(params, settings=settings)
-    rk4 = AnalyticModel(params, settings=MethodSettings(mode_count=10, duration_s=2.0, solver="rk4", rk4_step_s=1e-4))
+    settings = dict(mode_count=10, duration_s=2.0)
+    exact = method_model(params, "paper", **settings)
+    rk4 = method_model(params, "paper", **settings, solver="rk4", rk4_step_s=1e-4)
     design = exact.peak_midspan_moment_Nm(0.25)
     run_s = best_time_s(lambda: exact.run(0.25), repeats)
-    build_s = best_time_s(lambda: AnalyticModel(params, settings=settings).run(0.25), repeats)
+    build_s = best_time_s(lambda: method_model(params, "paper", **settings).run(0.25), repeats)
     rk4_s = best_time_s(lambda: rk4.run(0.25), max(1, repeats // 10))
     limit_s = best_time_s(lambda: exact.limit_height(design), max(1, repeats // 10))
-    samples = len(settings.times_s)
+    samples = len(exact.settings.times_s)
     return [
         (f"paper reading, 2 s response, 10 modes, {samples} samples", run_s, "target <= 1 ms (exact solver)"),
         ("model build + first response (assembly, eigendecomposition)", build_s, ""),
@@ -50,7 +52,7 @@ def analytic_rows(params, repeats: int) -> list[tuple[str, float, str]]:
 
 def mechanics_times_s(params, repeats: int) -> dict[str, float]:
     """The corrected method (reading `mechanics`, 20 modes): one 2 s response, one limit search."""
-    model = AnalyticModel(params, "mechanics", MethodSettings(mode_count=20, duration_s=2.0))
+    model = method_model(params, "mechanics", mode_count=20, duration_s=2.0)
     design = model.peak_midspan_moment_Nm(0.25)
     return {"response": best_time_s(lambda: model.run(0.25), repeats),
             "limit": best_time_s(lambda: model.limit_height(design), max(1, repeats // 5))}
@@ -76,17 +78,21 @@ def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     """Exudyn: the sparse linear solver against the dense one (same numbers), 20/40/80 elements, the tire law as
     a symbolic function against a Python one (and a two-sided front tire: one law fewer), exudynFast (a fresh
     process)."""
-    from multibody.exudyn import ExudynSettings, simulate_drop
+    entry = model_entry("exudyn")
 
-    reference = simulate_drop(params, 0.25, ExudynSettings(element_count=80))
+    def drop(settings):
+        return entry.run(params, Drop(0.25), settings)
+
+    reference = drop(entry.settings(element_count=80))
     rows = []
-    for label, settings in (("default (40 elements, sparse LU, symbolic tire law)", ExudynSettings()),
-                            ("tire law as a Python user function", ExudynSettings(tire_function="python")),
-                            ("dense LU", ExudynSettings(linear_solver="dense")),
-                            ("20 elements", ExudynSettings(element_count=20)),
-                            ("front tire two-sided (one user function fewer)", ExudynSettings(front_tire="two_sided"))):
-        seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
-        note = _peak_note(simulate_drop(params, 0.25, settings), reference) + " (80 elements)"
+    for label, changes in (("default (40 elements, sparse LU, symbolic tire law)", {}),
+                           ("tire law as a Python user function", {"tire_function": "python"}),
+                           ("dense LU", {"linear_solver": "dense"}),
+                           ("20 elements", {"element_count": 20}),
+                           ("front tire two-sided (one user function fewer)", {"front_tire": "two_sided"})):
+        settings = entry.settings(**changes)
+        seconds = best_time_s(lambda: drop(settings), repeats)
+        note = _peak_note(drop(settings), reference) + " (80 elements)"
         rows.append((f"Exudyn drop, 2 s: {label}", seconds, ("target <= 0.15 s; " if not rows else "") + note))
     rows.append(("Exudyn drop, default, with sys.exudynFast (no range checks)", _exudyn_fast_s(repeats),
                  "a fresh process; not the default: an index error would crash instead of raising"))
@@ -111,21 +117,24 @@ def mujoco_rows(params, repeats: int) -> list[tuple[str, float, str]]:
     """MuJoCo: the default (34 links, curvature armature, PGS, the largest stable step <= 0.25 ms) against the
     30-link chain without armature, each speed measure alone, 20 links at its own stable step (the chain's error falls as
     N^-2) and the two-sided front tire; the reference is 60 links at 25 us without armature (Newton)."""
-    from multibody.mujoco import MujocoSettings, simulate_drop
+    entry = model_entry("mujoco")
 
-    reference = simulate_drop(params, 0.25, MujocoSettings(link_count=60, max_step_s=2.5e-5, curvature_armature_ratio=0.0,
-                                                           solver="Newton"))
-    thirty_links = dict(link_count=30, curvature_armature_ratio=0.0, solver="Newton", max_step_s=1e-4)
+    def drop(settings):
+        return entry.run(params, Drop(0.25), settings)
+
+    reference = drop(entry.settings(link_count=60, max_step_s=2.5e-5, curvature_armature_ratio=0.0, solver="Newton"))
     rows = []
-    for label, settings in (("default (34 links, curvature armature 0.5, PGS)", MujocoSettings()),
-                            ("30 links, no armature, Newton", MujocoSettings(**thirty_links)),
-                            ("default with the Newton solver", MujocoSettings(solver="Newton")),
-                            ("default without armature (its own stable step)", MujocoSettings(curvature_armature_ratio=0.0)),
-                            ("20 links, no armature, max step 0.5 ms", MujocoSettings(link_count=20, max_step_s=5e-4,
-                                                                                     curvature_armature_ratio=0.0)),
-                            ("front tire two-sided", MujocoSettings(front_tire="two_sided"))):
-        seconds = best_time_s(lambda: simulate_drop(params, 0.25, settings), repeats)
-        response = simulate_drop(params, 0.25, settings)
+    for label, changes in (("default (34 links, curvature armature 0.5, PGS)", {}),
+                           ("30 links, no armature, Newton", dict(link_count=30, curvature_armature_ratio=0.0,
+                                                                  solver="Newton", max_step_s=1e-4)),
+                           ("default with the Newton solver", {"solver": "Newton"}),
+                           ("default without armature (its own stable step)", {"curvature_armature_ratio": 0.0}),
+                           ("20 links, no armature, max step 0.5 ms", dict(link_count=20, max_step_s=5e-4,
+                                                                          curvature_armature_ratio=0.0)),
+                           ("front tire two-sided", {"front_tire": "two_sided"})):
+        settings = entry.settings(**changes)
+        seconds = best_time_s(lambda: drop(settings), repeats)
+        response = drop(settings)
         note = f"step {response.settings['step_used_s'] * 1e3:g} ms; " + _peak_note(response, reference) + " (60 links)"
         rows.append((f"MuJoCo drop, 2 s: {label}", seconds, ("target <= 0.3 s; " if not rows else "") + note))
     return rows
