@@ -110,6 +110,27 @@ def add_parameter_arguments(parser: argparse.ArgumentParser, height: bool = True
         parser.add_argument("--json", action="store_true", help="print the JSON summary")
 
 
+def add_engine_arguments(parser: argparse.ArgumentParser, defaults, step_help: str, output_step_help: str) -> None:
+    """The options every engine's command shares (models/settings.py EngineSettings): --step, --duration,
+    --output-step, --beam-damping, --front-tire; engine_setting_values(args) reads them back."""
+    from .settings import BEAM_DAMPING, TIRE_LAWS
+
+    parser.add_argument("--step", type=float, default=None, help=f"time step [s] ({step_help})")
+    parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
+    parser.add_argument("--output-step", type=float, default=defaults.output_step_s,
+                        help=f"output interval [s] ({output_step_help})")
+    parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
+    parser.add_argument("--front-tire", choices=TIRE_LAWS, default=defaults.front_tire,
+                        help="front tire law (two_sided: a linear spring-damper that can pull, to show what the "
+                        "unilateral law changes)")
+
+
+def engine_setting_values(args) -> dict:
+    """The shared engine settings of add_engine_arguments' options, as settings fields."""
+    return {"step_s": args.step, "duration_s": args.duration, "output_step_s": args.output_step,
+            "beam_damping": args.beam_damping, "front_tire": args.front_tire}
+
+
 def resolve_parameter_path(spec: str) -> Path:
     """A path (a .toml file, or anything that exists, so that a directory is named as such), or a shipped set."""
     path = Path(spec)

@@ -3,11 +3,9 @@
 import sys
 from pathlib import Path
 
-from models.cli import (add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
-                        parameters_from_args, print_engine_summary)
-
+from models.cli import (add_engine_arguments, add_parameter_arguments, add_version_argument, argument_parser,
+                        engine_setting_values, fail, given, interruptible, parameters_from_args, print_engine_summary)
 from models.errors import EngineError
-from models.settings import BEAM_DAMPING, TIRE_LAWS
 
 from .mjcf import SOLVERS
 from .model import simulate_drop
@@ -26,24 +24,17 @@ def main(argv=None) -> None:
                         "and stop: reset to the keyframe static_on_obstacle, set the control 'obstacle' to 0")
     defaults = MujocoSettings()
     parser.add_argument("--links", type=int, default=defaults.link_count, help="links in the beam chain")
-    parser.add_argument("--step", type=float, default=None,
-                        help=f"time step [s] (default: the largest stable step up to {defaults.max_step_s * 1e3:g} ms)")
     parser.add_argument("--armature-ratio", type=float, default=defaults.curvature_armature_ratio, metavar="BETA",
                         help="armature on the hinge angles' second differences, BETA x a link's rotational inertia "
                              "(0: none; caps the chain's highest modes so that a larger step is stable)")
     parser.add_argument("--solver", choices=SOLVERS, default=defaults.solver, help="MuJoCo's constraint solver")
-    parser.add_argument("--duration", type=float, default=defaults.duration_s, help="duration [s]")
-    parser.add_argument("--output-step", type=float, default=defaults.output_step_s, help="output interval [s]")
-    parser.add_argument("--beam-damping", choices=BEAM_DAMPING, default=defaults.beam_damping)
-    parser.add_argument("--front-tire", choices=TIRE_LAWS, default=defaults.front_tire,
-                        help="front tire law (two_sided: a linear spring-damper that can pull, to show what the unilateral law changes)")
+    add_engine_arguments(parser, defaults, f"default: the largest stable step up to {defaults.max_step_s * 1e3:g} ms",
+                         f"default {defaults.output_step_s * 1e3:g} ms")
     args = parser.parse_args(argv)
     params = parameters_from_args(args)
     try:
-        settings = MujocoSettings(link_count=args.links, step_s=args.step, duration_s=args.duration,
-                                  output_step_s=args.output_step, beam_damping=args.beam_damping,
-                                  front_tire=args.front_tire, curvature_armature_ratio=args.armature_ratio,
-                                  solver=args.solver)
+        settings = MujocoSettings(link_count=args.links, curvature_armature_ratio=args.armature_ratio,
+                                  solver=args.solver, **engine_setting_values(args))
         if args.export:
             export(Path(args.export), viewer_mjcf(params, given(args.height, 0.0), settings))
             return
