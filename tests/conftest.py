@@ -11,6 +11,9 @@ from threadpoolctl import threadpool_limits
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_name] = "1"
 threadpool_limits(limits=1)
+# Every report page any test writes is checked for its layout (compare/report/layout.py: overlapping axes, text
+# off the page or in the footer, a legend over its axes); a bad page fails the test that wrote it.
+os.environ["BUMP_AUDIT_CHECK_LAYOUT"] = "1"
 
 import numpy as np
 import pytest

@@ -6,6 +6,7 @@ and one colour and line style per model.
 """
 
 import logging
+import os
 import textwrap
 
 import matplotlib
@@ -14,6 +15,8 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+
+from compare.report.layout import FOOTER_BAND, LAYOUT_CHECK_VARIABLE, TITLE_BAND, axes_grid, fit_axes, layout_problems  # noqa: E402,F401
 
 PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
 TEXT_PT = 8                   # no text below 8 pt
@@ -34,11 +37,7 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     level = fonts.level
     fonts.setLevel(logging.ERROR)  # the standard fonts' weight is 'Medium', which findfont warns about
     try:
-        for number, (title, draw) in enumerate(pages, start=1):
-            figure = plt.figure(figsize=PAGE_SIZE_IN)
-            figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
-            draw(figure, data, histories)
-            _footer(figure, data, number, len(pages))
+        for figure in rendered_pages(data, histories, pages):
             with matplotlib.rc_context({"pdf.use14corefonts": standard_fonts}):
                 pdf.savefig(figure)
             plt.close(figure)
@@ -52,6 +51,28 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     finally:
         fonts.setLevel(level)
     pdf.close()
+
+
+def rendered_pages(data: dict, histories: dict, pages):
+    """Each page as a drawn figure (the caller closes it): the one page frame of every study.
+
+    The frame: A4 landscape, the title in TITLE_BAND, the footer in FOOTER_BAND; the axes a page makes with
+    axes_grid are fitted between its text and the footer (fit_axes). With BUMP_AUDIT_CHECK_LAYOUT=1 (the
+    tests) every page is checked (compare/report/layout.py) and a page with overlapping axes, text off the
+    page or in the footer band, or a legend over most of its axes is an error."""
+    check = os.environ.get(LAYOUT_CHECK_VARIABLE) == "1"
+    for number, (title, draw) in enumerate(pages, start=1):
+        figure = plt.figure(figsize=PAGE_SIZE_IN)
+        figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
+        draw(figure, data, histories)
+        fit_axes(figure)
+        _footer(figure, data, number, len(pages))
+        if check:
+            problems = layout_problems(figure)
+            if problems:
+                plt.close(figure)
+                raise AssertionError(f"page {number} ({title}): " + "; ".join(problems))
+        yield figure
 
 
 def _ascii_only(value) -> bool:
@@ -71,13 +92,15 @@ def _ascii_only(value) -> bool:
 def _footer(figure, data, number, count):
     meta = data["meta"]
     text = f"{meta['case'][:90]}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{count}"
-    figure.text(0.02, 0.012, text, fontsize=TEXT_PT, color="0.4")
+    marks = [figure.text(0.02, 0.012, text, fontsize=TEXT_PT, color="0.4")]
     if meta["quick"]:
         figure.text(0.98, 0.985, "QUICK RUN: coarse engine settings, not for decisions", fontsize=11,
                     color="red", ha="right", va="top", weight="bold")
     if data.get("failures"):
-        figure.text(0.98, 0.012, f"{len(data['failures'])} engine failure(s): see page 1", fontsize=TEXT_PT,
-                    color="red", ha="right")
+        marks.append(figure.text(0.98, 0.012, f"{len(data['failures'])} engine failure(s): see page 1",
+                                 fontsize=TEXT_PT, color="red", ha="right"))
+    for mark in marks:
+        mark._bump_footer = True  # the frame's own, in the footer band (compare/report/layout.py)
 
 
 def text_block(figure, lines, x=0.02, y=0.93, size=TEXT_PT, width=LINE_CHARS, **kwargs):

@@ -138,7 +138,7 @@ def released_tire_force(compression, rate, stiffness, damping, sign=float_sign):
     pressed), c' its rate [m/s]: k c + d c' while compressed and compressive, else 0 (the damper never pulls).
     `sign` is float_sign for floats, exudyn.symbolic.sign for a symbolic law (which has no branches)."""
     force = stiffness * compression + damping * rate
-    return force * (sign(compression) + 1.0) * (sign(force) + 1.0) * 0.25
+    return force * (sign(compression) + 1.0) * (sign(force) + 1.0) * 0.25 + 0.0  # + 0.0: no -0.0 force
 
 
 class UnilateralTire:

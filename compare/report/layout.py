@@ -1,0 +1,95 @@
+"""The one page layout of every report, and its check.
+
+A page is A4 landscape: the title in the top TITLE_BAND, the footer in the bottom FOOTER_BAND (figure
+fractions); a page's axes come from axes_grid, which places a grid between a top the page chooses (below
+its text) and the footer band, and fit_axes (called by the frame after the page is drawn) moves the grid's
+cells so that tick labels, axis labels and titles neither overlap nor leave that area. layout_problems
+lists what a drawn page does wrong: two axes whose tight boxes overlap, text outside the page or (other
+than the footer's) in the footer band, axes in the footer band, a legend covering more than
+LEGEND_SHARE of its axes.
+"""
+
+import warnings
+
+LAYOUT_CHECK_VARIABLE = "BUMP_AUDIT_CHECK_LAYOUT"
+TITLE_BAND = 0.05
+FOOTER_BAND = 0.04
+LEGEND_SHARE = 0.4       # a legend inside its axes may cover at most this share of them
+TOLERANCE_PX = 1.0       # touching boxes (a shared edge) are not an overlap
+
+
+def axes_grid(figure, rows: int = 1, columns: int = 1, top: float = 1.0 - TITLE_BAND - 0.02, left: float = 0.0,
+              right: float = 1.0, sharey_rows: bool = False, **gridspec):
+    """A rows x columns grid of axes between `top` (a figure fraction: below the page's own text) and the
+    footer band, from `left` to `right`; fitted after drawing (fit_axes). Returns axes[row][column]."""
+    grid = figure.add_gridspec(rows, columns, **gridspec)
+    figure._bump_fit_rect = (left + 0.005, FOOTER_BAND, right - 0.005, top)
+    axes = [[None] * columns for _ in range(rows)]
+    for r in range(rows):
+        for c in range(columns):
+            axes[r][c] = figure.add_subplot(grid[r, c], sharey=axes[r][0] if (c and sharey_rows) else None)
+    return axes
+
+
+def fit_axes(figure) -> None:
+    """Fit the axes_grid of the page into its area (matplotlib's tight layout within that rectangle)."""
+    rect = getattr(figure, "_bump_fit_rect", None)
+    if rect is not None:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            figure.tight_layout(rect=rect, pad=0.6, h_pad=1.2, w_pad=1.2)
+
+
+def layout_problems(figure) -> list[str]:
+    """What is wrong with the drawn page (empty if nothing)."""
+    renderer = figure.canvas.get_renderer()
+    page = figure.bbox
+    footer_top = page.y0 + FOOTER_BAND * page.height
+    problems = []
+    axes = [a for a in figure.axes if a.get_visible()]
+    boxes = [a.get_tightbbox(renderer) for a in axes]
+    for i, (first, one) in enumerate(zip(axes, boxes)):
+        label = _name(first)
+        if one.y0 < footer_top - TOLERANCE_PX:
+            problems.append(f"axes '{label}' enter the footer band")
+        if not _inside(one, page):
+            problems.append(f"axes '{label}' leave the page")
+        for second, other in zip(axes[i + 1:], boxes[i + 1:]):
+            if _overlap(one, other) > TOLERANCE_PX ** 2:
+                problems.append(f"axes '{label}' and '{_name(second)}' overlap")
+        legend = first.get_legend()
+        if legend is not None and legend.get_visible():
+            share = _overlap(legend.get_window_extent(renderer), first.bbox) / max(first.bbox.width * first.bbox.height, 1)
+            if share > LEGEND_SHARE:
+                problems.append(f"the legend of '{label}' covers {share:.0%} of its axes")
+    texts = list(figure.texts) + ([figure._suptitle] if figure._suptitle is not None else [])
+    for text in texts:
+        if not text.get_visible() or not text.get_text().strip():
+            continue
+        box = text.get_window_extent(renderer)
+        words = text.get_text().strip().splitlines()[0][:40]
+        if not _inside(box, page):
+            problems.append(f"text '{words}' leaves the page")
+        if box.y0 < footer_top - TOLERANCE_PX and not getattr(text, "_bump_footer", False):
+            problems.append(f"text '{words}' enters the footer band")
+        for a, one in zip(axes, boxes):
+            if getattr(text, "_bump_footer", False):
+                continue
+            if _overlap(box, one) > TOLERANCE_PX ** 2:
+                problems.append(f"text '{words}' overlaps axes '{_name(a)}'")
+    return problems
+
+
+def _name(axes) -> str:
+    return axes.get_title() or axes.get_ylabel() or axes.get_label() or "untitled"
+
+
+def _inside(box, page) -> bool:
+    return (box.x0 >= page.x0 - TOLERANCE_PX and box.y0 >= page.y0 - TOLERANCE_PX
+            and box.x1 <= page.x1 + TOLERANCE_PX and box.y1 <= page.y1 + TOLERANCE_PX)
+
+
+def _overlap(one, other) -> float:
+    width = min(one.x1, other.x1) - max(one.x0, other.x0)
+    height = min(one.y1, other.y1) - max(one.y0, other.y0)
+    return max(width, 0.0) * max(height, 0.0)
