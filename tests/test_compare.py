@@ -232,3 +232,22 @@ def test_an_unconverged_integrator_is_flagged_against_the_accurate_setting():
     flags = integrator_flags([row(0.0142)])
     assert [f["kind"] for f in flags] == ["integrator unconverged"]
     assert f"{-0.0142 / 1.0142:+.2%}" in flags[0]["text"]
+
+
+def test_the_limit_chart_inverts_each_readings_moment(quick_report, section41):
+    """The limit height against M_s (drawn when no design moment is given) is each reading's first crossing:
+    at three M_s values read off it, the reading's own limit search gives the same height within 2 mm (the
+    chart interpolates a 1 cm scan of M(h))."""
+    from compare.registry import model_runner
+
+    folder, _ = quick_report
+    chart = json.loads((folder / "bump_audit.json").read_text())["limit"]["limit_chart"]
+    compared = 0
+    for model, heights in chart["limit_heights_m"].items():
+        for index in (3, 6, 9):
+            if heights[index] is None:
+                continue
+            found = model_runner(model).limit_height(section41, chart["design_moments_Nm"][index])
+            assert found.height_m == pytest.approx(heights[index], abs=2e-3), (model, index)
+            compared += 1
+    assert compared >= 3 * len(chart["limit_heights_m"]) - 2  # a reading may not reach the largest M_s

@@ -16,11 +16,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
-from compare.report.layout import FOOTER_BAND, LAYOUT_CHECK_VARIABLE, TITLE_BAND, axes_grid, fit_axes, layout_problems  # noqa: E402,F401
+from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_problems, table  # noqa: E402
 
 PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
 TEXT_PT = 8                   # no text below 8 pt
-LINE_CHARS = 165              # monospace characters across the page at TEXT_PT
 MODEL_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:gray")
 MODEL_LINES = ("-", "--", ":", "-.")
 
@@ -103,14 +102,26 @@ def _footer(figure, data, number, count):
         mark._bump_footer = True  # the frame's own, in the footer band (compare/report/layout.py)
 
 
-def text_block(figure, lines, x=0.02, y=0.93, size=TEXT_PT, width=LINE_CHARS, **kwargs):
-    """Monospace lines from (x, y) down, each wrapped at `width` characters (continuations indented)."""
+MONOSPACE_EM = 0.63  # a monospace character's advance over its font size, as rendered (DejaVu Sans Mono, Courier)
+
+
+def text_block(figure, lines, x=0.02, y=0.93, size=TEXT_PT, width=None, right=0.98, **kwargs) -> float:
+    """Monospace lines from (x, y) down, each wrapped at `width` characters (default: what fits between x and
+    `right`; continuations indented); returns the y below the block."""
+    fits = int((right - x) * PAGE_SIZE_IN[0] * 72 / (MONOSPACE_EM * size))
+    width = min(width or fits, fits)
     wrapped = []
     for line in lines:
         pieces = textwrap.wrap(line, width=width, subsequent_indent="    ", break_on_hyphens=False) or [""]
         wrapped += pieces
-    figure.text(x, y, "\n".join(wrapped), fontsize=size, va="top", family="monospace", **kwargs)
-    return len(wrapped)
+    text = figure.text(x, y, "\n".join(wrapped), fontsize=size, va="top", family="monospace", **kwargs)
+    return _below(figure, text)
+
+
+def _below(figure, text) -> float:
+    """The figure fraction just below a placed text."""
+    box = text.get_window_extent(figure.canvas.get_renderer())
+    return (box.y0 - figure.bbox.y0) / figure.bbox.height
 
 
 def model_style(index: int) -> dict:
@@ -124,8 +135,52 @@ def figure_note(data, key: str) -> str:
     return f" (source: {figure})" if figure else ""
 
 
+HEADLINE_PT = 15
+ANSWER_PT = 10
+
+
 def verdict_page(figure, data, _histories):
-    text_block(figure, data["verdict"]["lines"], y=0.94)
+    """Page 1, typeset from the JSON's verdict: the headline (the answer) in large type, the lines that
+    condition it, the summary table, the flags; a study whose verdict has no headline gets its lines."""
+    verdict = data["verdict"]
+    if "headline" not in verdict:
+        text_block(figure, verdict["lines"], y=0.94)
+        return
+    meta = data["meta"]
+    y = wrapped_text(figure, [meta["case"] + (f" ({meta['citation']})" if meta.get("citation") else "")], 0.935,
+                     size=TEXT_PT, color="0.3")
+    y = wrapped_text(figure, [verdict["headline"]], y - 0.01, size=HEADLINE_PT, weight="bold")
+    for line in verdict.get("answer", []):
+        y = wrapped_text(figure, [line], y - 0.008, size=ANSWER_PT)
+    summary = verdict.get("table")
+    if summary and summary["rows"]:
+        y = table(figure, summary["columns"], summary["rows"], top=y - 0.01,
+                  title="Peak mid-span deflection and moment (static + dynamic, the girder's self-weight excluded)")
+    text_block(figure, verdict.get("flags", []), y=y - 0.005)
+
+
+def wrapped_text(figure, lines, y: float, size: float, x: float = 0.02, right: float = 0.98, **kwargs) -> float:
+    """Proportional text from y down, its words wrapped to the width between x and `right` as rendered;
+    returns the y below it."""
+    from matplotlib.font_manager import FontProperties
+
+    renderer = figure.canvas.get_renderer()
+    font = FontProperties(size=size, weight=kwargs.get("weight", "normal"))
+    room = (right - x) * figure.bbox.width
+    wrapped = []
+    for line in lines:
+        current = ""
+        for word in line.split(" "):
+            candidate = f"{current} {word}" if current else word
+            if current and renderer.get_text_width_height_descent(candidate, font, ismath=False)[0] > room:
+                wrapped.append(current)
+                current = word
+            else:
+                current = candidate
+        wrapped.append(current)
+    if not wrapped:
+        return y
+    return _below(figure, figure.text(x, y, "\n".join(wrapped), fontsize=size, va="top", **kwargs))
 
 
 def cover(figure, data, _histories):

@@ -93,3 +93,43 @@ def _overlap(one, other) -> float:
     width = min(one.x1, other.x1) - max(one.x0, other.x0)
     height = min(one.y1, other.y1) - max(one.y0, other.y0)
     return max(width, 0.0) * max(height, 0.0)
+
+
+ROW_HEIGHT = 0.024       # a table row at TABLE_PT, as a figure fraction of the A4 landscape page
+TABLE_PT = 8
+
+
+def table(figure, columns, rows, top: float, left: float = 0.02, right: float = 0.98, blocks: int = 1,
+          title: str | None = None, align=None) -> float:
+    """A table drawn as a grid (headers in words and units, one row per item) from `top` down, in `blocks`
+    side-by-side column blocks when it is long; returns the figure fraction below it. `align`: per column
+    'left' or 'right' (default: the first left, the others right)."""
+    align = align or ["left"] + ["right"] * (len(columns) - 1)
+    if title:
+        figure.text(left, top, title, fontsize=TABLE_PT + 1, va="top", weight="bold")
+        top -= 0.03
+    per_block = -(-len(rows) // blocks) if rows else 0
+    gap = 0.015
+    width = (right - left - gap * (blocks - 1)) / blocks
+    bottom = top
+    for block in range(blocks):
+        chunk = rows[block * per_block:(block + 1) * per_block] or ([] if block else [[""] * len(columns)])
+        if not chunk:
+            continue
+        height = ROW_HEIGHT * (len(chunk) + 1)
+        axes = figure.add_axes([left + block * (width + gap), top - height, width, height])
+        axes.set_axis_off()
+        axes.set_label("table")
+        drawn = axes.table(cellText=[[str(cell) for cell in row] for row in chunk], colLabels=list(columns),
+                           loc="upper left", bbox=[0, 0, 1, 1])
+        drawn.auto_set_font_size(False)
+        drawn.set_fontsize(TABLE_PT)
+        drawn.auto_set_column_width(list(range(len(columns))))
+        for (row, column), cell in drawn.get_celld().items():
+            cell.set_linewidth(0.3)
+            cell.set_text_props(ha=align[column] if row else "center", weight="bold" if row == 0 else "normal")
+            cell.PAD = 0.02
+            if row == 0:
+                cell.set_facecolor("0.92")
+        bottom = min(bottom, top - height)
+    return bottom - 0.015

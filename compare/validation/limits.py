@@ -14,8 +14,8 @@ from models.errors import EngineError
 
 from compare.registry import DEFAULT_READING, method_guide, method_model, method_name
 
-CURVE_POINTS = 11  # the method's peak moment against h: 0 .. the largest run height x CURVE_SPAN
-CURVE_SPAN = 2.0
+SCAN_STEP_M = 0.01   # the readings' M(h) on a 1 cm grid from 0 to the search bound (the chart and its inverse)
+CHART_POINTS = 12    # the design moments of the limit height against M_s table
 
 
 def limit_heights(study) -> dict:
@@ -89,9 +89,10 @@ def recommendation(limits: dict, engines) -> dict | None:
 
 
 def moment_curves(study) -> dict:
-    """Peak mid-span moment against h: every method reading on a grid, every engine at its run heights."""
-    grid = np.linspace(0.0, CURVE_SPAN * max(study.heights), CURVE_POINTS)
-    grid = grid[grid <= study.inputs.bound.height_m]
+    """Peak mid-span moment against h: every method reading every SCAN_STEP_M from 0 to the search bound,
+    every engine at its run heights; {model: [[h [m], M [N m]], ...]}."""
+    bound = study.inputs.bound.height_m
+    grid = np.arange(0.0, bound + 1e-12, SCAN_STEP_M)
     curves = {}
     for reading in study.readings:
         model = method_model(study.params, reading, span_outputs=True)
@@ -99,3 +100,32 @@ def moment_curves(study) -> dict:
     for engine in study.engines:
         curves[engine] = [[h, r.peak_midspan_moment_Nm] for h, r in study.runs[engine].items() if r is not None]
     return curves
+
+
+def first_crossing_on_scan(curve, design_Nm: float) -> float | None:
+    """inf {h: M(h) >= M_s} on a scanned curve [[h, M], ...] (linear between its points), None if never."""
+    h, m = np.asarray(curve, float).T
+    above = np.flatnonzero(m >= design_Nm)
+    if not len(above):
+        return None
+    i = int(above[0])
+    if i == 0:
+        return float(h[0])
+    return float(h[i - 1] + (design_Nm - m[i - 1]) / (m[i] - m[i - 1]) * (h[i] - h[i - 1]))
+
+
+def limit_chart(curves: dict, engines) -> dict:
+    """The limit height against the design moment, the inverse of each reading's scanned M(h) (its first
+    crossing, so a non-monotonic M(h) shows as a jump), over M_s from the least static moment to the largest
+    peak scanned; each engine's runs as points (M(h_i), h_i): an upper bound of its h_lim at that M_s."""
+    readings = {model: curve for model, curve in curves.items() if model not in engines and curve}
+    if not readings:
+        return {}
+    low = min(curve[0][1] for curve in readings.values())
+    high = max(max(m for _, m in curve) for curve in readings.values())
+    design = np.linspace(low, high, CHART_POINTS)
+    return {"design_moments_Nm": design.tolist(),
+            "limit_heights_m": {model: [first_crossing_on_scan(curve, float(d)) for d in design]
+                                for model, curve in readings.items()},
+            "engine_upper_bounds": {engine: [[m, h] for h, m in curves[engine]] for engine in engines if curves.get(engine)},
+            "scan_step_m": SCAN_STEP_M}

@@ -3,7 +3,10 @@
 import numpy as np
 
 from compare.keys import height_key
-from compare.report.frame import TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page
+from compare.report.frame import (
+    TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page, wrapped_text,
+)
+from compare.report.layout import axes_grid, table
 from compare.report.parameters import parameters_page
 from compare.validation.span_pages import SPAN_PAGES
 
@@ -67,31 +70,80 @@ def error_tables(figure, data, _histories):
 
 
 def limit_page(figure, data, _histories):
+    """Eq. 18 by every model (a table, when M_s is given), M(h), and the limit height against M_s (the inverse
+    of each reading's M(h): an engineer reads their own design moment off it)."""
     limit = data["limit"]
-    axes = figure.add_axes([0.07, 0.09, 0.5, 0.5])
-    for number, (model, curve) in enumerate(limit["moment_curves"].items()):
+    top = 0.93
+    if limit["design_moment_Nm"] is None:
+        top = wrapped_text(figure, [limit["missing"] + " The limit height against M_s is drawn instead."], top,
+                           size=TEXT_PT + 1)
+    else:
+        top = table(figure, *limit_table(limit), top=top, title=(
+            f"Limit heights for M_s = {limit['design_moment_Nm'] / 1e3:.1f} kN m ({limit['design_moment_source']}); "
+            f"searched up to h = {limit['searched_up_to_m']:.3g} m"))
+    chart = limit.get("limit_chart") or {}
+    (moments_axes, chart_axes), = axes_grid(figure, 1, 2, top=top, right=0.7 if chart else 1.0)
+    styles = {model: model_style(number) for number, model in enumerate(limit["moment_curves"])}
+    for model, curve in limit["moment_curves"].items():
         if curve:
             h, m = np.asarray(curve).T
-            axes.plot(100 * h, m / 1e3, marker="o", ms=3, label=model, lw=1, **model_style(number))
+            engine = model in data["meta"]["engines"]
+            number = list(data["meta"]["engines"]).index(model) if engine else 0
+            moments_axes.plot(100 * h, m / 1e3, marker=ENGINE_MARKERS[number % len(ENGINE_MARKERS)] if engine else None,
+                              ms=7 - 2 * number, mfc="none" if number else None, lw=0 if engine else 1.2, label=model,
+                              **styles[model])
     if limit["design_moment_Nm"] is not None:
-        axes.axhline(limit["design_moment_Nm"] / 1e3, color="red", lw=1, label="design moment M_s")
-    axes.set(xlabel="bump height h [cm]", ylabel="peak mid-span moment, vehicle-induced [kN m]",
-             title="Peak moment against bump height (Eq. 17)")
-    axes.grid(alpha=0.3)
-    axes.legend(fontsize=TEXT_PT)
-    if limit["design_moment_Nm"] is None:
-        text_block(figure, [limit["missing"]], y=0.94)
-        return
-    lines = [f"Design moment M_s = {limit['design_moment_Nm'] / 1e3:.1f} kN m ({limit['design_moment_source']}); "
-             f"searched up to h = {limit['searched_up_to_m']:.3g} m."]
+        moments_axes.axhline(limit["design_moment_Nm"] / 1e3, color="red", lw=1, label="design moment M_s")
+    moments_axes.set(xlabel="bump height h [cm]", ylabel="peak mid-span moment [kN m]",
+                     title="Peak moment against bump height")
+    moments_axes.grid(alpha=0.3)
+    moments_axes.legend(fontsize=TEXT_PT, loc="lower right")
+    _limit_chart(chart_axes, chart, styles, limit["design_moment_Nm"])
+    if chart:
+        models = list(chart["limit_heights_m"])
+        rows = [[f"{d / 1e3:.0f}"] + [("-" if h is None else f"{100 * h:.1f}") for h in
+                                       (chart["limit_heights_m"][m][i] for m in models)]
+                for i, d in enumerate(chart["design_moments_Nm"])]
+        table(figure, ["M_s [kN m]"] + [m.removeprefix("analytic[").rstrip("]") for m in models], rows,
+              top=top, left=0.72, title="h_lim [cm] by reading, against M_s", align=["right"] * (len(models) + 1))
+
+
+def limit_table(limit) -> tuple[list, list]:
+    columns = ["model", "h_lim (the first crossing)", "dM/dh [kN m/m]", "1 % of M_s [cm]", "runs", "where M >= M_s"]
+    rows = []
     for model, found in limit["limits"].items():
         if found is None:
-            lines.append(f"  {model:<22} FAILED")
+            rows.append([model, "FAILED", "-", "-", "-", "-"])
             continue
-        extra = (f"   dM/dh {found['moment_slope_Nm_per_m'] / 1e3:.0f} kN m/m; 1 % of M_s = "
-                 f"{100 * found['height_per_percent_m']:.2f} cm" if found["status"] == "reached" else "")
-        lines.append(f"  {model:<22} {found['text']}{extra}")
-    text_block(figure, lines, y=0.94)
+        reached = found["status"] == "reached"
+        rows.append([model, found["text"], f"{found['moment_slope_Nm_per_m'] / 1e3:.0f}" if reached else "-",
+                     f"{100 * found['height_per_percent_m']:.2f}" if reached and found["height_per_percent_m"] else "-",
+                     found["evaluations"], found["intervals_text"] + ("  NON-MONOTONIC" if found["non_monotonic"] else "")])
+    return columns, rows
+
+
+ENGINE_MARKERS = ("v", "^", "s")  # the engines' points, each its own shape and size: coinciding ones all show
+
+
+def _limit_chart(axes, chart, styles, design_Nm) -> None:
+    if not chart:
+        axes.set_axis_off()
+        return
+    design = np.asarray(chart["design_moments_Nm"]) / 1e3
+    for model, heights in chart["limit_heights_m"].items():
+        values = np.array([np.nan if h is None else 100 * h for h in heights])
+        axes.plot(design, values, lw=1.2, label=model, **styles[model])
+    for number, (engine, points) in enumerate(chart["engine_upper_bounds"].items()):
+        m, h = np.asarray(points).T
+        axes.plot(m / 1e3, 100 * h, ENGINE_MARKERS[number % len(ENGINE_MARKERS)], ms=7 - 2 * number, ls="none",
+                  color=styles[engine]["color"], mfc="none" if number else styles[engine]["color"],
+                  label=f"{engine} runs (h_lim at most h)")
+    if design_Nm is not None:
+        axes.axvline(design_Nm / 1e3, color="red", lw=1, label="design moment M_s")
+    axes.set(xlabel="design moment M_s [kN m]", ylabel="limit height h_lim [cm]",
+             title="Limit height against the design moment")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=TEXT_PT, loc="upper left")
 
 
 def convergence_page(figure, data, _histories):

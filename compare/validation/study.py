@@ -21,7 +21,7 @@ from compare.flags import (
     contact_flags, convergence_flags, disagreement_flags, failure_flags, integrator_flags, limit_flags,
 )
 from compare.keys import height_key
-from compare.validation.limits import limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
+from compare.validation.limits import limit_chart, limit_heights, moment_curves, recommendation, reduction_factors, source_reduction_verdict
 from compare.validation.method_audit import assumptions, audit_rows, correction_ladder, energy_audit, modal_convergence
 from compare.validation.span_results import critical_limit, span_section
 from compare.validation.verdict import verdict
@@ -241,6 +241,7 @@ def limit_section(study: Study) -> dict:
     section = {"design_moment_Nm": inputs.design_moment_Nm, "design_moment_source": inputs.design_moment_source,
                "searched_up_to_m": inputs.bound.height_m, "search_bound": inputs.bound.summary(),
                "moment_curves": moment_curves(study)}
+    section["limit_chart"] = limit_chart(section["moment_curves"], study.engines)
     if inputs.design_moment_Nm is None:
         section["missing"] = ("Limit heights need a design moment M_s (bridge.design_moment_Nm in the parameter file or "
                               "--design-moment): none is given, so none is computed; the peak moments against h are shown.")

@@ -8,6 +8,7 @@ and every flag raised.
 """
 
 from compare.keys import height_key
+from compare.report.frame import signed_percent
 from compare.validation.span_results import span_lines
 
 
@@ -27,7 +28,96 @@ def verdict(results: dict, params, heights, engines) -> dict:
     if "span" in results:
         lines += [""] + span_lines(results)
     lines += [""] + _flag_lines(results["flags"])
-    return {"lines": lines}
+    return {"lines": lines, "headline": headline(results["limit"], engines),
+            "answer": answer_lines(results), "table": summary_table(results),
+            "flags": _flag_lines(results["flags"])}
+
+
+LIMIT_PAGE = "Limit heights (Eq. 18)"  # the page that draws the limit height against M_s
+
+
+def headline(limit: dict, engines) -> str:
+    """Page 1's answer in one line: the recommended maximum bump height, or why there is none."""
+    if limit["design_moment_Nm"] is None:
+        return (f"No design moment given: no bump height is recommended; read the limit height for your M_s off "
+                f"the chart on the page '{LIMIT_PAGE}'")
+    recommended = limit["recommended"]
+    moment = f"M_s = {limit['design_moment_Nm'] / 1e3:.1f} kN m"
+    if recommended is None:
+        return (f"No engine reaches {moment} up to h = {limit['searched_up_to_m']:.3g} m: no height limit from the "
+                f"engines (engines: {', '.join(engines) or 'none run'})")
+    return (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm (the first height at which "
+            f"{recommended['engine']} reaches {moment})")
+
+
+def answer_lines(results: dict) -> list[str]:
+    """Under the headline: the recommendation's conditioning, the method's error and its main cause, the
+    source's claims."""
+    lines = []
+    recommended = results["limit"].get("recommended")
+    if recommended is not None:
+        lines.append(conditioning(recommended))
+    errors = _error_ranges(results)
+    if errors:
+        lines.append("The method against the engines, peak deflection ((method - engine) / engine): " + errors)
+        cause = _main_cause(results)
+        if cause:
+            lines.append(cause)
+    return lines + [line.strip() for line in _claim_lines(results["claims"])]
+
+
+def _error_ranges(results) -> str:
+    by_reading = {}
+    for row in results["errors"]:
+        if row["quantity"] == "peak_midspan_deflection_m":
+            by_reading.setdefault(row["reading"], []).append(row["method_error"])
+    return "; ".join(f"{reading} {signed_percent(min(v), 1)} .. {signed_percent(max(v), 1)}"
+                     if len(v) > 1 else f"{reading} {signed_percent(v[0], 1)}" for reading, v in by_reading.items())
+
+
+def _main_cause(results) -> str | None:
+    """The correction that moves the method's error most (the ladder, at the largest height), with the paper
+    reading's stage II energy balance (the energy audit)."""
+    ladder = results.get("correction_ladder") or []
+    height = max((row["height_m"] for row in ladder), default=None)
+    steps = [row for row in ladder if row["height_m"] == height and row["deflection_error"]]
+    if len(steps) < 2:
+        return None
+    mean = [sum(row["deflection_error"].values()) / len(row["deflection_error"]) for row in steps]
+    moves = [abs(b) - abs(a) for a, b in zip(mean, mean[1:])]
+    k = min(range(len(moves)), key=moves.__getitem__)
+    line = (f"Its main cause (the corrections one at a time, h = {height:g} m): '{steps[k + 1]['step'].lstrip('+ ')}' "
+            f"moves the error from {signed_percent(mean[k], 1)} to {signed_percent(mean[k + 1], 1)}")
+    audit = next((row for row in results.get("energy_audit", []) if row["reading"] == "paper" and row["height_m"] == height),
+                 None)
+    if audit:
+        landing = sum(audit["landing_kinetic_energy_J"].values())
+        after = audit["after_stage_two_kinetic_energy_J"]["total"]
+        line += (f"; the paper's stage II (Eq. 16) keeps {after / landing:.0%} of the landing's kinetic energy "
+                 f"({landing:.0f} J -> {after:.0f} J, energy audit)")
+    return line + "."
+
+
+def summary_table(results) -> dict:
+    """Model x height: peak deflection [mm], peak moment [kN m] and, with a design moment, M / M_s."""
+    design = results["limit"]["design_moment_Nm"]
+    keys = list(dict.fromkeys(key for by_height in results["peaks"].values() for key in by_height))
+    columns = ["model"]
+    for key in keys:
+        columns += [f"h = {key} m: deflection [mm]", "moment [kN m]"] + (["M / M_s"] if design else [])
+    rows = []
+    for model, by_height in results["peaks"].items():
+        row = [model]
+        for key in keys:
+            peak = by_height.get(key)
+            if peak is None:
+                row += ["FAILED", "-"] + (["-"] if design else [])
+                continue
+            row += [f"{1e3 * peak['peak_midspan_deflection_m']:.2f}", f"{peak['peak_midspan_moment_Nm'] / 1e3:.1f}"]
+            if design:
+                row.append(f"{peak['peak_midspan_moment_Nm'] / design:.3f}")
+        rows.append(row)
+    return {"columns": columns, "rows": rows}
 
 
 def _peak_lines(results, heights) -> list[str]:
@@ -97,13 +187,19 @@ def _recommendation_line(recommended, engines) -> str:
     if recommended is None:
         return ("Recommended maximum bump height: none; no engine reached the design moment "
                 f"(engines: {', '.join(engines) or 'none run'}).")
+    return (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit, "
+            "the first height that reaches M_s, " + conditioning(recommended))
+
+
+def conditioning(recommended) -> str:
+    """What the recommended height rests on: the engines' spread, its sensitivity to M_s, the runs below it,
+    a non-monotonic M(h) and the tire flags there."""
     percent = recommended["height_per_percent_m"]
-    line = (f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm, the lowest engine limit, "
-            f"the first height that reaches M_s ({recommended['engine']}; {recommended['engines']} engine(s) within "
+    line = (f"by {recommended['engine']}; {recommended['engines']} engine(s) within "
             f"{100 * recommended['engines_spread_m']:.1f} cm of each other"
             + (f"; 1 % of M_s moves it by {100 * percent:.2f} cm" if percent else "")
             + f"; below it the engine's largest M/M_s is {recommended['largest_ratio_below']:.4f} in "
-            f"{recommended['evaluations_below']} runs).")
+            f"{recommended['evaluations_below']} runs.")
     if recommended["non_monotonic"]:
         line += (f" NON-MONOTONIC MOMENT: {recommended['intervals_text']}; the heights between those intervals stay "
                  "below M_s in the models only, the recommendation is the first crossing.")
