@@ -20,8 +20,13 @@ from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_proble
 
 PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
 TEXT_PT = 8                   # no text below 8 pt
-MODEL_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:gray")
-MODEL_LINES = ("-", "--", ":", "-.")
+MODEL_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:gray",
+                 "tab:olive", "tab:cyan", "tab:pink")
+MODEL_LINES = ("-", "--", "-", "--", ":", "-.")
+# Drawn in this order (readings, then engines), a wider line under a narrower one: where the corrected method
+# and both engines coincide, all three stay visible.
+MODEL_WIDTHS = (1.2, 1.2, 3.2, 2.0, 1.0, 1.4)
+FIXED_MODELS = ("analytic[paper]", "analytic[consistent]", "analytic[mechanics]", "exudyn", "mujoco", "modal")
 
 
 def write_report(path, data: dict, histories: dict, pages) -> None:
@@ -124,9 +129,19 @@ def _below(figure, text) -> float:
     return (box.y0 - figure.bbox.y0) / figure.bbox.height
 
 
-def model_style(index: int) -> dict:
-    """A distinct colour and line style per model, so that no curve hides another."""
-    return {"color": MODEL_COLOURS[index % len(MODEL_COLOURS)], "ls": MODEL_LINES[index % len(MODEL_LINES)]}
+def model_style(model) -> dict:
+    """A model's colour, line style and width, the same on every page: by name (the suite's models fixed,
+    another reading after them in a stable order), or by a series number where no model is drawn."""
+    if isinstance(model, str):
+        index = FIXED_MODELS.index(model) if model in FIXED_MODELS else len(FIXED_MODELS) + _stable_number(model)
+    else:
+        index = model
+    return {"color": MODEL_COLOURS[index % len(MODEL_COLOURS)], "ls": MODEL_LINES[index % len(MODEL_LINES)],
+            "lw": MODEL_WIDTHS[index % len(MODEL_WIDTHS)]}
+
+
+def _stable_number(name: str) -> int:
+    return sum(ord(c) * (k + 1) for k, c in enumerate(name)) % (len(MODEL_COLOURS) - len(FIXED_MODELS))
 
 
 def figure_note(data, key: str) -> str:

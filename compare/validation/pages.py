@@ -19,54 +19,40 @@ def _heights(histories):
     return list(dict.fromkeys(h for h, _ in histories))
 
 
-def _shared_axes(figure, rows: int, columns: int, top: float = 0.86):
-    """A grid of axes sharing the y-scale along each row (panel pairs compare at a glance)."""
-    grid = figure.add_gridspec(rows, columns, top=top, bottom=0.09, left=0.07, right=0.98, hspace=0.45, wspace=0.15)
-    axes = [[None] * columns for _ in range(rows)]
-    for r in range(rows):
-        for c in range(columns):
-            axes[r][c] = figure.add_subplot(grid[r, c], sharey=axes[r][0] if c else None)
-    return axes
-
-
 TIME_LABEL = "time from the model's first rear-tire landing [s]"
 
 
 def deflection_histories(figure, data, histories):
     heights = _heights(histories)
-    for axes, height in zip(_shared_axes(figure, 1, len(heights))[0], heights):
-        for number, (model, columns) in enumerate(_models_at(histories, height)):
+    top = wrapped_text(figure, ["Total deflection: the vehicle's static part + dynamic; the girder's self-weight excluded"
+                                f"{figure_note(data, 'deflection_histories')}. Negative times: the rear falling (models "
+                                "that integrate the fall); readings with a rigid stage I start at the landing."], 0.935,
+                       size=TEXT_PT + 1)
+    for axes, height in zip(axes_grid(figure, 1, len(heights), top=top - 0.01, sharey_rows=True)[0], heights):
+        for model, columns in _models_at(histories, height):
             axes.plot(columns["time_from_first_rear_landing_s"], 1e3 * np.asarray(columns["midspan_deflection_m"]),
-                      label=model, lw=1, **model_style(number))
+                      label=model, **model_style(model))
         axes.set(title=f"h = {height} m", xlabel=TIME_LABEL, ylabel="mid-span deflection, down [mm]")
         axes.grid(alpha=0.3)
-        axes.legend(fontsize=TEXT_PT)
-    text_block(figure, ["Total deflection: the vehicle's static part + dynamic; the girder's self-weight excluded"
-                        f"{figure_note(data, 'deflection_histories')}. Negative times: the rear falling (models that "
-                        "integrate the fall); readings with a rigid stage I start at the landing."], y=0.935)
+        axes.legend(fontsize=TEXT_PT, loc="lower right")
 
 
 def error_tables(figure, data, _histories):
-    header = (f"{'reading':<30} {'h [m]':>7} {'engine':<8} {'method':>10} {'engine':>10} {'method err':>11} "
-              f"{'engine excess':>14}")
-    blocks = []
-    for quantity, unit, scale in (("peak_midspan_deflection_m", "mm", 1e3), ("peak_midspan_moment_Nm", "kN m", 1e-3)):
-        blocks += [f"{quantity} [{unit}]", header]
-        for row in (r for r in data["errors"] if r["quantity"] == quantity):
-            blocks.append(f"{row['reading'][:30]:<30} {height_key(row['height_m']):>7} {row['engine']:<8} "
-                          f"{scale * row['method']:>10.3f} {scale * row['engine_value']:>10.3f} "
-                          f"{row['method_error']:>11.1%} {row['engine_excess']:>14.1%}")
-        blocks.append("")
-    blocks.append("method err = (method - engine) / engine; engine excess = (engine - method) / method.")
-    blocks.append("Readings: paper = the equations as printed; consistent = printed inconsistencies corrected; "
-                  "mechanics = the method, corrected (coupled fall, no impulse, compression-only tires).")
-    if data["claims"]:
-        blocks.append("The source's claims (the input's [reference]), judged within 2 percentage points:")
-        for claim in data["claims"]:
-            blocks.append(f"  h = {height_key(claim['height_m'])} m, {claim['engine']}: claimed "
-                          f"{claim['claimed_engine_excess']:.2%} ({claim['source']}), measured "
-                          f"{claim['measured_engine_excess']:.1%}: {claim['verdict'].upper()}")
-    text_block(figure, blocks, y=0.94)
+    top = 0.93
+    for quantity, label, scale, digits in (("peak_midspan_deflection_m", "peak mid-span deflection [mm]", 1e3, 2),
+                                           ("peak_midspan_moment_Nm", "peak mid-span moment [kN m]", 1e-3, 1)):
+        rows = [[row["reading"], height_key(row["height_m"]), row["engine"], f"{scale * row['method']:.{digits}f}",
+                 f"{scale * row['engine_value']:.{digits}f}", signed_percent(row["method_error"], 1),
+                 signed_percent(row["engine_excess"], 1)]
+                for row in data["errors"] if row["quantity"] == quantity]
+        top = table(figure, ["reading", "h [m]", "engine", "method", "engine", "method - engine, / engine",
+                             "engine - method, / method"], rows, top=top, title=label, blocks=2)
+    lines = ["Readings: paper = the equations as printed; consistent = printed inconsistencies corrected; "
+             "mechanics = the method, corrected (coupled fall, no impulse, compression-only tires)."]
+    lines += [f"The source's claim at h = {height_key(c['height_m'])} m, {c['engine']}: {c['claimed_engine_excess']:.2%} "
+              f"({c['source']}), measured {c['measured_engine_excess']:.1%}: {c['verdict'].upper()} (within 2 points)"
+              for c in data["claims"]]
+    wrapped_text(figure, lines, top, size=TEXT_PT + 1)
 
 
 def limit_page(figure, data, _histories):
@@ -83,15 +69,15 @@ def limit_page(figure, data, _histories):
             f"searched up to h = {limit['searched_up_to_m']:.3g} m"))
     chart = limit.get("limit_chart") or {}
     (moments_axes, chart_axes), = axes_grid(figure, 1, 2, top=top, right=0.7 if chart else 1.0)
-    styles = {model: model_style(number) for number, model in enumerate(limit["moment_curves"])}
+    styles = {model: model_style(model) for model in limit["moment_curves"]}
     for model, curve in limit["moment_curves"].items():
         if curve:
             h, m = np.asarray(curve).T
             engine = model in data["meta"]["engines"]
             number = list(data["meta"]["engines"]).index(model) if engine else 0
             moments_axes.plot(100 * h, m / 1e3, marker=ENGINE_MARKERS[number % len(ENGINE_MARKERS)] if engine else None,
-                              ms=7 - 2 * number, mfc="none" if number else None, lw=0 if engine else 1.2, label=model,
-                              **styles[model])
+                              ms=7 - 2 * number, mfc="none" if number else None, label=model,
+                              **(styles[model] | ({"lw": 0} if engine else {})))
     if limit["design_moment_Nm"] is not None:
         moments_axes.axhline(limit["design_moment_Nm"] / 1e3, color="red", lw=1, label="design moment M_s")
     moments_axes.set(xlabel="bump height h [cm]", ylabel="peak mid-span moment [kN m]",
@@ -132,7 +118,7 @@ def _limit_chart(axes, chart, styles, design_Nm) -> None:
     design = np.asarray(chart["design_moments_Nm"]) / 1e3
     for model, heights in chart["limit_heights_m"].items():
         values = np.array([np.nan if h is None else 100 * h for h in heights])
-        axes.plot(design, values, lw=1.2, label=model, **styles[model])
+        axes.plot(design, values, label=model, **styles[model])
     for number, (engine, points) in enumerate(chart["engine_upper_bounds"].items()):
         m, h = np.asarray(points).T
         axes.plot(m / 1e3, 100 * h, ENGINE_MARKERS[number % len(ENGINE_MARKERS)], ms=7 - 2 * number, ls="none",
@@ -146,51 +132,59 @@ def _limit_chart(axes, chart, styles, design_Nm) -> None:
     axes.legend(fontsize=TEXT_PT, loc="upper left")
 
 
+HEIGHT_MARKERS = ("o", "s", "^", "D")  # one marker and dash per height, the colour the model's
+HEIGHT_LINES = ("-", "--", ":", "-.")
+
+
 def convergence_page(figure, data, _histories):
     convergence = data["modal_convergence"]
     modes = np.asarray(convergence["modes"])
-    lines = ["Peak moment from n = 20 to the last n (a reading is flagged unconverged above 0.1 %):"]
-    for column, (quantity, label, scale) in enumerate((("peak_deflection_m", "peak deflection [mm]", 1e3),
-                                                        ("peak_moment_Nm", "peak moment [kN m]", 1e-3))):
-        axes = figure.add_axes([0.07 + 0.48 * column, 0.09, 0.41, 0.6])
-        number = 0
+    rows = [[reading, height, signed_percent(values["moment_change_20_to_40"], 3)]
+            for reading, by_height in convergence["readings"].items() for height, values in by_height.items()]
+    top = table(figure, ["reading", "h [m]", "peak moment, n = 20 -> 40"], rows, top=0.93, right=0.36,
+                title="The method against its mode count (unconverged above 0.1 %)")
+    checks = [row for row in data.get("integrator_convergence", []) if row["engine"] == "exudyn"]
+    if checks:
+        right_top = table(figure, ["Exudyn variant", "moment vs default", "deflection vs default",
+                                   "moment vs the corrected method"],
+                          [[row["variant"], signed_percent(row["moment_change"]), signed_percent(row["deflection_change"]),
+                            signed_percent(row["moment_against_method"])] for row in checks],
+                          top=0.93, left=0.39, title=f"Exudyn's integrator at h = {checks[0]['height_m']:g} m")
+        top = min(top, right_top)
+    for axes, (quantity, label, scale) in zip(axes_grid(figure, 1, 2, top=top)[0],
+                                              (("peak_deflection_m", "peak deflection [mm]", 1e3),
+                                               ("peak_moment_Nm", "peak moment [kN m]", 1e-3))):
         for reading, by_height in convergence["readings"].items():
-            for height, values in by_height.items():
-                axes.plot(modes, scale * np.asarray(values[quantity]), marker="o", ms=3, lw=1,
-                          label=f"{reading}, h = {height} m", **model_style(number))
-                number += 1
-                if column == 1:
-                    lines.append(f"  {reading}, h = {height} m: {values['moment_change_20_to_40']:+.3%}")
+            style = model_style(f"analytic[{reading}]")
+            for number, (height, values) in enumerate(by_height.items()):
+                axes.plot(modes, scale * np.asarray(values[quantity]), marker=HEIGHT_MARKERS[number % len(HEIGHT_MARKERS)],
+                          ms=4, label=f"{reading}, h = {height} m", color=style["color"], lw=1,
+                          ls=HEIGHT_LINES[number % len(HEIGHT_LINES)])
         axes.set(xscale="log", xlabel="mode count n", ylabel=label,
                  title=f"{label.split(' [')[0]} against n{figure_note(data, 'modal_convergence')}")
         axes.set_xticks(modes, [str(m) for m in modes])
         axes.minorticks_off()
         axes.grid(alpha=0.3)
-        axes.legend(fontsize=TEXT_PT)
-    checks = data.get("integrator_convergence", [])
-    if checks:
-        lines.append(f"Exudyn's peaks at h = {checks[0]['height_m']:g} m against its default run (moment / deflection), and "
-                     "its peak moment against the corrected method's (exact in time):")
-        lines += [f"  {row['variant']:<42} {signed_percent(row['moment_change']):>8} / {signed_percent(row['deflection_change']):>8}"
-                  f"   against the method {signed_percent(row['moment_against_method']):>8}"
-                  for row in checks if row["engine"] == "exudyn"]
-    text_block(figure, lines, y=0.94)
+    axes.legend(fontsize=TEXT_PT, loc="center left", bbox_to_anchor=(1.01, 0.5))
 
 
 def energy_page(figure, data, _histories):
-    lines = ["Energy audit [J] (drop energy g h (m_t2 + m_b r_1 / a), Eq. 9):",
-             f"{'reading':<40} {'h [m]':>7} {'drop':>9} {'KE landing':>11} {'KE after II':>12} {'stage II change':>16}"]
+    rows = []
     for row in data["energy_audit"]:
         landing = sum(row["landing_kinetic_energy_J"].values())
-        lines.append(f"{row['reading'][:40]:<40} {height_key(row['height_m']):>7} {row['drop_energy_J']:>9.0f} "
-                     f"{landing:>11.0f} {row['after_stage_two_kinetic_energy_J']['total']:>12.0f} "
-                     f"{row['stage_two_change_J']:>9.0f} ({row['stage_two_change_of_drop']:+.0%})")
-    lines += ["", "The corrections one at a time (peak mid-span deflection; error = (method - engine) / engine):"]
-    for row in data["correction_ladder"]:
-        errors = ", ".join(f"{engine} {error:+.1%}" for engine, error in row["deflection_error"].items())
-        lines.append(f"  h = {height_key(row['height_m'])} m  {row['step']:<44} "
-                     f"{1e3 * row['peak_deflection_m']:8.2f} mm  {errors}")
-    text_block(figure, lines, y=0.94)
+        rows.append([row["reading"], height_key(row["height_m"]), f"{row['drop_energy_J']:.0f}", f"{landing:.0f}",
+                     f"{row['after_stage_two_kinetic_energy_J']['total']:.0f}",
+                     f"{row['stage_two_change_J']:.0f} ({signed_percent(row['stage_two_change_of_drop'], 0)})"])
+    top = table(figure, ["reading", "h [m]", "drop energy [J]", "kinetic energy at landing [J]",
+                         "after stage II [J]", "stage II change [J] (of the drop)"], rows, top=0.93,
+                title="Energy audit (the drop energy g h (m_t2 + m_b r_1 / a), Eq. 9)")
+    engines = list(dict.fromkeys(e for row in data["correction_ladder"] for e in row["deflection_error"]))
+    ladder = [[height_key(row["height_m"]), row["step"], f"{1e3 * row['peak_deflection_m']:.2f}"]
+              + [signed_percent(row["deflection_error"][e], 1) if e in row["deflection_error"] else "-" for e in engines]
+              for row in data["correction_ladder"]]
+    table(figure, ["h [m]", "the corrections one at a time (from consistent)", "peak deflection [mm]"]
+          + [f"error vs {e}" for e in engines], ladder, top=top,
+          title="The corrections one at a time: peak mid-span deflection, error = (method - engine) / engine")
 
 
 def damping_page(figure, data, _histories):
@@ -198,54 +192,58 @@ def damping_page(figure, data, _histories):
     models = list(dict.fromkeys(r["model"] for r in rows))
     ratios = list(dict.fromkeys(r["damping_ratio"] for r in rows))
     heights = list(dict.fromkeys(r["height_m"] for r in rows))
-    axes = figure.add_axes([0.07, 0.09, 0.55, 0.78])
+    (axes,), = axes_grid(figure, 1, 1, top=0.93, right=0.78)
     width = 0.8 / (len(models) * len(ratios))
     for i, (model, ratio) in enumerate((m, z) for m in models for z in ratios):
         values = [next((r["peak_deflection_m"] for r in rows if r["model"] == model and r["damping_ratio"] == ratio
                         and r["height_m"] == h), np.nan) for h in heights]
+        given = ratio == ratios[0]
         bars = axes.bar(np.arange(len(heights)) + i * width, 1e3 * np.asarray(values), width,
-                        label=f"{model}, zeta = {ratio}", color=model_style(i)["color"])
-        axes.bar_label(bars, fmt="%.2f", fontsize=TEXT_PT)
+                        label=f"{model}, zeta = {ratio}", color=model_style(model)["color"],
+                        hatch=None if given else "//", edgecolor="white" if given else "k", linewidth=0.5)
+        axes.bar_label(bars, fmt="%.2f", fontsize=TEXT_PT - 1)
     axes.set_xticks(np.arange(len(heights)) + 0.4 - width / 2, [f"h = {height_key(h)} m" for h in heights])
-    given = next((r["damping_ratio"] for r in rows if r["is_input"]), None)
     axes.set(ylabel="peak mid-span deflection [mm]",
-             title=f"Damping ratio: the input's {given} against a typical 0.02")
-    axes.legend(fontsize=TEXT_PT)
-    lines = ["Beam damping law (the input's damping", "ratio on mode 1):", ""]
-    for row in data["damping_law"]:
-        lines += [f"{row['engine']} h = {height_key(row['height_m'])} m:", f"  {row['other_law']}",
-                  f"  instead of {row['default_law']}:",
-                  f"  deflection {row['deflection_change']:+.2%}, moment {row['moment_change']:+.2%}"]
-    lines += ["", "Mass-proportional (Eq. 1's C dy/dt)", "damps mode n with zeta omega_1 / omega_n;",
-              "stiffness-proportional with", "zeta omega_n / omega_1. Both engines use", "mass-proportional, as the "
-              "method:", "this is a sensitivity, not an engine", "disagreement."]
-    text_block(figure, lines, x=0.66, y=0.86, width=44)
+             title=f"Damping ratio: the input's {ratios[0]} (plain) against a typical 0.02 (hatched)")
+    axes.legend(fontsize=TEXT_PT, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    law = [[row["engine"], height_key(row["height_m"]), signed_percent(row["deflection_change"]),
+            signed_percent(row["moment_change"])] for row in data["damping_law"]]
+    top = table(figure, ["engine", "h [m]", "deflection", "moment"], law, top=0.45, left=0.8,
+                title="Stiffness-proportional")
+    wrapped_text(figure, ["Mass-proportional (Eq. 1's C dy/dt) damps mode n with zeta omega_1 / omega_n; "
+                          "stiffness-proportional with zeta omega_n / omega_1. Both engines use mass-proportional, as "
+                          "the method: a sensitivity, not an engine disagreement."], top, size=TEXT_PT, x=0.8)
 
 
 def contact_page(figure, data, histories):
     heights = _heights(histories)
-    grid = _shared_axes(figure, 2, len(heights), top=0.9)
+    grid = axes_grid(figure, 2, len(heights), top=0.93, sharey_rows=True)
     for column, height in enumerate(heights):
         for row, tire in enumerate(("rear", "front")):
             axes = grid[row][column]
-            for number, (model, columns) in enumerate(_models_at(histories, height)):
+            for model, columns in _models_at(histories, height):
                 axes.plot(columns["time_from_first_rear_landing_s"], 1e-3 * np.asarray(columns[f"{tire}_tire_force_N"]),
-                          label=model, lw=1, **model_style(number))
+                          label=model, **model_style(model))
             axes.axhline(0, color="k", lw=0.5)
             axes.set(title=f"{tire} tire, h = {height} m", ylabel=f"{tire} tire force [kN]")
             if row == 1:
                 axes.set_xlabel(TIME_LABEL)
             axes.grid(alpha=0.3)
-            axes.legend(fontsize=TEXT_PT)
+    grid[0][-1].legend(fontsize=TEXT_PT, loc="upper right")
 
 
 def contact_words_page(figure, data, _histories):
     lines = [f"{model} h = {height} m: {contact_sentence(events)}"
              for model, by_height in data["contact"].items() for height, events in by_height.items()]
-    lines += ["", "Flags:"] + [f"  {f['kind']}: {f['model']}" + (f", h = {height_key(f['height_m'])} m"
-                                                               if f["height_m"] is not None else "") + f": {f['text']}"
-                               for f in data["flags"]]
-    text_block(figure, lines, y=0.94)
+    top = text_block(figure, lines, y=0.94)
+    kinds = {}
+    for f in data["flags"]:
+        where = f["model"] + (f" h = {height_key(f['height_m'])} m" if f["height_m"] is not None else "")
+        kinds.setdefault(f["kind"], {})[where] = f["text"]
+    lines = []
+    for kind, runs in kinds.items():
+        lines.append(f"{kind.upper()} ({len(runs)}): " + "; ".join(f"{where}: {text}" for where, text in runs.items()))
+    wrapped_text(figure, lines, top - 0.01, size=TEXT_PT)
 
 
 def contact_sentence(events: dict) -> str:
@@ -273,15 +271,13 @@ def _times(values):
 
 def audit_page(figure, data, _histories):
     heights = list(data["audit"][0]["change_vs_paper"]) if data["audit"] else []
-    lines = [f"{'choice':<21} {'eq.':<22} {'option':<20} " + " ".join(f"{'h=' + h:>10}" for h in heights)
-             + "  (peak deflection change vs the paper's reading)"]
-    for row in data["audit"]:
-        mark = "*" if row["is_paper"] else " "
-        lines.append(f"{row['choice']:<21} {row['equation'][:22]:<22} {mark}{row['option']:<19} "
-                     + " ".join(f"{row['change_vs_paper'][h]:>10.2%}" for h in heights))
-    lines += ["* = the paper's reading (default).", "", "Assumptions:"]
-    lines += [f"  {a['what']} ({a['equation']}): {a['reading']}" for a in data["assumptions"]]
-    text_block(figure, lines, y=0.94)
+    rows = [[row["choice"], row["equation"], ("* " if row["is_paper"] else "") + row["option"]]
+            + [signed_percent(row["change_vs_paper"][h]) for h in heights] for row in data["audit"]]
+    top = table(figure, ["choice", "equation", "option (* the paper's reading)"]
+                + [f"peak deflection change, h = {h} m" for h in heights], rows, top=0.94, blocks=2,
+                title="Each reading choice alone, against the paper's reading")
+    table(figure, ["assumption", "where", "the code's reading"],
+          [[a["what"], a["equation"], a["reading"]] for a in data["assumptions"]], top=top, title="Assumptions")
 
 
 VALIDATION_PAGES = (

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from compare.report.frame import TEXT_PT, model_style, text_block
+from compare.report.frame import TEXT_PT, model_style, text_block, wrapped_text
+from compare.report.layout import axes_grid
 from compare.validation.span_results import span_lines
 
 SHAPE_STYLE = {"peak_deflection_s": "-", "peak_moment_s": "--"}
@@ -26,27 +27,29 @@ def shapes_page(figure, data, _histories):
     if found is None:
         return
     section, stations, heights = found
-    grid = figure.add_gridspec(2, len(heights), top=0.86, bottom=0.09, left=0.07, right=0.98, hspace=0.35, wspace=0.2)
+    top = wrapped_text(figure, ["Solid: at the instant of the peak mid-span deflection; dashed: at the peak mid-span "
+                                "moment (each model's own instants, from its first rear landing). Stations every l/20 and "
+                                "at both axles."], 0.935, size=TEXT_PT + 1)
+    grid = axes_grid(figure, 2, len(heights), top=top - 0.01, sharey_rows=True)
     for column, h in enumerate(heights):
-        top, bottom = figure.add_subplot(grid[0, column]), figure.add_subplot(grid[1, column])
-        for index, (model, by_height) in enumerate(section["models"].items()):
+        upper, lower = grid[0][column], grid[1][column]
+        for model, by_height in section["models"].items():
             entry = by_height.get(h)
             if entry is None:
                 continue
-            colour = model_style(index)["color"]
+            style = model_style(model)
             for instant, shape in entry["shapes"].items():
-                label = f"{model} at t = {shape['time_s']:.3f} s" if instant == "peak_deflection_s" else None
-                top.plot(stations, 1e3 * np.array(shape["deflection_m"]), color=colour, ls=SHAPE_STYLE[instant], lw=1,
-                         label=label)
-                bottom.plot(stations, 1e-3 * np.array(shape["moment_Nm"]), color=colour, ls=SHAPE_STYLE[instant], lw=1)
-        top.invert_yaxis()
-        top.set(title=f"h = {h} m", ylabel="deflection, down [mm]")
-        bottom.set(xlabel="x from the pin [m]", ylabel="moment, sagging [kN m]")
-        for axes in (top, bottom):
+                label = f"{model} at {shape['time_s']:.3f} s" if instant == "peak_deflection_s" else None
+                line = {"color": style["color"], "lw": style["lw"], "ls": SHAPE_STYLE[instant]}
+                upper.plot(stations, 1e3 * np.array(shape["deflection_m"]), label=label, **line)
+                lower.plot(stations, 1e-3 * np.array(shape["moment_Nm"]), **line)
+        if column == 0:
+            upper.invert_yaxis()
+        upper.set(title=f"h = {h} m", ylabel="deflection, down [mm]")
+        lower.set(xlabel="x from the pin [m]", ylabel="moment, sagging [kN m]")
+        for axes in (upper, lower):
             axes.grid(alpha=0.3)
-        top.legend(fontsize=TEXT_PT)
-    text_block(figure, ["Solid: at the instant of the peak mid-span deflection; dashed: at the peak mid-span moment "
-                        "(each model's own instants). Stations every l/20 and at both axles."], y=0.935)
+        upper.legend(fontsize=TEXT_PT - 1, loc="lower center")
 
 
 def envelope_page(figure, data, _histories):
@@ -54,16 +57,25 @@ def envelope_page(figure, data, _histories):
     if found is None:
         return
     section, stations, heights = found
-    grid = figure.add_gridspec(1, len(heights), top=0.8, bottom=0.1, left=0.07, right=0.98, wspace=0.2)
     design = section["design_moment_Nm"]
-    for column, h in enumerate(heights):
-        axes = figure.add_subplot(grid[0, column])
-        for index, (model, by_height) in enumerate(section["models"].items()):
+    critical_drawn = any(entry.get("critical") for by_height in section["models"].values() for entry in by_height.values())
+    caption = span_lines(data)
+    if critical_drawn:
+        caption.append("Triangles: each model's critical section (its largest M_max / M_d).")
+    if design is not None:
+        caption.append(f"Black: the design envelope ({section['envelope_kind']}).")
+    elif data["limit"].get("design_moment_Nm"):
+        caption.append("Star: the design moment M_s at mid-span (the only design moment given).")
+    else:
+        caption.append("No design moment is given: the envelopes are shown without one.")
+    top = wrapped_text(figure, caption, 0.935, size=TEXT_PT + 1)
+    for axes, h in zip(axes_grid(figure, 1, len(heights), top=top - 0.01, sharey_rows=True)[0], heights):
+        for model, by_height in section["models"].items():
             entry = by_height.get(h)
             if entry is None:
                 continue
-            style = model_style(index)
-            axes.plot(stations, 1e-3 * np.array(entry["envelope"]["max_moment_Nm"]), lw=1, label=model, **style)
+            style = model_style(model)
+            axes.plot(stations, 1e-3 * np.array(entry["envelope"]["max_moment_Nm"]), label=model, **style)
             critical = entry["critical"]
             if critical:
                 axes.plot(critical["x_m"], 1e-3 * critical["peak_moment_Nm"], marker="v", color=style["color"], ms=7)
@@ -75,10 +87,8 @@ def envelope_page(figure, data, _histories):
                       label="design moment M_s at mid-span")
         axes.set(title=f"h = {h} m", xlabel="x from the pin [m]", ylabel="largest sagging moment over the drop [kN m]")
         axes.grid(alpha=0.3)
-        axes.legend(fontsize=TEXT_PT)
-    text_block(figure, span_lines(data) + ["Triangles: each model's critical section (its largest M_max / M_d)."],
-               y=0.94)
+        axes.legend(fontsize=TEXT_PT, loc="lower center")
 
 
 SPAN_PAGES = (("The whole span: deflected shapes at the peaks", shapes_page),
-              ("Moment envelopes against the design envelope; the critical section", envelope_page))
+              ("Moment envelopes over the span; the critical section where a design envelope is given", envelope_page))

@@ -64,8 +64,12 @@ def span_section(responses: dict, params, midspan_design_Nm: float | None) -> di
         result["stations_m"] = stations.tolist()
         result["design_moment_Nm"] = None if design is None else [None if not np.isfinite(v) else float(v)
                                                                   for v in design]
-    result["governs"] = ("mid-span (only a mid-span design moment is given: Eq. 18 as the paper)" if kind == "midspan"
-                         else f"the critical section of the {kind} design envelope")
+    if midspan_design_Nm is None and kind == "midspan":
+        result["governs"] = "none judged (no design moment is given)"
+    elif kind == "midspan":
+        result["governs"] = "mid-span (only a mid-span design moment is given: Eq. 18 as the paper)"
+    else:
+        result["governs"] = f"the critical section of the {kind} design envelope"
     return result
 
 
