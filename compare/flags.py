@@ -1,6 +1,7 @@
 """Every flag a report raises: wheel lift-off, tensile tire force, linear tire range, unconverged (modes or
 integrator), engine failed, non-monotonic moment, models disagree."""
 
+
 CONVERGED = 1e-3  # a reading's peak moment is "converged" if it moves less than 0.1 % from n = 20 to 40
 
 
@@ -94,3 +95,18 @@ def disagreement_flags(responses: dict, models) -> list[dict]:
                               "text": f"{name}: " + ", ".join(f"{m} {v:.4g}" for m, v in values.items())
                                       + f" (more than {tolerance:.0%} apart)"})
     return flags
+
+
+def flag_lines(flags) -> list[str]:
+    """The flags grouped by kind, each run once, with counts that match what is listed."""
+    if not flags:
+        return ["Flags: none."]
+    kinds = {}
+    for flag in flags:
+        where = f"{flag['model']}" + (f" h = {flag['height_m']:.4g} m" if flag["height_m"] is not None else "")
+        kinds.setdefault(flag["kind"], {})[where] = None  # a run flagged twice for one kind is listed once
+    count = sum(len(where) for where in kinds.values())
+    lines = [f"Flags ({count} runs flagged in {len(kinds)} kinds; details on the tire contact and convergence pages):"]
+    for kind, where in kinds.items():
+        lines.append(f"  {kind.upper()} ({len(where)}): " + ", ".join(where))
+    return lines

@@ -37,15 +37,18 @@ class Job:
     animate: bool = False
 
 
-def meta(job: Job, argv, progress, quick: bool, engines) -> dict:
+DROP_TIME_ORIGIN = ("every history starts at the model's release of the obstacle; plots and the CSV column "
+                    "time_from_first_rear_landing_s put t = 0 at each model's first rear-tire landing")
+
+
+def meta(job: Job, argv, progress, quick: bool, engines, time_origin: str = DROP_TIME_ORIGIN) -> dict:
     return {"case": job.params.name, "citation": job.params.citation, "quick": quick, "engines": list(engines),
             "study": job.study, "command": " ".join(["python -m compare.run", shlex.join(argv)]).strip(),
             "tool_version": tool_version(),
             "input_files": [{"path": p, "sha256": h} for p, h in job.files],
             "versions": software_versions(), "git_commit": git_commit(), "date": utc_now(),
             "run_time_s": progress.elapsed_s,
-            "time_origin": "every history starts at the model's release of the obstacle; plots and the CSV column "
-                           "time_from_first_rear_landing_s put t = 0 at each model's first rear-tire landing"}
+            "time_origin": time_origin}
 
 
 def write_pdf_and_json(job: Job, files, data: dict, histories: dict, pages, progress) -> None:

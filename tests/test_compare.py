@@ -209,12 +209,12 @@ def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_
 
 def test_the_flag_count_on_page_one_is_the_count_of_what_it_lists():
     """A run flagged twice for one kind (two lift-offs of one drop) is one entry; the header counts entries."""
-    from compare.validation.verdict import _flag_lines
+    from compare.flags import flag_lines
 
     flags = [{"kind": "wheel lift-off", "model": "exudyn", "height_m": 0.2}] * 2 + [
         {"kind": "wheel lift-off", "model": "mujoco", "height_m": 0.2},
         {"kind": "unconverged", "model": "analytic[paper]", "height_m": 0.25}]
-    lines = _flag_lines(flags)
+    lines = flag_lines(flags)
     assert lines[0].startswith("Flags (3 runs flagged in 2 kinds")
     assert lines[1:] == ["  WHEEL LIFT-OFF (2): exudyn h = 0.2 m, mujoco h = 0.2 m", "  UNCONVERGED (1): analytic[paper] h = 0.25 m"]
 
@@ -242,12 +242,9 @@ def test_the_limit_chart_inverts_each_readings_moment(quick_report, section41):
 
     folder, _ = quick_report
     chart = json.loads((folder / "bump_audit.json").read_text())["limit"]["limit_chart"]
-    compared = 0
     for model, heights in chart["limit_heights_m"].items():
-        for index in (3, 6, 9):
-            if heights[index] is None:
-                continue
+        reached = [i for i, h in enumerate(heights) if h is not None and h > 0]  # M_s above the static moment
+        assert len(reached) >= 3, model
+        for index in (reached[0], reached[len(reached) // 2], reached[-1]):
             found = model_runner(model).limit_height(section41, chart["design_moments_Nm"][index])
             assert found.height_m == pytest.approx(heights[index], abs=2e-3), (model, index)
-            compared += 1
-    assert compared >= 3 * len(chart["limit_heights_m"]) - 2  # a reading may not reach the largest M_s

@@ -54,17 +54,20 @@ def test_a_report_on_the_users_bridge_holds_nothing_of_the_paper(user_report):
 
 
 def test_page_one_is_the_verdict_of_the_json(user_report):
-    """Every line of page 1 is the JSON's verdict line; its numbers are the JSON's peaks and limits."""
+    """Page 1 is typeset from the JSON's verdict: its headline, the lines under it and the flags as written, and
+    the summary table's cells (each model's peaks and limit height) are the JSON's numbers."""
     folder, _ = user_report
     data = json.loads((folder / "bump_audit.json").read_text())
-    page = pdf_pages(folder / "bump_audit.pdf")[0]
-    for line in data["verdict"]["lines"]:
-        assert squeeze(line) in page, line
+    verdict = data["verdict"]
+    page = squeeze(pdf_pages(folder / "bump_audit.pdf")[0])
+    for line in [verdict["headline"], *verdict["answer"], *verdict["flags"]]:
+        assert all(word in page for word in squeeze(line).split()), line  # wrapped across lines on the page
     for model, by_height in data["peaks"].items():
-        for key, peak in by_height.items():
-            assert f"h = {key} m: {1e3 * peak['peak_midspan_deflection_m']:.2f} mm" in page, (model, key)
+        row = next(r for r in verdict["table"]["rows"] if r[0] == model)
+        assert f"{1e3 * next(iter(by_height.values()))['peak_midspan_deflection_m']:.2f}" in row
+        assert squeeze(" ".join(row)) in page, model
     for model, found in data["limit"]["limits"].items():
-        assert squeeze(f"{model} {found['text']}") in page
+        assert found["text"] in next(r for r in verdict["table"]["rows"] if r[0] == model)
     recommended = data["limit"]["recommended"]
     assert f"Recommended maximum bump height: {100 * recommended['height_m']:.1f} cm" in page
 
@@ -86,7 +89,8 @@ def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
     for model, found in data["limit"]["limits"].items():
         assert found["status"] == "not reached" and found["searched_up_to_m"] == pytest.approx(0.3), model
     assert data["limit"]["recommended"] is None
-    page = pdf_pages(tmp_path / "bump_audit" / "bump_audit.pdf")[0]
+    page = squeeze(pdf_pages(tmp_path / "bump_audit" / "bump_audit.pdf")[0])
+    assert "No engine reaches M_s = 1000000000.0 kN m up to h = 0.3 m" in page
     assert "exudyn not reached up to h = 0.3 m" in page
 
 

@@ -28,7 +28,8 @@ def prepare(args) -> Job:
 
 def run(job: Job, files, argv, progress) -> int:
     results, histories = run_crossing_study(job.inputs, progress)
-    data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.models) | {"readings": ["mechanics"],
+    origin = "every crossing's history starts when the truck starts (its rear axle at the start position)"
+    data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.models, origin) | {"readings": ["mechanics"],
                                                                                     "heights_m": list(job.params.test.bump_heights_m)},
             "parameters": parameter_rows(job.params), "crossing": results, "failures": results["failures"],
             "flags": results["flags"], "verdict": results["verdict"]}

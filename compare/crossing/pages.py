@@ -2,6 +2,7 @@
 
 
 from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page
+from compare.report.layout import axes_grid
 from compare.report.parameters import parameters_page
 
 EVENT_STYLE = {"front": dict(color="0.35", ls="--"), "rear": dict(color="0.35", ls=":")}
@@ -10,36 +11,36 @@ EVENT_STYLE = {"front": dict(color="0.35", ls="--"), "rear": dict(color="0.35", 
 def peaks_page(figure, data, _histories):
     crossing = data["crossing"]
     heights = list(dict.fromkeys(row["height_m"] for row in crossing["cases"]))
+    grid = axes_grid(figure, len(heights), 2)
     for column, (quantity, label, scale) in enumerate((("peak_deflection_m", "peak mid-span deflection [mm]", 1e3),
                                                        ("peak_moment_Nm", "peak mid-span moment [kN m]", 1e-3))):
         for row_index, h in enumerate(heights):
-            axes = figure.add_axes([0.07 + 0.48 * column, 0.55 - 0.45 * row_index / max(1, len(heights) - 1) * 0.9
-                                    if len(heights) > 1 else 0.12, 0.4, 0.3 if len(heights) > 1 else 0.7])
+            axes = grid[row_index][column]
             rows = [r for r in crossing["cases"] if r["height_m"] == h]
-            for index, name in enumerate(crossing["models"]):
+            for name in crossing["models"]:
                 points = [(r["speed_km_h"], scale * r["models"][name][quantity]) for r in rows if name in r["models"]]
                 if points:
-                    axes.plot(*zip(*points), marker="o", label=f"{name} crossing", **model_style(index))
-            for index, (name, peaks) in enumerate(crossing["drops"].get(str(h), {}).items()):
-                axes.axhline(scale * peaks[quantity], lw=0.8, label=f"{name} stationary drop",
-                             **model_style(index + len(crossing["models"])))
+                    axes.plot(*zip(*points), marker="o", label=f"{name} crossing", **model_style(name))
+            for name, peaks in crossing["drops"].get(str(h), {}).items():
+                axes.axhline(scale * peaks[quantity], label=f"{name} stationary drop",
+                             **(model_style(name) | {"ls": ":", "lw": 1.0}))
             axes.set(xlabel="speed [km/h]", ylabel=label, title=f"h = {h:g} m")
             axes.grid(alpha=0.3)
-            axes.legend(fontsize=TEXT_PT)
+            if row_index == 0 and column == 1:
+                axes.legend(fontsize=TEXT_PT - 1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 
 
 def histories_page_for(height_m: float):
     def draw(figure, data, histories):
         crossing = data["crossing"]
         rows = [r for r in crossing["cases"] if r["height_m"] == height_m]
-        grid = figure.add_gridspec(len(rows), 1, top=0.9, bottom=0.07, left=0.07, right=0.98, hspace=0.5)
+        grid = axes_grid(figure, len(rows), 1)
         for slot, row in enumerate(rows):
-            axes = figure.add_subplot(grid[slot, 0])
-            for index, name in enumerate(crossing["models"]):
+            axes = grid[slot][0]
+            for name in crossing["models"]:
                 response = histories.get((height_m, row["speed_m_s"], name))
                 if response is not None:
-                    axes.plot(response.time_s, 1e3 * response.midspan_deflection_m, lw=0.9, label=name,
-                              **model_style(index))
+                    axes.plot(response.time_s, 1e3 * response.midspan_deflection_m, label=name, **model_style(name))
             for axle, events in row["axle_events_s"].items():
                 for what, time in events.items():
                     if what != "leaves_block_s":
@@ -49,8 +50,8 @@ def histories_page_for(height_m: float):
             axes.title.set_fontsize(TEXT_PT + 1)
             axes.grid(alpha=0.3)
             if slot == 0:
-                axes.legend(fontsize=TEXT_PT, ncol=3)
-        axes.set_xlabel("time from the start [s]")
+                axes.legend(fontsize=TEXT_PT, ncol=3, loc="lower right")
+        axes.set_xlabel("time from the crossing's start [s]")
     return f"Mid-span deflection through the crossing, h = {height_m:g} m", draw
 
 

@@ -18,7 +18,7 @@ from models.errors import ParameterError
 from models.scenario import Crossing, Drop, Obstacle
 from models.errors import EngineError
 
-from compare.flags import contact_flags, disagreement_flags, failure_flags
+from compare.flags import contact_flags, disagreement_flags, failure_flags, flag_lines
 from compare.registry import ENGINE_NAMES, GUIDE_MODEL, model_entry, model_runner
 
 START_CLEARANCE_M = 1.0
@@ -133,7 +133,7 @@ def run_crossing_study(inputs: CrossingInputs, progress) -> tuple[dict, dict]:
     results = {"cases": cases, "drops": drops, "failures": failures, "models": list(inputs.models),
                "limits": _drop_limits(inputs, progress, failures), "obstacle": _obstacle_summary(params)}
     results["flags"] = crossing_flags(histories, failures)
-    results["verdict"] = {"lines": crossing_verdict(results, params)}
+    results["verdict"] = {"lines": crossing_verdict(results, params), **crossing_page_one(results)}
     return results, histories
 
 
@@ -204,6 +204,32 @@ def conservative_speeds(results: dict) -> dict:
             entry["conservative" if ratio <= 1.0 else "not_conservative"].append(row["speed_m_s"])
             entry["worst_ratio"] = max(entry["worst_ratio"], ratio)
     return verdicts
+
+
+def crossing_page_one(results: dict) -> dict:
+    """Page 1's headline, table and flags: is the stationary drop conservative for the crossing at speed?"""
+    verdicts = list(conservative_speeds(results).values())
+    unsafe = [v for v in verdicts if v["not_conservative"]]
+    if not verdicts:
+        headline = "No crossing ran: nothing to compare with the stationary drop"
+    elif unsafe:
+        worst = max(unsafe, key=lambda v: v["worst_ratio"])
+        headline = (f"The stationary drop is NOT conservative: a crossing's peak moment is up to "
+                    f"{worst['worst_ratio']:.2f} x the drop's ({worst['model']}, h = {worst['height_m']:g} m)")
+    else:
+        headline = "The stationary drop is conservative at every speed run (its peak moment is at least the crossing's)"
+    speeds = sorted({row["speed_m_s"] for row in results["cases"]})
+    rows = []
+    for v in verdicts:
+        ratios = {row["speed_m_s"]: row["models"][v["model"]]["peak_moment_Nm"] for row in results["cases"]
+                  if row["height_m"] == v["height_m"] and v["model"] in row["models"]}
+        drop = results["drops"].get(str(v["height_m"]), {})
+        reference = (drop.get(v["model"]) or drop.get("analytic[mechanics]"))["peak_moment_Nm"]
+        rows.append([f"{v['height_m']:g}", v["model"]] + [f"{ratios[s] / reference:.3f}" if s in ratios else "-"
+                                                         for s in speeds])
+    table = {"title": "Crossing peak moment / the stationary drop's (above 1: the drop is not conservative)",
+             "columns": ["h [m]", "model"] + [f"{3.6 * s:.3g} km/h" for s in speeds], "rows": rows}
+    return {"headline": headline, "answer": [], "table": table, "flags": flag_lines(results["flags"])}
 
 
 def crossing_verdict(results: dict, params) -> list[str]:

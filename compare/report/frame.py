@@ -169,8 +169,7 @@ def verdict_page(figure, data, _histories):
         y = wrapped_text(figure, [line], y - 0.008, size=ANSWER_PT)
     summary = verdict.get("table")
     if summary and summary["rows"]:
-        y = table(figure, summary["columns"], summary["rows"], top=y - 0.01,
-                  title="Peak mid-span deflection and moment (static + dynamic, the girder's self-weight excluded)")
+        y = table(figure, summary["columns"], summary["rows"], top=y - 0.01, title=summary.get("title"))
     text_block(figure, verdict.get("flags", []), y=y - 0.005)
 
 

@@ -10,7 +10,7 @@ from models.slab_file import load_slab_bridge
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
 from compare.report.parameters import parameter_rows
 from compare.slab_bridge.pages import SLAB_PAGES
-from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags
+from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags, slab_page_one
 
 NAME = "slab-bridge"
 OPTIONS = {"slabs", "phi_definitions"}
@@ -41,6 +41,7 @@ def run(job: Job, files, argv, progress) -> int:
                 "readings": list(METHOD_READINGS), "heights_m": []},
             "limit_heights_m": slab["limit_heights_m"], "phi": slab["phi"],
             "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
-            "flags": slab_flags(slab["results_by_definition"]), "verdict": {"lines": slab["verdict"]}}
+            "flags": slab_flags(slab["results_by_definition"])}
+    data["verdict"] = {"lines": slab["verdict"], **slab_page_one(slab, data["flags"])}
     write_pdf_and_json(job, files, data, {}, SLAB_PAGES, progress)
     return 1 if slab["failures"] else 0

@@ -2,10 +2,12 @@
 
 import numpy as np
 
-from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page
+from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page, wrapped_text
+from compare.report.layout import axes_grid, table
 from compare.report.parameters import parameters_page
 
 MARKERS = ("o", "s", "D", "^", "v", "P")
+DEFINITION_LINES = ("-", "--", ":")  # one dash per phi definition, the colour the model's
 
 
 def coefficients_page(figure, data, _histories):
@@ -14,16 +16,15 @@ def coefficients_page(figure, data, _histories):
     lines = [f"Slab (the slab file's): {section['width_m']} m wide, {section['depth_m']} m deep, void {section['void_width_m']} x "
              f"{section['void_depth_m']} m: A = {section['A_m2']:.4f} m^2, I = {section['I_m4']:.5f} m^4, "
              f"I_T = {section['I_T_m4']:.5f} m^4 (Bredt)",
-             f"Hinged-slab method: gamma = (pi^2 E I / (4 G I_T)) (b / l)^2 = {slab['gamma']:.5f}", "",
-             f"{'case':<8} {'slab':>4} {'vehicle centre y [m]':>21} {'phi (this suite)':>17} {'phi (source)':>13} "
-             f"{'Eq. 19 h_p [cm]':>16}"]
-    for case in slab["cases"]:
-        given = f"{case['paper_phi']:.3f}" if case["paper_phi"] is not None else "not given"
-        eq19 = f"{100 * case['eq19_height_m']:.1f}" if case["eq19_height_m"] is not None else "not given"
-        lines.append(f"{case['name']:<8} {case['slab']:>4} {case['vehicle_centre_y_m']:>21.3f} {case['phi']:>17.4f} "
-                     f"{given:>13} {eq19:>16}")
-    text_block(figure, lines, y=0.94)
-    axes = figure.add_axes([0.08, 0.1, 0.5, 0.45])
+             f"Hinged-slab method: gamma = (pi^2 E I / (4 G I_T)) (b / l)^2 = {slab['gamma']:.5f}"]
+    top = wrapped_text(figure, lines, 0.935, size=TEXT_PT + 1)
+    rows = [[case["name"], case["slab"], f"{case['vehicle_centre_y_m']:.3f}", f"{case['phi']:.4f}",
+             f"{case['paper_phi']:.3f}" if case["paper_phi"] is not None else "not given",
+             f"{100 * case['eq19_height_m']:.1f}" if case["eq19_height_m"] is not None else "not given"]
+            for case in slab["cases"]]
+    top = table(figure, ["case", "slab", "vehicle centre y [m]", "phi (this suite)", "phi (source)", "Eq. 19 h_p [cm]"],
+                rows, top=top - 0.01, right=0.7)
+    (axes,), = axes_grid(figure, 1, 1, top=top, right=0.7)
     eta = np.asarray(slab["influence_matrix"])
     for k in range(eta.shape[0]):
         axes.plot(np.arange(1, eta.shape[0] + 1), eta[:, k], "o-", label=f"slab {k + 1}")
@@ -35,29 +36,29 @@ def coefficients_page(figure, data, _histories):
 def moment_curves_page(figure, data, _histories):
     slab = data["slab_bridge"]
     cases = [c["name"] for c in slab["cases"]]
-    for index, name in enumerate(cases):
-        axes = figure.add_subplot(1, len(cases), index + 1)
+    for index, (name, axes) in enumerate(zip(cases, axes_grid(figure, 1, len(cases), sharey_rows=True)[0])):
         for number, (model, result) in enumerate(slab["results"][name].items()):
             if "curve" in result:
                 h, m = np.asarray(result["curve"]).T
-                axes.plot(100 * h, m / 1e3, marker=MARKERS[number % len(MARKERS)], label=model, ms=4, **model_style(number))
+                axes.plot(100 * h, m / 1e3, marker=MARKERS[number % len(MARKERS)], label=model, ms=4, **model_style(model))
         axes.axhline(slab["design_moment_Nm"] / 1e3, color="red", ls=":", label="design moment")
         note = slab["figures"].get("moment_curves")
         axes.set(xlabel="bump height h [cm]", ylabel="peak mid-span moment [kN m]",
                  title=name + (f" (source: {note})" if note else ""))
-        axes.legend(fontsize=TEXT_PT)
+        if index == 0:
+            axes.legend(fontsize=TEXT_PT, loc="upper left")
         axes.grid(alpha=0.3)
 
 
 def limit_heights_page(figure, data, _histories):
     slab = data["slab_bridge"]
-    axes = figure.add_axes([0.07, 0.1, 0.5, 0.75])
+    (axes,), = axes_grid(figure, 1, 1, right=0.58)
     phis = [c["phi"] for c in slab["cases"]]
     sens = slab["sensitivity"]
     for number, model in enumerate(next(iter(slab["results"].values()))):
         points = [(c["phi"], slab["results"][c["name"]][model].get("limit_height_m")) for c in slab["cases"]]
         points = [(p, h) for p, h in points if h is not None]
-        style = model_style(number)
+        style = model_style(model)
         if points:
             axes.plot(*np.asarray(points).T * [[1], [100]], marker=MARKERS[number % len(MARKERS)], ls="none",
                       color=style["color"], label=model)
@@ -85,23 +86,22 @@ def limit_heights_page(figure, data, _histories):
     lines = [f"{c['name']}: phi {c['phi']:.4f}" + (f", the source {100 * c['paper_limit_height_m']:.0f} cm"
                                                      if c["paper_limit_height_m"] is not None else "")
              for c in slab["cases"]]
-    text_block(figure, [f"phi definition: {slab['primary_definition']}", *lines], x=0.6, y=0.88, width=62)
+    text_block(figure, [f"phi definition: {slab['primary_definition']}", *lines], x=0.6, y=0.88)
 
 
 def histories_page(figure, data, _histories):
     slab = data["slab_bridge"]
     cases = [c["name"] for c in slab["cases"]]
-    for index, name in enumerate(cases):
-        axes = figure.add_subplot(1, len(cases), index + 1)
-        for number, (model, result) in enumerate(slab["results"][name].items()):
+    for name, axes in zip(cases, axes_grid(figure, 1, len(cases), sharey_rows=True)[0]):
+        for model, result in slab["results"][name].items():
             if "at_limit" in result:
                 history = result["at_limit"]
                 time = np.asarray(history["time_s"]) - (history["first_landing_s"] or 0.0)
-                axes.plot(time, 1e3 * np.asarray(history["midspan_deflection_m"]), lw=1,
-                          label=f"{model} (h = {100 * result['limit_height_m']:.1f} cm)", **model_style(number))
+                axes.plot(time, 1e3 * np.asarray(history["midspan_deflection_m"]),
+                          label=f"{model} (h = {100 * result['limit_height_m']:.1f} cm)", **model_style(model))
         axes.set(xlabel="time from the model's first rear-tire landing [s]", ylabel="mid-span deflection, down [mm]",
                  title=f"{name} at each model's limit height")
-        axes.legend(fontsize=TEXT_PT)
+        axes.legend(fontsize=TEXT_PT - 1, loc="lower right")
         axes.grid(alpha=0.3)
 
 
@@ -109,13 +109,18 @@ def definitions_page(figure, data, _histories):
     slab = data["slab_bridge"]
     names = [c["name"] for c in slab["cases"]]
     source = [c["paper_limit_height_m"] for c in slab["cases"]]
-    axes = figure.add_axes([0.07, 0.09, 0.42, 0.62])
+    lines = ["phi definitions (the same hinged-slab influence matrix):"]
+    lines += [f"  {name}: {text}" for name, text in slab["phi_definitions"].items()]
+    lines += ["phi of the cases: " + "; ".join(f"{d} " + ", ".join(f"{p:.4f}" for p in values)
+                                             for d, values in slab["phi"].items())]
+    top = text_block(figure, lines, y=0.94)
+    (axes,), = axes_grid(figure, 1, 1, top=top - 0.01, right=0.72)
     number = 0
     for definition, by_model in slab["limit_heights_m"].items():
         for model, heights in by_model.items():
             values = [np.nan if h is None else 100 * h for h in heights]
             axes.plot(names, values, marker=MARKERS[number % len(MARKERS)], label=f"{definition}: {model}",
-                      lw=0.8, **model_style(number))
+                      **(model_style(model) | {"ls": DEFINITION_LINES[list(slab["limit_heights_m"]).index(definition) % 3]}))
             number += 1
     if any(h is not None for h in source):
         axes.plot(names, [np.nan if h is None else 100 * h for h in source], "k*", ms=12, ls="none",
@@ -123,11 +128,6 @@ def definitions_page(figure, data, _histories):
     axes.set(ylabel="limit bump height [cm]", title="Limit heights by phi definition and model")
     axes.grid(alpha=0.3)
     axes.legend(fontsize=TEXT_PT - 1 if number > 12 else TEXT_PT, ncol=1, loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    lines = ["phi definitions (the same hinged-slab influence matrix):"]
-    lines += [f"  {name}: {text}" for name, text in slab["phi_definitions"].items()]
-    lines += ["", "phi of the cases: " + "; ".join(f"{d} " + ", ".join(f"{p:.4f}" for p in values)
-                                                 for d, values in slab["phi"].items())]
-    text_block(figure, lines, y=0.94)
 
 
 def section_search_page(figure, data, _histories):
@@ -138,7 +138,8 @@ def section_search_page(figure, data, _histories):
         return
     slab = data["slab_bridge"]
     names = [c["name"] for c in slab["cases"]]
-    axes = figure.add_axes([0.07, 0.09, 0.45, 0.55])
+    top = text_block(figure, _search_detail(found), y=0.94)
+    (axes,), = axes_grid(figure, 1, 1, top=top - 0.01, right=0.75)
     source = [c["paper_limit_height_m"] for c in slab["cases"]]
     axes.plot(names, [np.nan if h is None else 100 * h for h in source], "k*", ms=14, ls="none",
               label="the source's limit heights")
@@ -146,12 +147,12 @@ def section_search_page(figure, data, _histories):
         best = result["best"]
         if best is not None:
             axes.plot(names, [100 * h for h in best["limit_heights_m"]], marker=MARKERS[number], lw=1,
-                      label=f"{definition}: best section (paper reading)", **model_style(number))
+                      label=f"{definition}: best section (paper reading)", color=model_style(number)["color"],
+                      ls=DEFINITION_LINES[number % 3])
     axes.set(ylabel="limit bump height [cm]",
              title=f"Sections with phi({found['target_case']}) = {found['target_phi']}: best per definition")
     axes.grid(alpha=0.3)
-    axes.legend(fontsize=TEXT_PT)
-    text_block(figure, _search_detail(found), y=0.94)
+    axes.legend(fontsize=TEXT_PT, loc="upper left")
 
 
 def _search_detail(found) -> list[str]:

@@ -19,7 +19,7 @@ from models.distribution import PHI_DEFINITIONS
 from models.height_bound import height_bound
 from models.slab_bridge import influence_matrix
 
-from compare.flags import contact_flags
+from compare.flags import contact_flags, flag_lines
 from compare.registry import DEFAULT_READING, check_model_inputs, method_guide, method_model, method_name, model_runner
 from compare.slab_bridge.section_search import search as section_search
 
@@ -212,6 +212,34 @@ def eq19_audit(bridge, phis: dict, limit_heights: dict) -> dict:
             "base_height_m": eq19.base_height_m, "coefficient_from_source_case_limit_m": from_own_limit,
             "source_case": target.name if target else None, "source": eq19.source,
             "predictions_m": predictions, "h_times_phi_m": h_phi, "source_h_times_phi_m": source_h_phi, "safe": safe}
+
+
+VERIFIED = ("analytic[mechanics]", "exudyn", "mujoco")  # the models whose mechanics the suite verifies
+
+
+def slab_page_one(summary: dict, flags) -> dict:
+    """Page 1's headline (the lowest limit height of a verified model over the cases, under the primary phi
+    definition), the table of every model's limit height per case and definition, the flags."""
+    definition = summary["primary_definition"]
+    names = [c["name"] for c in summary["cases"]]
+    by_model = summary["limit_heights_m"][definition]
+    verified = [(h, model, name) for model in VERIFIED if model in by_model
+                for h, name in zip(by_model[model], names) if h is not None]
+    bound = summary["search_bound"]["height_m"]
+    moment = f"M_s = {summary['design_moment_Nm'] / 1e3:.1f} kN m"
+    if verified:
+        h, model, name = min(verified)
+        headline = f"Lowest limit height of a verified model: {100 * h:.1f} cm ({model}, {name}; phi: {definition})"
+    else:
+        headline = f"No verified model reaches {moment} up to h = {bound:.3g} m (phi: {definition})"
+    source = [c["paper_limit_height_m"] for c in summary["cases"]]
+    rows = [[d, model] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
+            for d, models in summary["limit_heights_m"].items() for model, heights in models.items()]
+    if any(h is not None for h in source):
+        rows.append(["the source", ""] + ["-" if h is None else f"{100 * h:.0f}" for h in source])
+    table = {"title": f"Limit bump heights [cm] for {moment} (not reached: up to h = {bound:.3g} m, the models' range)",
+             "columns": ["phi definition", "model"] + names, "rows": rows}
+    return {"headline": headline, "answer": [], "table": table, "flags": flag_lines(flags)}
 
 
 def slab_verdict(summary: dict) -> list[str]:

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page
+from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page, wrapped_text
+from compare.report.layout import axes_grid
 from compare.report.parameters import parameters_page
 
 
@@ -21,19 +22,19 @@ def identification_page(figure, data, _histories):
         labels.append(f"{confirmation['engine']} record, ERA")
         frequencies.append(confirmation["era"][0])
         dampings.append(confirmation["era"][1])
-    for column, (values, label) in enumerate(((frequencies, "f1 [Hz]"), (dampings, "zeta1 [-]"))):
-        axes = figure.add_axes([0.07 + 0.48 * column, 0.12, 0.4, 0.55])
+    top = text_block(figure, data["verdict"]["lines"][-12:], y=0.94)
+    for axes, (values, label) in zip(axes_grid(figure, 1, 2, top=top - 0.01)[0],
+                                     ((frequencies, "f1 [Hz]"), (dampings, "zeta1 [-]"))):
         bars = axes.bar(range(len(values)), values, color=[model_style(i)["color"] for i in range(len(values))])
         axes.bar_label(bars, fmt="%.4g", fontsize=TEXT_PT)
         axes.set_xticks(range(len(values)), labels, rotation=20, ha="right", fontsize=TEXT_PT)
         axes.set(ylabel=label, title=f"{label.split(' ')[0]}: what the test measures against the bridge")
-    text_block(figure, data["verdict"]["lines"][-12:], y=0.94)
 
 
 def spectrum_page(figure, data, _histories):
     plan = data["test_plan"]["plan"]
     spectrum = plan["spectrum"]
-    axes = figure.add_axes([0.07, 0.1, 0.88, 0.75])
+    (axes,), = axes_grid(figure, 1, 1)
     axes.semilogy(spectrum["frequency_Hz"], spectrum["psd"], lw=1, label="mid-span acceleration (noise-free record)")
     noise_psd = 2 * plan["sensor"]["noise_density"] ** 2  # one-sided PSD of the sensor's white noise
     axes.axhline(noise_psd, color="0.4", ls=":", label="sensor noise floor")
@@ -52,24 +53,37 @@ def spectrum_page(figure, data, _histories):
 def histories_page(figure, data, _histories):
     plan = data["test_plan"]["plan"]
     record = plan["record"]
-    time = np.asarray(record["time_s"])
+    time = np.asarray(record["time_s"]) - (plan.get("record_first_landing_s") or 0.0)
     names = [k for k in record if k != "time_s"]
-    axes = figure.add_axes([0.07, 0.1, 0.88, 0.75])
+    strain = "midspan_bottom_fibre_strain" in record
+    grid = axes_grid(figure, 2 if strain else 1, 1, height_ratios=[3, 1] if strain else None)
+    axes = grid[0][0]
     sigma = plan["noise_std_m_s2"]
     for number, name in enumerate(n for n in names if n.startswith("acceleration")):
-        axes.plot(time, record[name], lw=0.8, label=name, **model_style(number))
+        axes.plot(time, record[name], label=sensor_label(name), **(model_style(number) | {"lw": 0.8}))
     axes.fill_between(time, -sigma, sigma, color="0.7", alpha=0.5, label="sensor noise, +- 1 sigma")
-    axes.set(xlabel="model time [s] (from the obstacle's removal)", ylabel="vertical acceleration, down [m/s^2]",
+    axes.set(xlabel=TIME_LABEL, ylabel="vertical acceleration, down [m/s^2]",
              title=f"Acceleration record at h = {100 * plan['test_height_m']:.1f} cm")
     axes.grid(alpha=0.3)
-    axes.legend(fontsize=TEXT_PT)
-    if "midspan_bottom_fibre_strain" in record:
-        strain = np.asarray(record["midspan_bottom_fibre_strain"])
-        inset = figure.add_axes([0.62, 0.62, 0.3, 0.2])
-        inset.plot(time, 1e6 * strain, lw=0.8, color="k")
-        inset.set(ylabel="strain [1e-6]", title="mid-span bottom fibre")
+    axes.legend(fontsize=TEXT_PT, loc="upper right")
+    if strain:
+        lower = grid[1][0]
+        lower.plot(time, 1e6 * np.asarray(record["midspan_bottom_fibre_strain"]), lw=0.8, color="k")
+        lower.set(xlabel=TIME_LABEL, ylabel="strain [1e-6]", title="mid-span bottom fibre strain")
+        lower.grid(alpha=0.3)
     else:
-        text_block(figure, ["No bottom-fibre strain: the parameter file gives no bridge.bottom_fibre_distance_m."], y=0.93)
+        axes.set_title(axes.get_title() + " (no bottom-fibre strain: no bridge.bottom_fibre_distance_m given)")
+
+
+TIME_LABEL = "time from the first rear-tire landing [s]"
+
+
+def sensor_label(name: str) -> str:
+    """A sensor column in words: 'acceleration_x10.0_m_s2' -> 'acceleration at x = 10 m'."""
+    if name.startswith("acceleration_x"):
+        x = name.removeprefix("acceleration_x").removesuffix("_m_s2")
+        return f"acceleration at x = {float(x):g} m"
+    return name.replace("_", " ")
 
 
 def tornado_page(figure, data, _histories):
@@ -82,7 +96,12 @@ def tornado_page(figure, data, _histories):
         text_block(figure, ["No tornado: the corrected method's limit height is not reached (or not reached at the "
                             "ends of the ranges) for the given design moment."])
         return
-    axes = figure.add_axes([0.3, 0.12, 0.65, 0.73])
+    jumped_any = any(any(b.get("moved_branch", ())) for b in bars)
+    top = 0.93
+    if jumped_any:
+        top = wrapped_text(figure, ["Hatched: the end's first crossing lies on another branch of a non-monotonic M(h) "
+                                    "(the limit jumped, it did not move smoothly)."], top, size=TEXT_PT + 1)
+    (axes,), = axes_grid(figure, 1, 1, top=top - 0.01)
     base = 100 * spread["base_m"]
     for row, bar in enumerate(reversed(bars)):
         for end, colour, label in ((0, "tab:blue", "low end"), (1, "tab:orange", "high end")):
@@ -96,9 +115,6 @@ def tornado_page(figure, data, _histories):
     axes.axvline(base, color="k", lw=1)
     axes.set(xlabel="limit bump height [cm] (corrected method; first crossing)", title="Sensitivity of h_lim (tornado)")
     axes.legend(fontsize=TEXT_PT)
-    if any(any(b.get("moved_branch", ())) for b in bars):
-        figure.text(0.05, 0.04, "Hatched: the end's first crossing lies on another branch of a non-monotonic M(h) "
-                    "(the limit jumped, it did not move smoothly).", fontsize=TEXT_PT)
 
 
 

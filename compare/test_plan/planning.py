@@ -174,6 +174,7 @@ def run_test_plan(inputs: PlanInputs, limit_height_m: float | None, progress) ->
         "coupled_second_mode": second, "identified_second": identified_second,
         "wheel_lift_off_in_record": record.contact.wheels_leaving_deck,
         "record": {"time_s": record.time_s, **{k: v for k, v in record.sensors.items()}},
+        "record_first_landing_s": record.contact.first_landing_s,
         "noise_std_m_s2": inputs.sensor.noise_std, "spectrum": spectrum(signals, inputs.sensor.sampling_rate_Hz),
         "sensor": dataclasses.asdict(inputs.sensor), "criterion": dataclasses.asdict(inputs.criterion),
     }

@@ -1,5 +1,6 @@
 """The test-plan study end to end: the limit height, the window, what the test identifies, the tornado."""
 
+from compare.flags import flag_lines
 from compare.registry import model_runner, method_guide
 from compare.test_plan.planning import run_test_plan
 from compare.test_plan.tornado import tornado
@@ -37,8 +38,40 @@ def run_plan_study(inputs, progress) -> dict:
         "identified_second_damping_ratio": _mean(plan["identified_second"], "damping_ratio"),
         "limit": limit, "plan": plan, "tornado": spread,
     }
-    data["verdict"] = {"lines": plan_verdict(data, inputs)}
+    data["verdict"] = {"lines": plan_verdict(data, inputs), **plan_page_one(data)}
     return data
+
+
+def plan_page_one(data: dict) -> dict:
+    """Page 1's headline (the bump-height window, or why there is none), the identification table, the flags."""
+    plan, window = data["plan"], data["bump_height_window_m"]
+    h_min, h_lim = plan["h_min_m"], plan["limit_height_m"]
+    if window:
+        headline = f"Bump-height window: {100 * window[0]:.1f} to {100 * window[1]:.1f} cm"
+    elif h_lim is None:
+        headline = ("No bump-height window: no design moment limits the height (h_lim undefined)"
+                    + (f"; the lowest usable bump is {100 * h_min:.1f} cm" if h_min is not None else ""))
+    else:
+        headline = ("No bump-height window: the lowest usable bump "
+                    + (f"{100 * h_min:.1f} cm" if h_min is not None else "(not found)")
+                    + f" is not below h_lim x margin = {100 * h_lim * plan['margin']:.1f} cm")
+    rows = []
+    for name, result in plan["identified"].items():
+        if result["frequency_Hz"]:
+            rows.append([name, f"{result['frequency_Hz']['mean']:.3f} +- {result['frequency_Hz']['std']:.3f}",
+                         f"{result['damping_ratio']['mean']:.4f} +- {result['damping_ratio']['std']:.4f}",
+                         f"{result['identified']}/{result['realisations']}"])
+        else:
+            rows.append([name, "not identified", "-", f"0/{result['realisations']}"])
+    bare, mode = plan["bare_bridge"][0], plan["coupled_bridge_mode"]
+    rows.append(["truck on the bridge (linear model)", f"{mode['frequency_Hz']:.3f}", f"{mode['damping_ratio']:.4f}", "-"])
+    rows.append(["the bare bridge (input)", f"{bare['frequency_Hz']:.3f}", f"{bare['damping_ratio']:.4f}", "-"])
+    table = {"title": f"What the test measures at h = {100 * plan['test_height_m']:.1f} cm",
+             "columns": ["identification", "f1 [Hz]", "zeta1 [-]", "realisations"], "rows": rows}
+    answer = [f"h_min (the lowest usable bump): {'not found' if h_min is None else f'{100 * h_min:.1f} cm'}; "
+              f"h_lim (Eq. 18, the first height that reaches M_s): {data['limit']['text']}."]
+    return {"headline": headline, "answer": answer, "table": table,
+            "flags": flag_lines(plan["engine_confirmation"]["flags"])}
 
 
 def plan_verdict(data: dict, inputs) -> list[str]:

@@ -7,6 +7,7 @@ conditioning, the reduction the engines imply, the recommended maximum bump heig
 and every flag raised.
 """
 
+from compare.flags import flag_lines
 from compare.keys import height_key
 from compare.report.frame import signed_percent
 from compare.validation.span_results import span_lines
@@ -27,10 +28,10 @@ def verdict(results: dict, params, heights, engines) -> dict:
     lines += [""] + _limit_lines(results["limit"], engines)
     if "span" in results:
         lines += [""] + span_lines(results)
-    lines += [""] + _flag_lines(results["flags"])
+    lines += [""] + flag_lines(results["flags"])
     return {"lines": lines, "headline": headline(results["limit"], engines),
             "answer": answer_lines(results), "table": summary_table(results),
-            "flags": _flag_lines(results["flags"])}
+            "flags": flag_lines(results["flags"])}
 
 
 LIMIT_PAGE = "Limit heights (Eq. 18)"  # the page that draws the limit height against M_s
@@ -101,13 +102,17 @@ def _main_cause(results) -> str | None:
 def summary_table(results) -> dict:
     """Model x height: peak deflection [mm], peak moment [kN m] and, with a design moment, M / M_s."""
     design = results["limit"]["design_moment_Nm"]
+    limits = results["limit"].get("limits") or {}
     keys = list(dict.fromkeys(key for by_height in results["peaks"].values() for key in by_height))
-    columns = ["model"]
+    columns = ["model"] + (["limit height (Eq. 18)"] if limits else [])
     for key in keys:
         columns += [f"h = {key} m: deflection [mm]", "moment [kN m]"] + (["M / M_s"] if design else [])
     rows = []
     for model, by_height in results["peaks"].items():
         row = [model]
+        if limits:
+            found = limits.get(model)
+            row.append("FAILED" if found is None else found["text"])
         for key in keys:
             peak = by_height.get(key)
             if peak is None:
@@ -117,7 +122,8 @@ def summary_table(results) -> dict:
             if design:
                 row.append(f"{peak['peak_midspan_moment_Nm'] / design:.3f}")
         rows.append(row)
-    return {"columns": columns, "rows": rows}
+    return {"title": "Peak mid-span deflection and moment (static + dynamic, the girder's self-weight excluded)"
+                     + ("; each model's limit height" if limits else ""), "columns": columns, "rows": rows}
 
 
 def _peak_lines(results, heights) -> list[str]:
@@ -208,17 +214,3 @@ def conditioning(recommended) -> str:
                  + "): the limit is beyond what the models can vouch for; test below the heights at which the "
                  "tire flags are clear.")
     return line
-
-
-def _flag_lines(flags) -> list[str]:
-    if not flags:
-        return ["Flags: none."]
-    kinds = {}
-    for flag in flags:
-        where = f"{flag['model']}" + (f" h = {height_key(flag['height_m'])} m" if flag["height_m"] is not None else "")
-        kinds.setdefault(flag["kind"], {})[where] = None  # a run flagged twice for one kind is listed once
-    count = sum(len(where) for where in kinds.values())
-    lines = [f"Flags ({count} runs flagged in {len(kinds)} kinds; details on the tire contact and convergence pages):"]
-    for kind, where in kinds.items():
-        lines.append(f"  {kind.upper()} ({len(where)}): " + ", ".join(where))
-    return lines
