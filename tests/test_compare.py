@@ -188,15 +188,14 @@ def test_bad_options_exit_with_a_message():
 
 
 def test_the_convergence_page_shows_exudyns_moment_against_its_integrator(quick_report):
-    """Exudyn at a quarter of its step, without numerical dissipation and at its accurate setting, beside the
-    corrected method: the deflection is insensitive (within 0.5 %), the moment is shown as it moves."""
+    """Exudyn without numerical dissipation, then at a quarter of its step and at its accurate setting, beside
+    the corrected method: the deflection is insensitive (within 0.5 %), the moment is shown as it moves."""
     from multibody.exudyn.model import ACCURATE_SPECTRAL_RADIUS, ACCURATE_STEP_DIVISOR
 
     folder, _ = quick_report
     data = json.loads((folder / "bump_audit.json").read_text())
     rows = data["integrator_convergence"]
-    assert [row["variant"] for row in rows][:4] == ["default", "step / 4", "spectral radius 1",
-                                                    "step / 4, spectral radius 1"]
+    assert [row["variant"] for row in rows][:3] == ["default", "spectral radius 1", "step / 4, spectral radius 1"]
     accurate = [row for row in rows if row.get("is_accurate_setting")]
     assert len(accurate) == 1 and accurate[0]["spectral_radius"] == ACCURATE_SPECTRAL_RADIUS
     assert accurate[0]["step_used_s"] <= rows[0]["step_used_s"] / ACCURATE_STEP_DIVISOR * (1 + 1e-9)

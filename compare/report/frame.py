@@ -174,24 +174,29 @@ def verdict_page(figure, data, _histories):
 
 
 def wrapped_text(figure, lines, y: float, size: float, x: float = 0.02, right: float = 0.98, **kwargs) -> float:
-    """Proportional text from y down, its words wrapped to the width between x and `right` as rendered;
+    """Proportional text from y down, each line wrapped to the width between x and `right` as rendered (a
+    line's measured characters per width sets the wrap; a piece that still overflows is wrapped shorter);
     returns the y below it."""
     from matplotlib.font_manager import FontProperties
 
     renderer = figure.canvas.get_renderer()
     font = FontProperties(size=size, weight=kwargs.get("weight", "normal"))
     room = (right - x) * figure.bbox.width
+
+    def width(text):
+        return renderer.get_text_width_height_descent(text, font, ismath=False)[0]
+
     wrapped = []
     for line in lines:
-        current = ""
-        for word in line.split(" "):
-            candidate = f"{current} {word}" if current else word
-            if current and renderer.get_text_width_height_descent(candidate, font, ismath=False)[0] > room:
-                wrapped.append(current)
-                current = word
-            else:
-                current = candidate
-        wrapped.append(current)
+        if not line:
+            wrapped.append("")
+            continue
+        chars = max(10, int(len(line) * room / max(width(line), 1.0)))
+        pieces = textwrap.wrap(line, width=chars, break_on_hyphens=False)
+        while chars > 10 and any(width(piece) > room for piece in pieces):
+            chars = int(chars * 0.95)
+            pieces = textwrap.wrap(line, width=chars, break_on_hyphens=False)
+        wrapped += pieces
     if not wrapped:
         return y
     return _below(figure, figure.text(x, y, "\n".join(wrapped), fontsize=size, va="top", **kwargs))

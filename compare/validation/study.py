@@ -187,8 +187,9 @@ def damping_law_sensitivity(study: Study) -> list[dict]:
 
 
 def integrator_convergence(study: Study) -> list[dict]:
-    """Exudyn's peaks at the largest height with its time step divided by 4, with no numerical dissipation
-    (generalized-alpha's spectral radius 1) and with both, against its default run and against the corrected
+    """Exudyn's peaks at the largest height without numerical dissipation (generalized-alpha's spectral radius 1),
+    then at a quarter of its step and at its accurate setting (both at spectral radius 1: the convergence in
+    the step), against its default run and against the corrected
     method (exact in time): where the lightly damped high modes carry the peak moment, it moves with the
     integrator (the phases of those modes) while the deflection does not (README: the Exudyn model). The last
     variant is the accurate setting (multibody/exudyn/model.py: ACCURATE_STEP_DIVISOR): within 0.5 % of the method
@@ -202,7 +203,7 @@ def integrator_convergence(study: Study) -> list[dict]:
         return []
     step = default.settings["step_used_s"]
     accurate = model_entry("exudyn").accurate(step)
-    variants = {"default": None, "step / 4": {"max_step_s": step / 4}, "spectral radius 1": {"spectral_radius": 1.0},
+    variants = {"default": None, "spectral radius 1": {"spectral_radius": 1.0},
                 "step / 4, spectral radius 1": {"max_step_s": step / 4, "spectral_radius": 1.0},
                 f"accurate: step {accurate['max_step_s'] * 1e6:.3g} us, spectral radius {accurate['spectral_radius']:g}":
                     accurate}
