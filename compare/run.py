@@ -160,10 +160,17 @@ def _checked_run(argv) -> int:
 
 
 def print_verdict(json_path: Path) -> None:
-    """The study's answer on stdout: its JSON's verdict lines, as written (so the two cannot differ)."""
+    """The study's answer on stdout, from its JSON as written (so the two cannot differ): the headline, the lines
+    under it and the flags (page 1's words); a study without a headline prints its verdict lines."""
     import json
 
-    print("\n".join(json.loads(json_path.read_text())["verdict"]["lines"]))
+    print("\n".join(terminal_lines(json.loads(json_path.read_text())["verdict"])))
+
+
+def terminal_lines(verdict: dict) -> list[str]:
+    if "headline" not in verdict:
+        return verdict["lines"]
+    return [verdict["headline"], *verdict.get("answer", []), *verdict.get("flags", [])]
 
 
 if __name__ == "__main__":

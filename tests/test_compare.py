@@ -91,10 +91,13 @@ def quick_report(tmp_path_factory):
 
 
 def test_the_verdict_is_printed_and_is_the_jsons(quick_report):
-    """The answer in the terminal: stdout is the JSON's verdict lines, nothing else."""
+    """The answer in the terminal: stdout is the JSON's verdict (its headline, the lines under it, the flags:
+    page 1's words), nothing else."""
     folder, done = quick_report
-    lines = json.loads((folder / "bump_audit.json").read_text())["verdict"]["lines"]
-    assert done.stdout.rstrip("\n").split("\n") == lines and any("Limit heights" in line for line in lines)
+    verdict = json.loads((folder / "bump_audit.json").read_text())["verdict"]
+    printed = done.stdout.rstrip("\n").split("\n")
+    assert printed == [verdict["headline"], *verdict["answer"], *verdict["flags"]]
+    assert printed[0].startswith("No design moment given") and any("method against the engines" in line for line in printed)
 
 
 def test_quick_report_end_to_end(quick_report):

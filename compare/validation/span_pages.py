@@ -28,7 +28,7 @@ def shapes_page(figure, data, _histories):
         return
     section, stations, heights = found
     top = wrapped_text(figure, ["Solid: at the instant of the peak mid-span deflection; dashed: at the peak mid-span "
-                                "moment (each model's own instants, from its first rear landing). Stations every l/20 and "
+                                "moment (each model's own instants; the legend's time from its first rear-tire landing). Stations every l/20 and "
                                 "at both axles."], 0.935, size=TEXT_PT + 1)
     grid = axes_grid(figure, 2, len(heights), top=top - 0.01, sharey_rows=True)
     for column, h in enumerate(heights):
@@ -39,7 +39,9 @@ def shapes_page(figure, data, _histories):
                 continue
             style = model_style(model)
             for instant, shape in entry["shapes"].items():
-                label = f"{model} at {shape['time_s']:.3f} s" if instant == "peak_deflection_s" else None
+                after = shape.get("time_from_first_rear_landing_s")
+                label = (f"{model} at {after:.3f} s" if after is not None else f"{model} (no landing)") \
+                    if instant == "peak_deflection_s" else None
                 line = {"color": style["color"], "lw": style["lw"], "ls": SHAPE_STYLE[instant]}
                 upper.plot(stations, 1e3 * np.array(shape["deflection_m"]), label=label, **line)
                 lower.plot(stations, 1e-3 * np.array(shape["moment_Nm"]), **line)

@@ -24,8 +24,9 @@ def shapes(response) -> dict:
     result = {}
     for name, time in peak_instants(response).items():
         k = int(np.argmin(np.abs(response.time_s - time)))
-        result[name] = {"time_s": time, "deflection_m": span.deflection_m[k].tolist(),
-                        "moment_Nm": span.moment_Nm[k].tolist()}
+        landing = response.contact.first_landing_s
+        result[name] = {"time_s": time, "time_from_first_rear_landing_s": None if landing is None else time - landing,
+                        "deflection_m": span.deflection_m[k].tolist(), "moment_Nm": span.moment_Nm[k].tolist()}
     return result
 
 

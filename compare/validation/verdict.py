@@ -178,13 +178,13 @@ def _limit_lines(limit: dict, engines) -> list[str]:
     lines.append(f"  Searched up to h = {bound['height_m']:.3g} m ({bound['reason']}).")
     for reading, ratios in limit["reduction_factor"].items():
         lines.append(f"  Reduction the engines imply, h_lim(engine) / h_lim({reading}): "
-                     + ", ".join(f"{ratio:.1%} ({engine})" for engine, ratio in ratios.items()))
+                     + ", ".join(f"{ratio:.3g} x ({engine})" for engine, ratio in ratios.items()))
     if limit["source_reduction"]:
         rows = limit["source_reduction"]
-        judged = ", ".join(f"{r['engine']} {r['ratio']:.1%} ({'conservative' if r['conservative'] else 'NOT conservative'})"
+        judged = ", ".join(f"{r['engine']} {r['ratio']:.3g} x ({'conservative' if r['conservative'] else 'NOT conservative'})"
                            for r in rows)
-        lines.append(f"  The source's reduction factor {rows[0]['source_factor']:.0%} [{rows[0]['source']}] against the "
-                     f"engines' h_lim / h_lim(method): {judged}")
+        lines.append(f"  The source's reduction factor {rows[0]['source_factor']:.3g} x [{rows[0]['source']}] against "
+                     f"the engines' h_lim / h_lim(method): {judged}")
     lines.append(_recommendation_line(limit["recommended"], engines))
     return lines
 

@@ -1,0 +1,60 @@
+"""The page layout check (compare/report/layout.py) that every report page the tests write goes through
+(tests/conftest.py sets BUMP_AUDIT_CHECK_LAYOUT): it finds what it is meant to find, and a page made the
+frame's way passes it."""
+
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from compare.report.frame import PAGE_SIZE_IN, rendered_pages, text_block
+from compare.report.layout import FOOTER_BAND, axes_grid, layout_problems, table
+
+META = {"meta": {"case": "a case", "git_commit": "0" * 12, "date": "today", "quick": False}}
+
+
+def _page(draw):
+    return next(rendered_pages(META, {}, [("a page", draw)]))
+
+
+def test_every_report_page_of_the_tests_is_checked():
+    assert os.environ.get("BUMP_AUDIT_CHECK_LAYOUT") == "1"
+
+
+def test_a_page_made_with_the_frame_helpers_passes():
+    def draw(figure, _data, _histories):
+        top = text_block(figure, ["a caption " * 20], y=0.93)
+        top = table(figure, ["model", "value [m]"], [["a", "1.0"], ["b", "2.0"]], top=top - 0.01, right=0.5)
+        for axes in axes_grid(figure, 2, 2, top=top, sharey_rows=True)[1]:
+            axes.plot(np.arange(10), np.arange(10) ** 2, label="a curve")
+            axes.set(xlabel="x [m]", ylabel="y [m]", title="a panel")
+            axes.legend(loc="upper left")
+    figure = _page(draw)
+    assert layout_problems(figure) == []
+    plt.close(figure)
+
+
+@pytest.mark.parametrize("fault, expected", [
+    ("overlap", "overlap"), ("footer", "enter the footer band"), ("text", "leaves the page"),
+    ("legend", "covers"), ("text in footer", "text 'low text' enters the footer band"),
+])
+def test_each_fault_is_found(fault, expected):
+    figure = plt.figure(figsize=PAGE_SIZE_IN)
+    if fault == "overlap":
+        figure.add_axes([0.1, 0.3, 0.5, 0.5]).set_title("one")
+        figure.add_axes([0.4, 0.4, 0.5, 0.5]).set_title("two")
+    elif fault == "footer":
+        figure.add_axes([0.1, FOOTER_BAND / 2, 0.5, 0.5])
+    elif fault == "text":
+        figure.text(0.9, 0.5, "a long line that runs off the right edge of the page " * 3)
+    elif fault == "legend":
+        axes = figure.add_axes([0.1, 0.3, 0.2, 0.2])
+        for k in range(12):
+            axes.plot([0, 1], [k, k], label=f"series number {k}")
+        axes.legend(loc="center")
+    else:
+        figure.text(0.5, FOOTER_BAND / 3, "low text")
+    problems = layout_problems(figure)
+    plt.close(figure)
+    assert any(expected in problem for problem in problems), problems
