@@ -239,13 +239,13 @@ def test_an_unconverged_integrator_is_flagged_against_the_accurate_setting():
 def test_the_limit_chart_inverts_each_readings_moment(quick_report, section41):
     """The limit height against M_s (drawn when no design moment is given) is each reading's first crossing:
     at three M_s values read off it, the reading's own limit search gives the same height within 2 mm (the
-    chart interpolates a 1 cm scan of M(h))."""
+    chart interpolates a scan of M(h) every 1 cm up to 0.5 m, where the three are read)."""
     from compare.registry import model_runner
 
     folder, _ = quick_report
     chart = json.loads((folder / "bump_audit.json").read_text())["limit"]["limit_chart"]
     for model, heights in chart["limit_heights_m"].items():
-        reached = [i for i, h in enumerate(heights) if h is not None and h > 0]  # M_s above the static moment
+        reached = [i for i, h in enumerate(heights) if h is not None and 0 < h <= chart["scan_fine_to_m"]]
         assert len(reached) >= 3, model
         for index in (reached[0], reached[len(reached) // 2], reached[-1]):
             found = model_runner(model).limit_height(section41, chart["design_moments_Nm"][index])

@@ -211,7 +211,9 @@ FAST = ["--quick", "--model", "exudyn", "--heights", "0.2"]
 
 
 def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
-    first = run(*FAST, "--out", str(tmp_path))
+    from compare.run import main
+
+    first = run_in_process(main, *FAST, "--out", str(tmp_path))
     assert first.returncode == 0, first.stderr
     old = manifest_is_whole(tmp_path / "bump_audit")
     outcomes = set()

@@ -14,7 +14,9 @@ from models.errors import EngineError
 
 from compare.registry import DEFAULT_READING, method_guide, method_model, method_name
 
-SCAN_STEP_M = 0.01   # the readings' M(h) on a 1 cm grid from 0 to the search bound (the chart and its inverse)
+SCAN_STEP_M = 0.01   # the readings' M(h) every 1 cm from 0 to SCAN_FINE_TO_M (the chart and its inverse) ...
+SCAN_FINE_TO_M = 0.5
+SCAN_COARSE_STEP_M = 0.025  # ... and every 2.5 cm from there to the search bound
 CHART_POINTS = 12    # the design moments of the limit height against M_s table
 
 
@@ -89,10 +91,12 @@ def recommendation(limits: dict, engines) -> dict | None:
 
 
 def moment_curves(study) -> dict:
-    """Peak mid-span moment against h: every method reading every SCAN_STEP_M from 0 to the search bound,
-    every engine at its run heights; {model: [[h [m], M [N m]], ...]}."""
+    """Peak mid-span moment against h: every method reading every SCAN_STEP_M from 0 to SCAN_FINE_TO_M and every
+    SCAN_COARSE_STEP_M from there to the search bound, every engine at its run heights;
+    {model: [[h [m], M [N m]], ...]}."""
     bound = study.inputs.bound.height_m
-    grid = np.arange(0.0, bound + 1e-12, SCAN_STEP_M)
+    fine = np.arange(0.0, min(bound, SCAN_FINE_TO_M) + 1e-12, SCAN_STEP_M)
+    grid = np.concatenate([fine, np.arange(fine[-1] + SCAN_COARSE_STEP_M, bound + 1e-12, SCAN_COARSE_STEP_M)])
     curves = {}
     for reading in study.readings:
         model = method_model(study.params, reading, span_outputs=True)
@@ -128,4 +132,4 @@ def limit_chart(curves: dict, engines) -> dict:
             "limit_heights_m": {model: [first_crossing_on_scan(curve, float(d)) for d in design]
                                 for model, curve in readings.items()},
             "engine_upper_bounds": {engine: [[m, h] for h, m in curves[engine]] for engine in engines if curves.get(engine)},
-            "scan_step_m": SCAN_STEP_M}
+            "scan_step_m": SCAN_STEP_M, "scan_fine_to_m": SCAN_FINE_TO_M, "scan_coarse_step_m": SCAN_COARSE_STEP_M}
