@@ -1,5 +1,6 @@
 """Shared fixtures: the paper's parameter sets."""
 
+import contextlib
 import dataclasses
 import os
 
@@ -11,9 +12,6 @@ from threadpoolctl import threadpool_limits
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_name] = "1"
 threadpool_limits(limits=1)
-# Every report page any test writes is checked for its layout (compare/report/layout.py: overlapping axes, text
-# off the page or in the footer, a legend over its axes); a bad page fails the test that wrote it.
-os.environ["BUMP_AUDIT_CHECK_LAYOUT"] = "1"
 
 import numpy as np
 import pytest
@@ -119,3 +117,26 @@ def run_in_process(main, *argv, umask: int | None = None) -> Finished:
         if previous is not None:
             os.umask(previous)
     return Finished(code, out.getvalue(), err.getvalue())
+
+
+@contextlib.contextmanager
+def layout_checked():
+    """Every report page written inside is checked for its layout (compare/report/layout.py: overlapping axes,
+    text off the page or in the footer, a legend over its axes); a bad page fails the run. Each study's report
+    test writes inside one (the validation report on the shipped and the user's case, the slab bridge, the test
+    plan, the crossing, the sweep)."""
+    before = os.environ.get("BUMP_AUDIT_CHECK_LAYOUT")
+    os.environ["BUMP_AUDIT_CHECK_LAYOUT"] = "1"
+    try:
+        yield
+    finally:
+        if before is None:
+            del os.environ["BUMP_AUDIT_CHECK_LAYOUT"]
+        else:
+            os.environ["BUMP_AUDIT_CHECK_LAYOUT"] = before
+
+
+@pytest.fixture
+def checked_layout():
+    with layout_checked():
+        yield

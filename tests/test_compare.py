@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import run_in_process
+from conftest import layout_checked, run_in_process
 
 from compare import run as run_module
 from compare.validation import study as study_module
@@ -87,7 +87,8 @@ def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
     from compare.run import main
 
-    return out / "bump_audit", run_in_process(main, "--quick", "--out", str(out))
+    with layout_checked():
+        return out / "bump_audit", run_in_process(main, "--quick", "--out", str(out))
 
 
 def test_the_verdict_is_printed_and_is_the_jsons(quick_report):

@@ -149,7 +149,7 @@ def test_the_study_needs_the_blocks_shape_and_says_so(tmp_path, capsys):
     assert not any(tmp_path.iterdir())
 
 
-def test_the_crossing_study_writes_its_verdict(tmp_path):
+def test_the_crossing_study_writes_its_verdict(tmp_path, checked_layout):
     shape = ["--set", "test.obstacle_up_ramp_m=0.6", "--set", "test.obstacle_top_m=0.3", "--set",
              "test.obstacle_down_ramp_m=0", "--set", "test.crossing_speeds_m_s=2.78", "--set", "test.bump_heights_m=0.1"]
     assert run_main(["--study", "crossing", "--quick", "--out", str(tmp_path), *shape]) == 0

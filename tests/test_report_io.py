@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pypdf
 import pytest
-from conftest import run_in_process
+from conftest import layout_checked, run_in_process
 
 USER = "models/data/cases/user_girder_25m.toml"
 PAPER_MARKERS = (r"(?<![\d.])9\.02 ?%", r"(?<![\d.])9\.12 ?%", r"\b0\.0902\b", r"\b0\.0912\b", r"90 %", r"Sec\. 4\.1", r"Section 4\.1", r"\bTan\b", r"Figs?\. \d", r"kept as printed",
@@ -38,7 +38,9 @@ def user_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("user")
     from compare.run import main
 
-    done = run_in_process(main, "--quick", "--params", USER, "--design-moment", "0.95e6", "--out", str(out), umask=UMASK)
+    with layout_checked():
+        done = run_in_process(main, "--quick", "--params", USER, "--design-moment", "0.95e6", "--out", str(out),
+                              umask=UMASK)
     return out / "bump_audit", done
 
 

@@ -1,5 +1,6 @@
-"""The page layout check (compare/report/layout.py) that every report page the tests write goes through
-(tests/conftest.py sets BUMP_AUDIT_CHECK_LAYOUT): it finds what it is meant to find, and a page made the
+"""The page layout check (compare/report/layout.py) that every page of each study's report goes through in its
+report test (tests/conftest.py layout_checked: the validation report on the shipped and the user's case, the
+slab bridge, the test plan, the crossing, the sweep): it finds what it is meant to find, and a page made the
 frame's way passes it."""
 
 import os
@@ -18,8 +19,11 @@ def _page(draw):
     return next(rendered_pages(META, {}, [("a page", draw)]))
 
 
-def test_every_report_page_of_the_tests_is_checked():
-    assert os.environ.get("BUMP_AUDIT_CHECK_LAYOUT") == "1"
+def test_the_check_is_on_inside_layout_checked():
+    from conftest import layout_checked
+
+    with layout_checked():
+        assert os.environ.get("BUMP_AUDIT_CHECK_LAYOUT") == "1"
 
 
 def test_a_page_made_with_the_frame_helpers_passes():

@@ -122,7 +122,7 @@ def test_bad_slab_file_names_file_and_key(tmp_path):
         load_slab_bridge(path)
 
 
-def test_slab_study_report_quick(tmp_path):
+def test_slab_study_report_quick(tmp_path, checked_layout):
     code = run_module.main(["--study", "slab-bridge", "--quick", "--model", "exudyn", "--phi-definition", "wheel_lines",
                             "--out", str(tmp_path)])
     assert code == 0

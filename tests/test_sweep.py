@@ -153,7 +153,7 @@ def test_error_rows_judge_the_reduction_rule(tmp_path):
     assert result["within_10_percent_fraction"] == pytest.approx(1 / 3)
 
 
-def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch):
+def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch, checked_layout):
     vary = '"bridge.span_m" = { choice = [16.0, 20.0] }\n' \
            '"test.rear_axle_position_m" = { fraction_of = "bridge.span_m", value = 0.5 }'
     spec = write_spec(tmp_path, sampling='plan = "grid"', vary=vary)

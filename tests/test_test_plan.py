@@ -80,7 +80,7 @@ def test_lowest_usable_height_rises_with_the_noise(section41):
     assert None not in found and found[1] > found[0]
 
 
-def test_test_plan_study_outputs(tmp_path):
+def test_test_plan_study_outputs(tmp_path, checked_layout):
     from compare.run import main
 
     done = run_in_process(main, "--study", "test-plan", "--quick", "--design-moment", "1155932", "--out", str(tmp_path))
