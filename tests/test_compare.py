@@ -251,3 +251,26 @@ def test_the_limit_chart_inverts_each_readings_moment(quick_report, section41):
         for index in (reached[0], reached[len(reached) // 2], reached[-1]):
             found = model_runner(model).limit_height(section41, chart["design_moments_Nm"][index])
             assert found.height_m == pytest.approx(heights[index], abs=2e-3), (model, index)
+
+
+def test_the_sources_claim_is_judged_under_each_reading_of_its_fem_description(quick_report):
+    """Every named reading of the source's FEM description at each claimed height; the engines as they are give
+    the errors table's own excess (the same runs); a reading of its own changes the engine's peak; verdicts are
+    within CLAIM_TOLERANCE of the claim or not, nothing tuned."""
+    from compare.validation.errors import CLAIM_TOLERANCE
+
+    folder, _ = quick_report
+    data = json.loads((folder / "bump_audit.json").read_text())
+    rows = data["claim_readings"]
+    assert {r["reading"] for r in rows} == {"engines_as_they_are", "stiffness_damping", "front_two_sided",
+                                            "rear_stiff_contact", "area_low", "area_high"}
+    for row in rows:
+        assert row["total_verdict"] == ("reproduced" if abs(row["total_excess"] - row["claimed"]) <= CLAIM_TOLERANCE
+                                        else "not reproduced")
+        if row["reading"] == "engines_as_they_are":
+            table = next(e for e in data["errors"] if e["reading"] == "paper" and e["engine"] == row["engine"]
+                         and e["height_m"] == row["height_m"] and e["quantity"] == "peak_midspan_deflection_m")
+            assert row["total_excess"] == pytest.approx(table["engine_excess"], rel=1e-9)
+    base = {r["height_m"]: r["total_excess"] for r in rows if r["reading"] == "engines_as_they_are"}
+    for name in ("front_two_sided", "area_low", "area_high"):
+        assert all(abs(r["total_excess"] - base[r["height_m"]]) > 0.01 for r in rows if r["reading"] == name), name

@@ -6,7 +6,7 @@ from compare.keys import height_key
 from compare.report.frame import (
     TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page, wrapped_text,
 )
-from compare.report.layout import axes_grid, table
+from compare.report.layout import FOOTER_BAND, axes_grid, table
 from compare.report.parameters import parameters_page
 from compare.validation.span_pages import SPAN_PAGES
 
@@ -280,10 +280,35 @@ def audit_page(figure, data, _histories):
           [[a["what"], a["equation"], a["reading"]] for a in data["assumptions"]], top=top, title="Assumptions")
 
 
+def claim_readings_page(figure, data, _histories):
+    rows = data.get("claim_readings") or []
+    if not rows:
+        wrapped_text(figure, ["The input's [reference] carries no claim of the source on the method's error: nothing "
+                              "to judge under the source's own FEM description."], 0.93, size=TEXT_PT + 1)
+        return
+    top = wrapped_text(figure, [
+        "The source's FEM model is described in words only; each reading below changes one thing those words leave "
+        "open (compare/validation/claims.py) and judges the claim, within 2 points, by the engine "
+        f"({rows[0].get('engine', '')}; a reading's own runs at its quick settings) against the paper's reading. "
+        "Total: the peak deflection; dynamic: the peak "
+        "less the static deflection under the vehicle at rest. No reading is tuned to reach the claim."], 0.93,
+        size=TEXT_PT + 1)
+    table(figure, ["reading of the FEM description", "h [m]", "claimed", "total", "verdict", "dynamic part", "verdict"],
+          [[r["reading"], f"{r['height_m']:g}", f"{r['claimed']:.2%}", f"{r['total_excess']:.1%}",
+            r["total_verdict"].upper(), f"{r['dynamic_excess']:.1%}", r["dynamic_verdict"].upper()]
+           if "error" not in r else [r["reading"], f"{r['height_m']:g}", "-", "FAILED", r["error"][:60], "-", "-"]
+           for r in rows], top=top - 0.01)
+    close = [r for r in rows if "error" not in r and "reproduced" in (r["total_verdict"], r["dynamic_verdict"])]
+    note = ("Within 2 points of the claim: " + ", ".join(sorted({r["reading"] for r in close}))) if close else \
+        "No reading comes within 2 points of the claim."
+    figure.text(0.02, FOOTER_BAND + 0.02, note, fontsize=TEXT_PT + 2, weight="bold")
+
+
 VALIDATION_PAGES = (
     ("Verdict", verdict_page), ("Cover: where this report came from", cover), ("Parameters", parameters_page),
     ("Mid-span deflection histories", deflection_histories),
-    ("Peak errors: method against engines", error_tables), ("Limit heights (Eq. 18)", limit_page),
+    ("Peak errors: method against engines", error_tables),
+    ("The source's claim under its own FEM description", claim_readings_page), ("Limit heights (Eq. 18)", limit_page),
     *SPAN_PAGES,
     ("Modal convergence of the method, every reading", convergence_page),
     ("Energy audit and the corrections one at a time", energy_page),

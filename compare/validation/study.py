@@ -16,6 +16,7 @@ from compare.report.progress import Progress
 from compare.registry import (
     DEFAULT_READING, GUIDE_MODEL, check_model_inputs, method_model, method_name, model_entry, model_runner,
 )
+from compare.validation.claims import claim_readings
 from compare.validation.errors import claim_verdict, compare_peaks
 from compare.flags import (
     contact_flags, convergence_flags, disagreement_flags, failure_flags, integrator_flags, limit_flags,
@@ -302,6 +303,7 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
     progress("modal convergence, energy, damping, contact, audit")
     convergence = modal_convergence(study)
     integrator = integrator_convergence(study)
+    damping_law = damping_law_sensitivity(study)
     results = {
         "peaks": peak_summary(study),
         "errors": errors,
@@ -311,8 +313,9 @@ def run_study(inputs: StudyInputs, progress: Progress) -> tuple[dict, dict, dict
         "energy_audit": energy_audit(study),
         "correction_ladder": correction_ladder(study),
         "damping": damping_sensitivity(study),
-        "damping_law": damping_law_sensitivity(study),
+        "damping_law": damping_law,
         "integrator_convergence": integrator,
+        "claim_readings": claim_readings(study, damping_law),
         "contact": contact_summary(study),
         "audit": audit_rows(study),
         "span": whole_span(study),
