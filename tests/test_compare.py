@@ -82,6 +82,12 @@ def pdf_page_count(path) -> int:
     return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
 
 
+def pdf_text_pages(path) -> list[str]:
+    import pypdf
+
+    return [" ".join((page.extract_text() or "").split()) for page in pypdf.PdfReader(path).pages]
+
+
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
@@ -274,3 +280,18 @@ def test_the_sources_claim_is_judged_under_each_reading_of_its_fem_description(q
     base = {r["height_m"]: r["total_excess"] for r in rows if r["reading"] == "engines_as_they_are"}
     for name in ("front_two_sided", "area_low", "area_high"):
         assert all(abs(r["total_excess"] - base[r["height_m"]]) > 0.01 for r in rows if r["reading"] == name), name
+
+
+def test_captions_name_only_what_the_page_draws(quick_report):
+    """No design moment in the quick report: the envelope page says so and names no design envelope, no
+    triangles of a critical section and no star of M_s; page 1 and the span lines do not claim a mid-span
+    design moment is given."""
+    folder, _ = quick_report
+    data = json.loads((folder / "bump_audit.json").read_text())
+    pages = dict(zip([title for title, _ in VALIDATION_PAGES], pdf_text_pages(folder / "bump_audit.pdf")))
+    envelope = next(text for title, text in pages.items() if title.startswith("Moment envelopes"))
+    assert data["limit"]["design_moment_Nm"] is None and data["span"]["design_moment_Nm"] is None
+    assert "No design moment is given" in envelope
+    for phrase in ("Triangles", "design envelope (", "Star:", "only a mid-span design moment is given"):
+        assert phrase not in envelope, phrase
+        assert phrase not in pages["Verdict"], phrase

@@ -1,8 +1,8 @@
 """Report pages of --study crossing (drawn from data["crossing"] and the crossing histories)."""
 
 
-from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page
-from compare.report.layout import axes_grid
+from compare.report.frame import TEXT_PT, cover, model_style, verdict_page
+from compare.report.layout import axes_grid, table
 from compare.report.parameters import parameters_page
 
 EVENT_STYLE = {"front": dict(color="0.35", ls="--"), "rear": dict(color="0.35", ls=":")}
@@ -56,16 +56,15 @@ def histories_page_for(height_m: float):
 
 
 def contact_page(figure, data, _histories):
-    lines = ["Contact events per crossing (s from the start): lift-offs and re-landings of each wheel", ""]
+    rows = []
     for row in data["crossing"]["cases"]:
         for name, peaks in row["models"].items():
             contact = peaks["contact"]
-            parts = []
-            for tire in ("front", "rear"):
-                events = contact[tire]
-                parts.append(f"{tire}: lift-offs {_times(events['liftoff_s'])}, re-landings {_times(events['relanding_s'])}")
-            lines.append(f"h = {row['height_m']:g} m, {row['speed_km_h']:5.3g} km/h, {name:<8} " + "; ".join(parts))
-    text_block(figure, lines, y=0.94)
+            rows.append([f"{row['height_m']:g}", f"{row['speed_km_h']:.3g}", name]
+                        + [_times(contact[tire][kind]) for tire in ("front", "rear") for kind in ("liftoff_s", "relanding_s")])
+    table(figure, ["h [m]", "speed [km/h]", "model", "front lift-offs [s]", "front re-landings [s]", "rear lift-offs [s]",
+                   "rear re-landings [s]"], rows, top=0.93,
+          title="Contact events of each crossing (time from the crossing's start)")
 
 
 def _times(values) -> str:

@@ -1,6 +1,6 @@
 """The parameters of a run: its rows (key, value, unit from the key's suffix, source) and their page."""
 
-from compare.report.frame import text_block
+from compare.report.layout import table
 
 UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"),
                  ("_N_m", "N/m"), ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"),
@@ -17,5 +17,11 @@ def parameter_rows(params) -> list[dict]:
 
 
 def parameters_page(figure, data, _histories):
-    rows = [f"{p['key']:<44} {p['value']!s:<24} {p['unit']:<8} {p['source']}" for p in data["parameters"]]
-    text_block(figure, [f"{'parameter':<44} {'value':<24} {'unit':<8} source", *rows], y=0.94)
+    rows = [[p["key"], _value(p["value"]), p["unit"], p["source"][:70]] for p in data["parameters"]]
+    table(figure, ["parameter", "value", "unit", "source"], rows, top=0.94, blocks=2 if len(rows) > 30 else 1)
+
+
+def _value(value) -> str:
+    if isinstance(value, (list, tuple)):
+        return ", ".join(_value(v) for v in value)
+    return f"{value:.6g}" if isinstance(value, float) else str(value)

@@ -180,17 +180,22 @@ def eq19_page(figure, data, _histories):
         text_block(figure, ["The slab file carries no Eq. 19 ([reference] eq19): nothing to audit."], y=0.94)
         return
     names = [c["name"] for c in slab["cases"]]
-    lines = [line for line in slab["verdict"] if line.startswith(("Eq. 19", "  with the source", "  ("))]
-    lines += ["", "h_lim x phi per case [cm] (a constant would make Eq. 19 exact):"]
+    top = wrapped_text(figure, [line.strip() for line in slab["verdict"] if line.startswith(("Eq. 19", "  with the source", "  ("))],
+                       0.935, size=TEXT_PT + 1)
+
+    def cells(values):
+        return ["-" if v is None else f"{100 * v:.2f}" for v in values]
+
+    rows = []
     if any(v is not None for v in audit["source_h_times_phi_m"]):
-        lines.append("  the source: " + ", ".join("-" if v is None else f"{100 * v:.2f}" for v in audit["source_h_times_phi_m"]))
-    for definition, by_model in audit["h_times_phi_m"].items():
-        for model, values in by_model.items():
-            lines.append(f"  {definition}, {model}: " + ", ".join("-" if v is None else f"{100 * v:.2f}" for v in values))
-    lines += ["", "Eq. 19's prediction against each case's limit height [cm]:"]
-    for definition, predictions in audit["predictions_m"].items():
-        lines.append(f"  {definition}: Eq. 19 " + ", ".join(f"{n} {100 * p:.1f}" for n, p in zip(names, predictions)))
-    text_block(figure, lines, y=0.94)
+        rows.append(["the source", ""] + cells(audit["source_h_times_phi_m"]))
+    rows += [[definition, model] + cells(values) for definition, by_model in audit["h_times_phi_m"].items()
+             for model, values in by_model.items()]
+    top = table(figure, ["phi definition", "model"] + names, rows, top=top - 0.01,
+                title="h_lim x phi per case [cm] (a constant would make Eq. 19 exact)")
+    table(figure, ["phi definition"] + names,
+          [[definition] + [f"{100 * p:.1f}" for p in predictions] for definition, predictions in audit["predictions_m"].items()],
+          top=top, title="Eq. 19's prediction of each case's limit height [cm]")
 
 
 SLAB_PAGES = (
