@@ -36,8 +36,8 @@ def user_report(tmp_path_factory):
     from compare.run import main
 
     with layout_checked():
-        done = run_in_process(main, "--quick", "--params", USER, "--design-moment", "0.95e6", "--out", str(out),
-                              umask=UMASK)
+        done = run_in_process(main, "--quick", "--params", USER, "--model", "mujoco", "--design-moment", "0.95e6",
+                              "--out", str(out), umask=UMASK)  # one engine: the report's words, not the engines, on trial
     return out / "bump_audit", done
 
 
@@ -81,7 +81,7 @@ def test_file_modes_follow_the_umask(user_report):
 def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
     from compare.run import main
 
-    done = run_in_process(main, "--quick", "--model", "exudyn", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
+    done = run_in_process(main, "--quick", "--model", "mujoco", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
                           "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
@@ -90,7 +90,7 @@ def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
     assert data["limit"]["recommended"] is None
     page = squeeze(pdf_pages(tmp_path / "bump_audit" / "bump_audit.pdf")[0])
     assert "No engine reaches M_s = 1000000000.0 kN m up to h = 0.3 m" in page
-    assert "exudyn not reached up to h = 0.3 m" in page
+    assert "mujoco not reached up to h = 0.3 m" in page
 
 
 def write(tmp_path, name, text):

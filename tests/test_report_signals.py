@@ -27,7 +27,7 @@ def manifest_is_whole(folder: Path) -> dict:
     return manifest
 
 
-FAST = ["--quick", "--model", "exudyn", "--heights", "0.2"]
+FAST = ["--quick", "--model", "exudyn", "--heights", "0.15"]  # a height the source makes no claim at: no claim readings to run
 
 
 def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
