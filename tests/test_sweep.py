@@ -153,11 +153,17 @@ def test_error_rows_judge_the_reduction_rule(tmp_path):
     assert result["within_10_percent_fraction"] == pytest.approx(1 / 3)
 
 
-def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch, checked_layout):
+def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch, checked_layout, capsys):
+    """The table, the JSON and the PDF (every page through the layout check); stdout the verdict's headline, the
+    lines under it and the flags, as the JSON holds them."""
     vary = '"bridge.span_m" = { choice = [16.0, 20.0] }\n' \
            '"test.rear_axle_position_m" = { fraction_of = "bridge.span_m", value = 0.5 }'
     spec = write_spec(tmp_path, sampling='plan = "grid"', vary=vary)
     assert sweep_main(["--spec", str(spec), "--workers", "1", "--out", str(tmp_path / "out")]) == 0
+    verdict = json.loads((tmp_path / "out" / "bump_audit_sweep" / "sweep.json").read_text())["verdict"]
+    printed = capsys.readouterr().out.rstrip("\n").split("\n")
+    assert printed == [verdict["headline"], *verdict["answer"], *verdict["flags"]]
+    assert verdict["headline"].startswith("Over 2 cases")
     folder = tmp_path / "out" / "bump_audit_sweep"
     header = (folder / "sweep_cases.csv").read_text().splitlines()[0].split(",")
     assert {"bridge.span_m", "limit_height_m", "design_moment_Nm", "status"} <= set(header)

@@ -189,8 +189,9 @@ def main(argv=None) -> int:
     data = {"meta": _meta(spec, argv), "spec": spec.path, "name": spec.name, "computed": result["computed"],
             "cached": result["cached"], "run_time_s": time.perf_counter() - start,
             **summary(spec, result["records"], errors)}
-    from compare.sweep.pages import write_sweep_report
+    from compare.sweep.pages import sweep_verdict, write_sweep_report
 
+    data["verdict"] = sweep_verdict(spec, data)
     try:
         with ReportSet(args.out, NAME) as files:
             write_csv(files.path("sweep_cases.csv"), _columns(result["records"]))
@@ -203,6 +204,8 @@ def main(argv=None) -> int:
               "the cache keeps every result: a re-run into a writable folder only writes the report", file=sys.stderr)
         return 1
     failed = sum(1 for record in result["records"] if record["status"] == "failed")
+    verdict = data["verdict"]
+    print("\n".join([verdict["headline"], *verdict["answer"], *verdict["flags"]]))
     print(f"{result['computed']} computed, {result['cached']} from the cache, {failed} failed; wrote {args.out / NAME}/",
           file=sys.stderr)
     if failed and failed == len(result["records"]):

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from compare.report.frame import TEXT_PT, model_style, text_block, write_report
+from compare.report.frame import TEXT_PT, model_style, signed_percent, text_block, verdict_page, write_report
 from compare.sweep.summary import WITHIN, error_names, varying_groups
 
 GROUP_LABELS = {"mass_ratio": "vehicle / bridge mass, phi m_v / (m l) [-]",
@@ -156,8 +156,33 @@ def rule_page(spec, errors):
     return f"The {spec.reduction_factor:.0%} reduction rule over the population", draw
 
 
+def sweep_verdict(spec, data) -> dict:
+    """Page 1 and stdout: the headline (how often each reading is within WITHIN of the verified model), the
+    table of each reading's error statistics, the failures."""
+    readings = data["readings"]
+    judged = {name: r["within_10_percent_fraction"] for name, r in readings.items()
+              if r["within_10_percent_fraction"] is not None}
+    if judged:
+        headline = (f"Over {data['cases']} cases, within {WITHIN:.0%} of the verified model: "
+                    + ", ".join(f"{name} {fraction:.0%}" for name, fraction in judged.items()))
+    else:
+        headline = f"Over {data['cases']} cases: no reading judged (no verified model result to judge it by)"
+    rows = []
+    for name, result in readings.items():
+        for error, stats in result["errors"].items():
+            rows.append([name, error] + ([signed_percent(stats[k], 1) for k in ("median", "p5", "p95", "min", "max")]
+                                         + [stats["count"]] if stats["count"] else ["-"] * 5 + [0]))
+    failures = data.get("failures") or []
+    flags = [f"FAILED ({len(failures)} case x model results; sweep.json: failures)"] if failures else ["Failures: none."]
+    return {"headline": headline, "answer": summary_lines(spec, data)[:3],
+            "table": {"title": "Each reading's error against the verified model (method - verified) / verified",
+                      "columns": ["reading", "error", "median", "5 %", "95 %", "min", "max", "values"], "rows": rows},
+            "flags": flags}
+
+
 def write_sweep_report(path, spec, data, errors) -> None:
-    pages = [("Sweep summary", lambda figure, d, _h: text_block(figure, summary_lines(spec, d), y=0.94))]
+    pages = [("Verdict: sweep", verdict_page),
+             ("Sweep summary", lambda figure, d, _h: text_block(figure, summary_lines(spec, d), y=0.94))]
     if errors:
         pages += [distribution_page(spec, errors), groups_page(spec, errors), region_page(spec, errors)]
         if spec.heights == "limit" and spec.reduction_factor:
