@@ -138,7 +138,7 @@ def section_search_page(figure, data, _histories):
         return
     slab = data["slab_bridge"]
     names = [c["name"] for c in slab["cases"]]
-    top = text_block(figure, _search_detail(found), y=0.94)
+    top = _search_detail(figure, found)
     (axes,), = axes_grid(figure, 1, 1, top=top - 0.01, right=0.75)
     source = [c["paper_limit_height_m"] for c in slab["cases"]]
     axes.plot(names, [np.nan if h is None else 100 * h for h in source], "k*", ms=14, ls="none",
@@ -155,22 +155,27 @@ def section_search_page(figure, data, _histories):
     axes.legend(fontsize=TEXT_PT, loc="upper left")
 
 
-def _search_detail(found) -> list[str]:
-    lines = [f"{found['sections_scanned']} sections scanned; a match: |phi({found['target_case']}) - "
-             f"{found['target_phi']}| <= {found['tolerance']}."]
+def _search_detail(figure, found) -> float:
+    """The search's matches per definition and the three sections closest to the source, as a table; returns
+    the y below it."""
+    top = wrapped_text(figure, [f"{found['sections_scanned']} sections scanned; a match: |phi({found['target_case']}) - "
+                                f"{found['target_phi']}| <= {found['tolerance']}."], 0.935, size=TEXT_PT + 1)
+    rows = []
     for definition, result in found["definitions"].items():
-        top = sorted((r for r in result["matching"] if r["rms_to_source_m"] is not None),
-                     key=lambda r: r["rms_to_source_m"])[:3]
-        lines.append(f"{definition}: {result['matches']} matching sections" + ("; the three closest to the source:"
-                                                                             if top else
-                                                                             f"; closest phi {result['closest_phi']['gap']:.4f} away"))
-        for row in top:
+        closest = sorted((r for r in result["matching"] if r["rms_to_source_m"] is not None),
+                         key=lambda r: r["rms_to_source_m"])[:3]
+        if not closest:
+            rows.append([definition, result["matches"], f"none (closest phi {result['closest_phi']['gap']:.4f} away)",
+                         "-", "-", "-", "-"])
+        for row in closest:
             s = row["section"]
-            lines.append(f"   {s['width_m']:.3f} x {s['depth_m']:.3f} m, webs {100 * s['web_m']:.1f} cm, flanges "
-                         f"{100 * s['flange_m']:.1f} cm (I = {s['I_m4']:.4f} m^4): limit heights "
-                         + ", ".join(f"{100 * h:.1f}" for h in row["limit_heights_m"])
-                         + f" cm, RMS {100 * row['rms_to_source_m']:.1f} cm")
-    return lines
+            rows.append([definition, result["matches"], f"{s['width_m']:.3f} x {s['depth_m']:.3f}",
+                         f"{100 * s['web_m']:.1f} / {100 * s['flange_m']:.1f}", f"{s['I_m4']:.4f}",
+                         ", ".join(f"{100 * h:.1f}" for h in row["limit_heights_m"]),
+                         f"{100 * row['rms_to_source_m']:.1f}"])
+    return table(figure, ["phi definition", "matches", "section b x d [m]", "webs / flanges [cm]", "I [m^4]",
+                          "limit heights [cm]", "RMS to the source [cm]"], rows, top=top - 0.005,
+                 title="The three matching sections closest to the source's limit heights, per definition")
 
 
 def eq19_page(figure, data, _histories):

@@ -3,7 +3,7 @@
 import numpy as np
 
 from compare.report.frame import TEXT_PT, cover, model_style, text_block, verdict_page, wrapped_text
-from compare.report.layout import axes_grid
+from compare.report.layout import axes_grid, table
 from compare.report.parameters import parameters_page
 
 
@@ -22,7 +22,12 @@ def identification_page(figure, data, _histories):
         labels.append(f"{confirmation['engine']} record, ERA")
         frequencies.append(confirmation["era"][0])
         dampings.append(confirmation["era"][1])
-    top = text_block(figure, data["verdict"]["lines"][-12:], y=0.94)
+    rows = [[label, f"{f:.4f}", f"{z:.4f}"] for label, f, z in zip(labels, frequencies, dampings)]
+    top = table(figure, ["what", "f1 [Hz]", "zeta1 [-]"], rows, top=0.93, right=0.6,
+                title=f"The test's identification at h = {100 * plan['test_height_m']:.1f} cm against the bridge")
+    bias = next((line.strip() for line in data["verdict"]["lines"] if line.strip().startswith("Bias")), None)
+    if bias:
+        top = wrapped_text(figure, [bias], top, size=TEXT_PT + 1)
     for axes, (values, label) in zip(axes_grid(figure, 1, 2, top=top - 0.01)[0],
                                      ((frequencies, "f1 [Hz]"), (dampings, "zeta1 [-]"))):
         bars = axes.bar(range(len(values)), values, color=[model_style(i)["color"] for i in range(len(values))])
