@@ -52,6 +52,8 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
         def wrapped(*args, **kwargs):
             restore = interrupts.install()
             try:
+                if interrupts.is_command():
+                    interrupts.raise_if_requested()  # a signal in the imports that a library's bare except swallowed
                 return function(*args, **kwargs)
             except KeyboardInterrupt:
                 command = interrupts.is_command()
