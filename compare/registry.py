@@ -100,13 +100,13 @@ GUIDE_READING = "mechanics"
 GUIDE_MODEL = method_name(GUIDE_READING)
 
 
-def method_guide(params, design_Nm: float, bound=None):
+def method_guide(params, design_Nm: float, bound=None, scan=None):
     """The corrected method's scan of M(h) for this case (up to `bound`, default the models' range), as the guide
-    of a slow model's limit search."""
+    of a slow model's limit search; `scan`: that reading's limit search already made (it is not made again)."""
     from analytic.limit import Guide
 
     model = method_model(params, GUIDE_READING)
-    return Guide(GUIDE_MODEL, model.peak_midspan_moment_Nm, model.limit_height(design_Nm, bound))
+    return Guide(GUIDE_MODEL, model.peak_midspan_moment_Nm, scan or model.limit_height(design_Nm, bound))
 
 
 def _exudyn() -> ModelEntry:

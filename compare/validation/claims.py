@@ -20,7 +20,7 @@ heights, and judges the claim
 No reading is tuned to reach the claim; the page says which, if any, come within the tolerance.
 """
 
-from compare.registry import DEFAULT_READING, method_model, method_name, model_runner
+from compare.registry import DEFAULT_READING, method_model, model_runner
 from compare.validation.errors import CLAIM_TOLERANCE, claim_verdict
 
 PREFERRED_ENGINE = "mujoco"      # the faster engine (the two agree within 0.3 % on these drops: the report's errors)
@@ -61,15 +61,18 @@ def claim_readings(study, damping_law: list[dict]) -> list[dict]:
         for h in heights:
             response = study.run_model(engine, params, h, f"the source's claim, reading {name}", runner)
             measured[(name, h)] = (params, response and response.peak_midspan_deflection_m)
-    method = model_runner(method_name(DEFAULT_READING))
+    methods = {}  # the paper's reading per parameter set (most readings share the study's)
     rows = []
     for (name, h), (params, engine_peak) in measured.items():
         if engine_peak is None:
             rows.append({"reading": name, "height_m": h, "engine": engine, "error": "the engine failed (see the flags)"})
             continue
         claim = study.params.reference.claim_at(h)
-        static = method_model(params, DEFAULT_READING).static_midspan()[0]
-        predicted = method(params, h).peak_midspan_deflection_m
+        if id(params) not in methods:
+            methods[id(params)] = method_model(params, DEFAULT_READING)
+        method = methods[id(params)]
+        static = method.static_midspan()[0]
+        predicted = method.run(h).peak_midspan_deflection_m
         total, dynamic = engine_peak / predicted - 1, (engine_peak - static) / (predicted - static) - 1
         rows.append({"reading": name, "height_m": h, "engine": engine, "claimed": claim.value, "source": claim.source,
                      "total_excess": total, "dynamic_excess": dynamic, "total_verdict": claim_verdict(total, claim.value),

@@ -12,7 +12,7 @@ import numpy as np
 from models import interrupts
 from models.errors import EngineError
 
-from compare.registry import DEFAULT_READING, method_guide, method_model, method_name
+from compare.registry import DEFAULT_READING, GUIDE_MODEL, method_guide, method_model, method_name
 
 SCAN_STEP_M = 0.01   # the readings' M(h) every 1 cm from 0 to SCAN_FINE_TO_M (the chart and its inverse) ...
 SCAN_FINE_TO_M = 0.5
@@ -24,9 +24,9 @@ def limit_heights(study) -> dict:
     """{model: LimitHeight summary} for every method reading and engine (engine: None if it failed); every
     engine's search is guided by the corrected method's scan of the same case."""
     design, bound = study.inputs.design_moment_Nm, study.inputs.bound
-    result = {name: study.models[name].limit_height(study.params, design, bound).summary()
-              for name in map(method_name, study.readings)}
-    guide = method_guide(study.params, design, bound) if study.engines else None
+    scans = {name: study.models[name].limit_height(study.params, design, bound) for name in map(method_name, study.readings)}
+    result = {name: found.summary() for name, found in scans.items()}
+    guide = method_guide(study.params, design, bound, scans.get(GUIDE_MODEL)) if study.engines else None
     for engine in study.engines:
         result[engine] = engine_limit_height(study, engine, design, bound, guide)
     return result

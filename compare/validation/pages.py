@@ -9,6 +9,7 @@ from compare.report.frame import (
 from compare.report.layout import FOOTER_BAND, axes_grid, table
 from compare.report.parameters import parameters_page
 from compare.validation.span_pages import SPAN_PAGES
+from compare.validation.verdict import LIMIT_PAGE
 
 
 def _models_at(histories, height):
@@ -308,7 +309,7 @@ VALIDATION_PAGES = (
     ("Verdict", verdict_page), ("Cover: where this report came from", cover), ("Parameters", parameters_page),
     ("Mid-span deflection histories", deflection_histories),
     ("Peak errors: method against engines", error_tables),
-    ("The source's claim under its own FEM description", claim_readings_page), ("Limit heights (Eq. 18)", limit_page),
+    ("The source's claim under its own FEM description", claim_readings_page), (LIMIT_PAGE, limit_page),
     *SPAN_PAGES,
     ("Modal convergence of the method, every reading", convergence_page),
     ("Energy audit and the corrections one at a time", energy_page),

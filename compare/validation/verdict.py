@@ -34,7 +34,7 @@ def verdict(results: dict, params, heights, engines) -> dict:
             "flags": flag_lines(results["flags"])}
 
 
-LIMIT_PAGE = "Limit heights (Eq. 18)"  # the page that draws the limit height against M_s
+LIMIT_PAGE = "Limit heights (Eq. 18)"  # the page that draws the limit height against M_s (its title in VALIDATION_PAGES)
 
 
 def headline(limit: dict, engines) -> str:
