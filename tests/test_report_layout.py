@@ -42,6 +42,7 @@ def test_a_page_made_with_the_frame_helpers_passes():
 @pytest.mark.parametrize("fault, expected", [
     ("overlap", "overlap"), ("footer", "enter the footer band"), ("text", "leaves the page"),
     ("legend", "covers"), ("text in footer", "text 'low text' enters the footer band"),
+    ("squeezed table", "overflows its table cell"),
 ])
 def test_each_fault_is_found(fault, expected):
     figure = plt.figure(figsize=PAGE_SIZE_IN)
@@ -57,8 +58,33 @@ def test_each_fault_is_found(fault, expected):
         for k in range(12):
             axes.plot([0, 1], [k, k], label=f"series number {k}")
         axes.legend(loc="center")
+    elif fault == "squeezed table":
+        axes = figure.add_axes([0.1, 0.5, 0.2, 0.1])
+        axes.set_axis_off()
+        squeezed = axes.table(cellText=[["a text far too long for the cell it is in"]], colLabels=["header"],
+                              bbox=[0, 0, 1, 1])
+        squeezed.auto_set_font_size(False)
+        squeezed.set_fontsize(10)
     else:
         figure.text(0.5, FOOTER_BAND / 3, "low text")
     problems = layout_problems(figure)
     plt.close(figure)
     assert any(expected in problem for problem in problems), problems
+
+
+def test_a_table_too_wide_cuts_only_the_columns_it_may_with_dots():
+    """Columns as wide as their texts; when they do not fit, the cuttable column's long text ends in '...' and
+    every other column keeps its text whole; no text leaves its cell."""
+    long_source = "a source text that is far longer than the room a third of the page can give it, " * 3
+
+    def draw(figure, _data, _histories):
+        table(figure, ["parameter", "value", "source"], [["vehicle.front_suspension_stiffness_N_m", "2.47e+06", long_source]],
+              top=0.9, right=0.4, cuttable=[2])
+
+    figure = _page(draw)
+    assert layout_problems(figure) == []
+    texts = [cell.get_text().get_text() for axes in figure.axes for t in axes.tables for cell in t.get_celld().values()]
+    plt.close(figure)
+    assert "vehicle.front_suspension_stiffness_N_m" in texts and "2.47e+06" in texts
+    cut = [t for t in texts if t.startswith("a source text")]
+    assert len(cut) == 1 and cut[0].endswith("...") and len(cut[0]) < len(long_source)

@@ -5,8 +5,8 @@ fractions); a page's axes come from axes_grid, which places a grid between a top
 its text) and the footer band, and fit_axes (called by the frame after the page is drawn) moves the grid's
 cells so that tick labels, axis labels and titles neither overlap nor leave that area. layout_problems
 lists what a drawn page does wrong: two axes whose tight boxes overlap, text outside the page or (other
-than the footer's) in the footer band, axes in the footer band, a legend covering more than
-LEGEND_SHARE of its axes.
+than the footer's) in the footer band, axes in the footer band, a table cell's text wider than its cell, a
+legend covering more than LEGEND_SHARE of its axes.
 """
 
 import warnings
@@ -57,6 +57,11 @@ def layout_problems(figure) -> list[str]:
         for second, other in zip(axes[i + 1:], boxes[i + 1:]):
             if _overlap(one, other) > TOLERANCE_PX ** 2:
                 problems.append(f"axes '{label}' and '{_name(second)}' overlap")
+        for drawn in first.tables:
+            for cell in drawn.get_celld().values():
+                if cell.get_text().get_window_extent(renderer).width > cell.get_window_extent(renderer).width + TOLERANCE_PX:
+                    problems.append(f"text '{cell.get_text().get_text()[:30]}' overflows its table cell")
+                    break
         legend = first.get_legend()
         if legend is not None and legend.get_visible():
             share = _overlap(legend.get_window_extent(renderer), first.bbox) / max(first.bbox.width * first.bbox.height, 1)
@@ -100,10 +105,13 @@ TABLE_PT = 8
 
 
 def table(figure, columns, rows, top: float, left: float = 0.02, right: float = 0.98, blocks: int = 1,
-          title: str | None = None, align=None) -> float:
+          title: str | None = None, align=None, cuttable=None) -> float:
     """A table drawn as a grid (headers in words and units, one row per item) from `top` down, in `blocks`
     side-by-side column blocks when it is long; returns the figure fraction below it. `align`: per column
-    'left' or 'right' (default: the first left, the others right)."""
+    'left' or 'right' (default: the first left, the others right). Each column is as wide as its widest text
+    as rendered; when they do not fit, the widest columns (or those of `cuttable`, column numbers: the others
+    are never cut) share what is left and their longer texts end in '...' (fitted_columns), so no text leaves
+    its cell."""
     align = align or ["left"] + ["right"] * (len(columns) - 1)
     if title:
         figure.text(left, top, title, fontsize=TABLE_PT + 1, va="top", weight="bold")
@@ -120,16 +128,60 @@ def table(figure, columns, rows, top: float, left: float = 0.02, right: float = 
         axes = figure.add_axes([left + block * (width + gap), top - height, width, height])
         axes.set_axis_off()
         axes.set_label("table")
-        drawn = axes.table(cellText=[[str(cell) for cell in row] for row in chunk], colLabels=list(columns),
+        header, cells, widths = fitted_columns(figure, list(columns), [[str(c) for c in row] for row in chunk], width,
+                                               cuttable)
+        drawn = axes.table(cellText=cells, colLabels=header, colWidths=[w / width for w in widths],
                            loc="upper left", bbox=[0, 0, 1, 1])
         drawn.auto_set_font_size(False)
         drawn.set_fontsize(TABLE_PT)
-        drawn.auto_set_column_width(list(range(len(columns))))
         for (row, column), cell in drawn.get_celld().items():
             cell.set_linewidth(0.3)
             cell.set_text_props(ha=align[column] if row else "center", weight="bold" if row == 0 else "normal")
-            cell.PAD = 0.02
+            cell.PAD = CELL_PAD
             if row == 0:
                 cell.set_facecolor("0.92")
         bottom = min(bottom, top - height)
     return bottom - 0.015
+
+
+CELL_PAD = 0.02  # a cell's text inset, as a fraction of the cell's width (matplotlib's Cell.PAD)
+
+
+def fitted_columns(figure, header, cells, width: float, cuttable=None):
+    """(header, cells, column widths [figure fraction]) for a table `width` wide: each column its widest
+    text plus the pads; if the sum is wider, a common cap on the widest of the `cuttable` columns (default
+    all; water-filling) and their texts cut to the cap with '...'; any room left is shared in proportion."""
+    from matplotlib.font_manager import FontProperties
+
+    renderer = figure.canvas.get_renderer()
+    fonts = {False: FontProperties(size=TABLE_PT), True: FontProperties(size=TABLE_PT, weight="bold")}
+
+    def text_width(text, bold=False):
+        return renderer.get_text_width_height_descent(text, fonts[bold], ismath=False)[0] / figure.bbox.width
+
+    def room(column_width):  # the text's room in a cell of that width (both pads, and a pixel of margin)
+        return column_width * (1 - 2 * CELL_PAD) - 1.0 / figure.bbox.width
+
+    need = [max([text_width(header[j], True)] + [text_width(row[j]) for row in cells]) / (1 - 2 * CELL_PAD)
+            + 2.0 / figure.bbox.width for j in range(len(header))]
+    widths = list(need)
+    cuttable = range(len(need)) if cuttable is None else cuttable
+    if sum(need) > width and len(cuttable):
+        fixed = sum(n for j, n in enumerate(need) if j not in cuttable)
+        free = [need[j] for j in cuttable]
+        cap = (width - fixed) / len(free)
+        for _ in range(60):  # the cap at which the capped columns and the others fill the width
+            cap = (width - fixed - sum(n for n in free if n < cap)) / max(1, sum(1 for n in free if n >= cap))
+        widths = [min(n, cap) if j in cuttable else n for j, n in enumerate(need)]
+
+        def cut(text, column, bold=False):
+            if text_width(text, bold) <= room(widths[column]):
+                return text
+            while text and text_width(text + "...", bold) > room(widths[column]):
+                text = text[:-1]
+            return text + "..."
+
+        header = [cut(text, j, True) for j, text in enumerate(header)]
+        cells = [[cut(text, j) for j, text in enumerate(row)] for row in cells]
+    scale = width / sum(widths)
+    return header, cells, [w * scale for w in widths]

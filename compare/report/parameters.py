@@ -1,6 +1,8 @@
 """The parameters of a run: its rows (key, value, unit from the key's suffix, source) and their page."""
 
-from compare.report.layout import table
+from compare.report.layout import FOOTER_BAND, ROW_HEIGHT, table
+
+PARAMETERS_TOP = 0.94
 
 UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"),
                  ("_N_m", "N/m"), ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"),
@@ -17,8 +19,10 @@ def parameter_rows(params) -> list[dict]:
 
 
 def parameters_page(figure, data, _histories):
-    rows = [[p["key"], _value(p["value"]), p["unit"], p["source"][:70]] for p in data["parameters"]]
-    table(figure, ["parameter", "value", "unit", "source"], rows, top=0.94, blocks=2 if len(rows) > 30 else 1)
+    rows = [[p["key"], _value(p["value"]), p["unit"], p["source"]] for p in data["parameters"]]
+    fits = (len(rows) + 1) * ROW_HEIGHT < PARAMETERS_TOP - FOOTER_BAND - 0.02
+    table(figure, ["parameter", "value", "unit", "source"], rows, top=PARAMETERS_TOP, blocks=1 if fits else 2,
+          cuttable=[3])  # a long source is cut (the JSON has it whole), a key never
 
 
 def _value(value) -> str:

@@ -46,14 +46,12 @@ def error_tables(figure, data, _histories):
                  f"{scale * row['engine_value']:.{digits}f}", signed_percent(row["method_error"], 1),
                  signed_percent(row["engine_excess"], 1)]
                 for row in data["errors"] if row["quantity"] == quantity]
-        top = table(figure, ["reading", "h [m]", "engine", "method", "engine", "method - engine, / engine",
-                             "engine - method, / method"], rows, top=top, title=label, blocks=2)
-    lines = ["Readings: paper = the equations as printed; consistent = printed inconsistencies corrected; "
-             "mechanics = the method, corrected (coupled fall, no impulse, compression-only tires)."]
-    lines += [f"The source's claim at h = {height_key(c['height_m'])} m, {c['engine']}: {c['claimed_engine_excess']:.2%} "
-              f"({c['source']}), measured {c['measured_engine_excess']:.1%}: {c['verdict'].upper()} (within 2 points)"
-              for c in data["claims"]]
-    wrapped_text(figure, lines, top, size=TEXT_PT + 1)
+        top = table(figure, ["reading", "h [m]", "engine", "method", "engine", "(method - engine) / engine",
+                             "(engine - method) / method"], rows, top=top, title=label)
+    wrapped_text(figure, ["Readings: paper = the equations as printed; consistent = printed inconsistencies corrected; "
+                          "mechanics = the method, corrected (coupled fall, no impulse, compression-only tires). The "
+                          "source's claims are judged on page 1 and on the page of its FEM description."], top,
+                 size=TEXT_PT + 1)
 
 
 def limit_page(figure, data, _histories):
@@ -146,11 +144,11 @@ def convergence_page(figure, data, _histories):
                 title="The method against its mode count (unconverged above 0.1 %)")
     checks = [row for row in data.get("integrator_convergence", []) if row["engine"] == "exudyn"]
     if checks:
-        right_top = table(figure, ["Exudyn variant", "moment vs default", "deflection vs default",
-                                   "moment vs the corrected method"],
+        right_top = table(figure, ["Exudyn variant", "moment", "deflection", "moment vs method"],
                           [[row["variant"], signed_percent(row["moment_change"]), signed_percent(row["deflection_change"]),
                             signed_percent(row["moment_against_method"])] for row in checks],
-                          top=0.93, left=0.39, title=f"Exudyn's integrator at h = {checks[0]['height_m']:g} m")
+                          top=0.93, left=0.39, title=f"Exudyn's integrator, h = {checks[0]['height_m']:g} m (peaks vs "
+                          "its default run; moment vs the corrected method)")
         top = min(top, right_top)
     for axes, (quantity, label, scale) in zip(axes_grid(figure, 1, 2, top=top)[0],
                                               (("peak_deflection_m", "peak deflection [mm]", 1e3),
@@ -274,11 +272,13 @@ def audit_page(figure, data, _histories):
     heights = list(data["audit"][0]["change_vs_paper"]) if data["audit"] else []
     rows = [[row["choice"], row["equation"], ("* " if row["is_paper"] else "") + row["option"]]
             + [signed_percent(row["change_vs_paper"][h]) for h in heights] for row in data["audit"]]
-    top = table(figure, ["choice", "equation", "option (* the paper's reading)"]
-                + [f"peak deflection change, h = {h} m" for h in heights], rows, top=0.94, blocks=2,
-                title="Each reading choice alone, against the paper's reading")
-    table(figure, ["assumption", "where", "the code's reading"],
-          [[a["what"], a["equation"], a["reading"]] for a in data["assumptions"]], top=top, title="Assumptions")
+    table(figure, ["choice", "equation", "option"] + [f"h = {h} m" for h in heights], rows, top=0.94,
+          title="Each reading choice alone: the peak deflection's change against the paper's reading (* the paper's)")
+
+
+def assumptions_page(figure, data, _histories):
+    wrapped_text(figure, [f"{a['what']} ({a['equation']}): {a['reading']}" for a in data["assumptions"]], 0.93,
+                 size=TEXT_PT + 1)
 
 
 def claim_readings_page(figure, data, _histories):
@@ -315,5 +315,5 @@ VALIDATION_PAGES = (
     ("Energy audit and the corrections one at a time", energy_page),
     ("Damping: ratio and beam damping law", damping_page),
     ("Tire contact: both tires, every model", contact_page), ("Tire contact in words, and every flag", contact_words_page),
-    ("Audit: readings and assumptions", audit_page),
+    ("Audit: each reading choice alone", audit_page), ("Assumptions: the code's, then the input's", assumptions_page),
 )
