@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .outputs import MONITOR_NAMES as MONITORS
 
 TIRES = ("front", "rear")
 REFINE_POINTS = 65
@@ -26,7 +25,7 @@ MAX_CHANGES = 500            # more contact changes than this in one run: chatte
 @dataclass(frozen=True)
 class ContactChange:
     time_s: float
-    tire: str       # "front" | "rear"
+    tire: str       # "front" | "rear" (the deck's wheels: analytic/deck.py)
     kind: str       # "landing" | "lift-off"
 
 
@@ -34,7 +33,7 @@ class ContactChange:
 class Phase:
     start_s: float
     end_s: float
-    in_contact: tuple[bool, bool]
+    in_contact: tuple[bool, ...]
     solution: object  # solvers.AffineSolution
 
 
@@ -66,14 +65,16 @@ class PiecewiseSolution:
         return result
 
 
-def integrate(solver_for, rows_for, state, in_contact, times_s, switching=TIRES, max_changes=MAX_CHANGES):
+def integrate(solver_for, rows_for, state, in_contact, times_s, switching=TIRES, max_changes=MAX_CHANGES,
+              tires=TIRES):
     """The piecewise solution from state at times_s[0], with its outputs sampled on the grid times_s.
 
     solver_for(in_contact) -> ExactSolver; rows_for(in_contact) -> AffineRows whose first
-    four rows are the monitors (outputs.monitor_rows: the tires' compressions and linear
+    2 x len(tires) rows are the monitors (outputs.monitor_rows: the tires' compressions, then their linear
     forces) and the rest the outputs to sample; switching: the tires whose contact may
-    change; max_changes: how many changes to follow (then no more switching).
+    change; max_changes: how many changes to follow (then no more switching); tires: their names.
     """
+    monitors = 2 * len(tires)
     start = float(times_s[0])
     phases, changes, blocks, done = [], [], [], 0
     while True:
@@ -81,10 +82,10 @@ def integrate(solver_for, rows_for, state, in_contact, times_s, switching=TIRES,
         rows = rows_for(in_contact)
         remaining = times_s[done:]
         if not switching or len(changes) >= max_changes:
-            blocks.append(solution.outputs(rows, remaining)[len(MONITORS):])
+            blocks.append(solution.outputs(rows, remaining)[monitors:])
             phases.append(Phase(start, np.inf, in_contact, solution))
             return PiecewiseSolution(phases, changes, np.concatenate(blocks, axis=1))
-        change, sampled = _next_change(solution, rows, in_contact, start, remaining, switching)
+        change, sampled = _next_change(solution, rows, in_contact, start, remaining, switching, tires)
         blocks.append(sampled)
         done += sampled.shape[1]
         if change is None:
@@ -96,41 +97,42 @@ def integrate(solver_for, rows_for, state, in_contact, times_s, switching=TIRES,
         phases.append(Phase(start, change.time_s, in_contact, solution))
         changes.append(change)
         state = solution.state(change.time_s)
-        tire = TIRES.index(change.tire)
+        tire = tires.index(change.tire)
         in_contact = tuple(not c if i == tire else c for i, c in enumerate(in_contact))
         start = change.time_s
 
 
-def contact_status(values: np.ndarray) -> np.ndarray:
-    """(2, T) in-contact flags from monitor values (4, T): compression > 0 and linear force > 0."""
-    return (values[:2] > 0.0) & (values[2:4] > 0.0)
+def contact_status(values: np.ndarray, count: int = len(TIRES)) -> np.ndarray:
+    """(count, T) in-contact flags from the monitor values (2 count, T): compression > 0 and linear force > 0."""
+    return (values[:count] > 0.0) & (values[count:2 * count] > 0.0)
 
 
-def _next_change(solution, rows, in_contact, start, times_s, switching):
+def _next_change(solution, rows, in_contact, start, times_s, switching, tires):
     """(the earliest ContactChange after start or None, the outputs sampled on times_s before it)."""
+    count = len(tires)
     expected = np.array(in_contact)[:, None]
-    watched = np.array([tire in switching for tire in TIRES])[:, None]
+    watched = np.array([tire in switching for tire in tires])[:, None]
     first, size, left, sampled = 0, WINDOW_SAMPLES[0], start, []
     while first < len(times_s):
         window = times_s[first:first + size]
         values = solution.outputs(rows, window)
-        flipped = (contact_status(values) != expected) & watched & (window > start + START_GUARD_S)
+        flipped = (contact_status(values, count) != expected) & watched & (window > start + START_GUARD_S)
         columns = np.flatnonzero(flipped.any(axis=0))
         if len(columns):
             k = columns[0]
-            sampled.append(values[len(MONITORS):, :k])
+            sampled.append(values[2 * count:, :k])
             bracket = (window[k - 1] if k else left, window[k])
-            found = [_refine(solution, rows, i, in_contact[i], *bracket) for i in np.flatnonzero(flipped[:, k])]
+            found = [_refine(solution, rows, i, in_contact[i], count, *bracket) for i in np.flatnonzero(flipped[:, k])]
             time, tire = min(found)
             kind = "lift-off" if in_contact[tire] else "landing"
-            return ContactChange(time, TIRES[tire], kind), np.concatenate(sampled, axis=1)
-        sampled.append(values[len(MONITORS):])
+            return ContactChange(time, tires[tire], kind), np.concatenate(sampled, axis=1)
+        sampled.append(values[2 * count:])
         left = window[-1]
         first, size = first + size, min(2 * size, WINDOW_SAMPLES[1])
-    return None, np.concatenate(sampled, axis=1) if sampled else np.empty((rows.rows.shape[0] - len(MONITORS), 0))
+    return None, np.concatenate(sampled, axis=1) if sampled else np.empty((rows.rows.shape[0] - 2 * count, 0))
 
 
-def _refine(solution, rows, tire: int, touching: bool, left: float, right: float) -> tuple[float, int]:
+def _refine(solution, rows, tire: int, touching: bool, count: int, left: float, right: float) -> tuple[float, int]:
     """(time at which the tire's contact status changes from `touching`, tire) within [left, right].
 
     Sub-sampling narrows the bracket to REFINE_POINTS^-REFINE_ROUNDS of an output step; the
@@ -140,13 +142,13 @@ def _refine(solution, rows, tire: int, touching: bool, left: float, right: float
     for _ in range(REFINE_ROUNDS):
         points = np.linspace(left, right, REFINE_POINTS)
         values = solution.outputs(rows, points)
-        status = contact_status(values)[tire]
+        status = contact_status(values, count)[tire]
         changed = np.flatnonzero(status != touching)
         j = changed[0] if len(changed) else len(points) - 1
         if j == 0:
             return float(points[0]), tire
         left, right = points[j - 1], points[j]
-        before, after = values[[tire, 2 + tire], j - 1], values[[tire, 2 + tire], j]
+        before, after = values[[tire, count + tire], j - 1], values[[tire, count + tire], j]
     crossing = (before > 0) != (after > 0)
     fractions = [b / (b - a) for b, a, c in zip(before, after, crossing) if c]
     return float(left + (min(fractions) if fractions else 1.0) * (right - left)), tire

@@ -68,14 +68,16 @@ def rigid_vehicle_velocity(params, stage1: StageOne) -> np.ndarray:
     return stage1.angular_velocity_rad_s * np.array([0.0, v.axle_spacing_m, v.front_axle_to_body_centre_m, 1.0])
 
 
-def obstacle_state(system, height_m: float) -> np.ndarray:
-    """x = [u, 0] of the static state with the rear tire standing on the obstacle of height h.
+def obstacle_state(system, height_m: float, on_obstacle=None) -> np.ndarray:
+    """x = [u, 0] of the static state with the rear tire (the tires `on_obstacle`, default the rear one)
+    standing on the obstacle of height h.
 
-    The obstacle adds h to the rear tire's compression: K u + k_a2 h b_2 = 0, so
-    u = -h k_a2 K^-1 b_2 (the rear raised, the deck loaded at x = c as by the tire).
+    The obstacle adds h to each such tire's compression: K u + h sum_i k_i b_i = 0, so
+    u = -h K^-1 sum_i k_i b_i (the rear raised, the deck loaded at x = c as by the tire).
     """
-    tire = system.rear_tire
-    u = -height_m * tire.stiffness_N_m * np.linalg.solve(system.stiffness, tire.compression)
+    tires = (system.rear_tire,) if on_obstacle is None else on_obstacle
+    load = sum(tire.stiffness_N_m * tire.compression for tire in tires)
+    u = -height_m * np.linalg.solve(system.stiffness, load)
     return np.concatenate([u, np.zeros(system.size)])
 
 

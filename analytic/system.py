@@ -55,7 +55,7 @@ class Configuration:
     vehicle pitching about its front axle while the rear wheel is in the air.
     """
 
-    in_contact: tuple[bool, bool]
+    in_contact: tuple[bool, ...]
     state_matrix: np.ndarray
     forcing: np.ndarray
     rigid_modes: np.ndarray
@@ -63,13 +63,16 @@ class Configuration:
 
 @dataclass(frozen=True)
 class CoupledSystem:
-    """Matrices of Eq. 8 (both tires in contact) and the springs that make them."""
+    """Matrices of Eq. 8 (every tire in contact) and the springs that make them.
+
+    tires: the front and the rear tire (the deck's four wheels, front pair first: analytic/deck.py); the
+    mass matrix is diagonal (the vehicle's masses, the girder's or the deck's modal masses).
+    """
 
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
-    front_tire: Spring
-    rear_tire: Spring
+    tires: tuple[Spring, ...]
     mode_count: int
     girder_modal_stiffness: np.ndarray  # k_n = omega_n^2 s_n / phi of the equivalent beam [N/m]
 
@@ -78,14 +81,18 @@ class CoupledSystem:
         return self.mass.shape[0]
 
     @property
-    def tires(self) -> tuple[Spring, Spring]:
-        return self.front_tire, self.rear_tire
+    def front_tire(self) -> Spring:
+        return self.tires[0]
+
+    @property
+    def rear_tire(self) -> Spring:
+        return self.tires[-1]
 
     def state_matrix(self) -> np.ndarray:
-        """A of x' = A x, x = [u, u'], both tires in contact."""
-        return self.configuration(BOTH_IN_CONTACT).state_matrix
+        """A of x' = A x, x = [u, u'], every tire in contact."""
+        return self.configuration((True,) * len(self.tires)).state_matrix
 
-    def configuration(self, in_contact: tuple[bool, bool]) -> Configuration:
+    def configuration(self, in_contact: tuple[bool, ...]) -> Configuration:
         """A and f with the tires out of contact removed: K - k b b^T, C - c b b^T, f_u = W b."""
         stiffness, damping = self.stiffness.copy(), self.damping.copy()
         force = np.zeros(self.size)
@@ -104,7 +111,7 @@ class CoupledSystem:
         return Configuration(tuple(in_contact), state_matrix, np.concatenate([np.zeros(n), inverse_mass * force]),
                              _rigid_modes(self.mass, stiffness, damping))
 
-    def energy_J(self, state: np.ndarray, in_contact: tuple[bool, bool]) -> float:
+    def energy_J(self, state: np.ndarray, in_contact: tuple[bool, ...]) -> float:
         """Mechanical energy of the linear system, up to a constant, conserved without damping:
 
         E = 1/2 u'^T M u' + 1/2 u^T K_0 u + sum_(in contact) 1/2 k_i (delta_i + b_i.u)^2 - sum_i W_i b_i.u,
@@ -156,7 +163,7 @@ def coupled_system(params, mode_count: int, reading: Reading) -> CoupledSystem:
     girder = slice(VEHICLE_DOFS, size)
     stiffness[girder, girder] += np.diag(modal_stiffness)
     damping[girder, girder] += np.diag(modal_damping)
-    return CoupledSystem(mass, damping, stiffness, springs[0], springs[1], mode_count, modal_stiffness)
+    return CoupledSystem(mass, damping, stiffness, (springs[0], springs[1]), mode_count, modal_stiffness)
 
 
 def _girder_modal_terms(params, mode_count: int, reading: Reading):

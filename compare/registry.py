@@ -1,13 +1,14 @@
 """Every model behind one interface, found by name: run(params, scenario, settings) -> Response.
 
-    entry = model_entry("mujoco")              # or "exudyn", "modal", or "analytic[<reading>]"
+    entry = model_entry("mujoco")              # or "exudyn", "modal", "modal_deck", or "analytic[<reading>]"
     response = entry.run(params, Drop(0.2), entry.settings(quick=True))
     response = entry.run(params, Crossing(...), entry.settings())
 
 The engines are the entries of ENGINE_NAMES (both scenarios); a reading of the method is
 the entry "analytic[<reading>]" for any reading in the one reading syntax
 (analytic/readings.py), which runs the drop; "modal" is the modal crossing model
-(analytic/crossing.py), which runs crossings. A model asked for a scenario it does not
+(analytic/crossing.py), which runs crossings; "modal_deck" the 3D deck of a parameter set with a [deck]
+(analytic/deck.py), which runs the drop. A model asked for a scenario it does not
 simulate says so. compare/ asks the registry, never an if-chain of names.
 """
 
@@ -17,11 +18,12 @@ from analytic.readings import DEFAULT_READING, PRESETS, reading as check_reading
 from models.height_bound import height_bound
 from models.scenario import Crossing, Drop
 
-__all__ = ["CROSSING_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
+__all__ = ["CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
            "check_reading", "checked_model_name", "method_guide", "method_model", "method_name", "reading_of", "model_entry", "model_runner", "model_settings"]
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
+DECK_MODELS = ("modal_deck",)  # the 3D models of a parameter set's [deck] (models/deck.py)
 
 
 @dataclass(frozen=True)
@@ -157,7 +159,21 @@ def _analytic(reading: str) -> ModelEntry:
     return ModelEntry(f"analytic[{reading}]", MethodSettings, {}, simulate, check, limit)
 
 
-BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal}
+def _modal_deck() -> ModelEntry:
+    from analytic.deck import DeckModel, DeckSettings, check_deck_inputs, simulate_drop
+    from analytic.limit import limit_height
+
+    def check(params, settings):
+        check_deck_inputs(params)
+        DeckModel(params, settings)
+
+    def limit(params, design_Nm, settings, bound):
+        return limit_height(DeckModel(params, settings).peak_midspan_moment_Nm, design_Nm, bound)
+
+    return ModelEntry("modal_deck", DeckSettings, {"harmonic_count": 6}, simulate_drop, check, limit)
+
+
+BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal, "modal_deck": _modal_deck}
 
 
 def model_entry(name: str) -> ModelEntry:

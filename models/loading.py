@@ -9,6 +9,7 @@ from pathlib import Path
 
 from .files import read_toml, resolve_named_file, sha256_of, shipped_file
 from .errors import ParameterError
+from .deck import Deck
 from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
 from .reference import Reference, parse_reference
 from .checks import check_geometry, checked_value
@@ -158,6 +159,7 @@ def _build(path: Path, case: dict, values: dict, sources: dict, origins: dict, r
     vehicle = Vehicle(**_section_values(values, "vehicle"))
     test = BumpTest(**_section_values(values, "test"))
     check_geometry(origins, bridge, vehicle, test)
+    deck = _deck(path, values)
     return ParameterSet(
         name=str(case.get("name", path.stem)),
         bridge=bridge,
@@ -168,4 +170,17 @@ def _build(path: Path, case: dict, values: dict, sources: dict, origins: dict, r
         notes=tuple(case.get("notes", ())),
         reference=reference,
         files=files,
+        deck=deck,
     )
+
+
+def _deck(path: Path, values: dict):
+    """The [deck] when the file (or a base) gives one: then every deck key is required."""
+    given = _section_values(values, "deck")
+    if not given:
+        return None
+    missing = [k.path for k in KEYS if k.section == "deck" and k.name not in given]
+    if missing:
+        raise ParameterError(f"{path}: [deck] is given without {', '.join(missing)} (a deck needs every key: "
+                             "models/README.md)")
+    return Deck(**given)

@@ -11,6 +11,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 from .checks import check_geometry, checked_value
+from .deck import Deck
 from .errors import ParameterError
 from .reference import Reference
 from .schema import KEYS_BY_PATH
@@ -117,6 +118,7 @@ class ParameterSet:
     notes: tuple[str, ...] = ()
     reference: Reference = Reference()  # what the source claims about this case
     files: tuple[tuple[str, str], ...] = ()  # (path, sha256) of the file and every file it is based on
+    deck: Deck | None = None  # the slabs side by side ([deck], models/deck.py): None = a single girder
 
     def __post_init__(self):
         object.__setattr__(self, "sources", MappingProxyType(dict(self.sources)))
@@ -124,7 +126,7 @@ class ParameterSet:
     def __reduce__(self):
         """Picklable (for worker processes) although `sources` is a read-only mapping."""
         return (ParameterSet, (self.name, self.bridge, self.vehicle, self.test, dict(self.sources), self.citation,
-                               self.notes, self.reference, self.files))
+                               self.notes, self.reference, self.files, self.deck))
 
     @property
     def rear_axle_x_m(self) -> float:
@@ -170,16 +172,26 @@ class ParameterSet:
                 key, list(value) if isinstance(value, tuple) else value, "with_values")
             section, name = key_path.split(".")
             sections.setdefault(section, {})[name] = checked
+        if "deck" in sections and self.deck is None:
+            raise ParameterError(f"{', '.join(k for k in values if k.startswith('deck.'))}: this parameter set has no "
+                                 "[deck] to change (give the whole deck: with_deck)")
         replaced = {section: dataclasses.replace(getattr(self, section), **changes) for section, changes in sections.items()}
         changed = dataclasses.replace(self, **replaced, sources=dict(self.sources) | {k: source for k in values})
         origins = {key_path: "with_values" if key_path in values else "the parameter set" for key_path in KEYS_BY_PATH}
         check_geometry(origins, changed.bridge, changed.vehicle, changed.test)
         return changed
 
+    def with_deck(self, deck: Deck | None, source: str) -> "ParameterSet":
+        """This set with its deck replaced (None: a single girder again); every deck value's source `source`."""
+        sources = {k: v for k, v in self.sources.items() if not k.startswith("deck.")}
+        if deck is not None:
+            sources |= {f"deck.{name}": source for name in deck.__dataclass_fields__}
+        return dataclasses.replace(self, deck=deck, sources=sources)
+
     def values(self) -> dict[str, float | tuple | None]:
         """Flat "section.key" -> value mapping, in schema order."""
         flat = {}
-        for section in ("bridge", "vehicle", "test"):
+        for section in ("bridge", "vehicle", "test") + (("deck",) if self.deck is not None else ()):
             obj = getattr(self, section)
             for name in obj.__dataclass_fields__:
                 flat[f"{section}.{name}"] = getattr(obj, name)

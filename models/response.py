@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .contact import ContactEvents
+from .deck import SlabHistories
 from .span import SpanHistories
 
 HISTORIES = ("midspan_deflection_m", "midspan_moment_Nm", "front_tire_force_N", "rear_tire_force_N",
@@ -44,6 +45,8 @@ class Response:
     settings: dict = field(default_factory=dict)
     sensors: dict = field(default_factory=dict)  # {column: samples}: models/sensors.py
     span: SpanHistories | None = None            # along the span, when the settings ask (models/span.py)
+    slabs: SlabHistories | None = None           # every slab of a deck model (models/deck.py): the mid-span
+                                                 # histories above are then its governing slab's
 
     def __post_init__(self):
         """Every history as long as time_s; every number finite (a NaN is a failure, never a result)."""
@@ -58,6 +61,9 @@ class Response:
                                  "truck's ranges drives it; the parameters page lists what was given)")
         if self.span is not None and self.span.deflection_m.shape[0] != length:
             raise ValueError(f"{self.model}: span histories have {self.span.deflection_m.shape[0]} samples, time_s {length}")
+        if self.slabs is not None and not (self.slabs.moment_Nm.shape[0] == length and np.all(np.isfinite(
+                self.slabs.moment_Nm)) and np.all(np.isfinite(self.slabs.deflection_m))):
+            raise ValueError(f"{self.model}: slab histories are not finite or not as long as time_s ({length})")
         for name, samples in self.sensors.items():
             if len(samples) != length or not np.all(np.isfinite(samples)):
                 raise ValueError(f"{self.model}: sensor {name} has {len(samples)} samples (time_s {length}) or is not finite")
@@ -65,7 +71,9 @@ class Response:
     def histories(self) -> dict[str, np.ndarray]:
         """{column name with unit: samples}, time first (the CSV columns)."""
         span = self.span.columns() if self.span is not None else {}
-        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}, **self.sensors, **span}
+        slabs = self.slabs.columns() if self.slabs is not None else {}
+        return {"time_s": self.time_s, **{name: getattr(self, name) for name in HISTORIES}, **self.sensors, **span,
+                **slabs}
 
     def summary(self) -> dict:
         """The JSON summary every model's command line prints."""
@@ -78,4 +86,4 @@ class Response:
             "duration_s": float(self.time_s[-1]),
             "contact": self.contact.summary(),
             "settings": self.settings,
-        }
+        } | ({"slabs": self.slabs.summary()} if self.slabs is not None else {})

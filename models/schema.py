@@ -94,6 +94,20 @@ KEYS = (
         "crossing: length of the block's ramp down from its edge (0: a vertical drop edge, the paper's drop)",
         optional=True),
     Key("test", "crossing_speeds_m_s", POSITIVE, "crossing: the truck's speeds to run", optional=True, is_list=True),
+    Key("deck", "slab_widths_m", POSITIVE, "deck: each slab's width b, from the deck edge at slab 1", optional=True,
+        is_list=True),
+    Key("deck", "slab_bending_stiffnesses_Nm2", POSITIVE, "deck: each slab's bending stiffness EI", optional=True,
+        is_list=True),
+    Key("deck", "slab_torsional_stiffnesses_Nm2", POSITIVE, "deck: each slab's torsional stiffness G I_T",
+        optional=True, is_list=True),
+    Key("deck", "slab_masses_kg_m", POSITIVE, "deck: each slab's mass per length", optional=True, is_list=True),
+    Key("deck", "slab_polar_inertias_kg_m", POSITIVE,
+        "deck: each slab's polar mass moment per length about its axis [kg m^2/m]", optional=True, is_list=True),
+    Key("deck", "joint", CHOICE, "deck: the joints between neighbouring slabs (models/deck.py)", optional=True,
+        choices=("hinged", "rigid")),
+    Key("deck", "vehicle_centre_y_m", NON_NEGATIVE, "deck: the vehicle's centre line from the deck edge at slab 1",
+        optional=True),
+    Key("deck", "track_width_m", POSITIVE, "deck: the distance between an axle's two wheel lines", optional=True),
 )
 
 KEYS_BY_PATH = {key.path: key for key in KEYS}

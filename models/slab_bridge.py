@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .deck import Deck
 from .distribution import DEFAULT_PHI_DEFINITION, coefficient, wheel_lines_coefficient
 from .errors import ParameterError
 
@@ -54,6 +55,13 @@ class HollowSlab:
     def second_moment_of_area_m4(self) -> float:
         """I = (b h^3 - b_v h_v^3) / 12 about the horizontal centroidal axis."""
         return (self.width_m * self.depth_m**3 - self.void_width_m * self.void_depth_m**3) / 12.0
+
+    @property
+    def polar_moment_of_area_m4(self) -> float:
+        """I_y + I_z about the centroid: (b h^3 + h b^3 - b_v h_v^3 - h_v b_v^3) / 12 (the polar mass moment per
+        length is density x this)."""
+        b, h, bv, hv = self.width_m, self.depth_m, self.void_width_m, self.void_depth_m
+        return (b * h**3 + h * b**3 - bv * hv**3 - hv * bv**3) / 12.0
 
     @property
     def torsion_constant_m4(self) -> float:
@@ -228,6 +236,16 @@ class SlabBridge:
         b = params.bridge
         shear = b.youngs_modulus_Pa / (2.0 * (1.0 + self.poisson_ratio))
         return stiffness_parameter(slab or self.slab, b.span_m, b.youngs_modulus_Pa, shear)
+
+    def deck(self, params, case: LoadCase, joint: str = "hinged") -> Deck:
+        """The deck of identical slabs of this section (EI = E I, GJ = G I_T, m = density A, I_p = density
+        (I_y + I_z), G = E / (2 (1 + nu))), the vehicle placed as the case says."""
+        b, slab, n = params.bridge, self.slab, self.slab_count
+        shear = b.youngs_modulus_Pa / (2.0 * (1.0 + self.poisson_ratio))
+        return Deck((slab.width_m,) * n, (b.youngs_modulus_Pa * slab.second_moment_of_area_m4,) * n,
+                    (shear * slab.torsion_constant_m4,) * n, (b.density_kg_m3 * slab.area_m2,) * n,
+                    (b.density_kg_m3 * slab.polar_moment_of_area_m4,) * n, joint,
+                    self.placement(case).centre_y_m, self.vehicle_track_m)
 
     def placement(self, case: LoadCase, slab: HollowSlab | None = None) -> VehiclePlacement:
         width = (slab or self.slab).width_m

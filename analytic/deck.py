@@ -1,0 +1,256 @@
+"""modal_deck: the half-car dropped on a deck of slabs, harmonic-exact (analytic/deck_modes.py) and
+piecewise-exact in time (analytic/phases.py), like the corrected method on its single girder.
+
+The vehicle is the half-car of analytic/half_car.py, rigid in roll: each axle's wheel carries both of its
+tires, one on each wheel line of the deck (models/deck.py: y_c -/+ track / 2), each with half the axle's
+tire stiffness, damping and static load, each compression-only on its own (landing and lifting off at its
+own instants). The deck's modes at unit generalised mass are the coordinates q; the system is the
+coupled one of analytic/system.py with the four tires (front pair, then the rear pair):
+
+    u = [y_t1, y_t2, y_b, theta, q_1 .. q_N],   a tire's compression changes by y_t - sum_n Phi_n(x, y) q_n.
+
+The drop is the corrected method's (stage 1 coupled_fall): the vehicle static with its rear tires on the
+obstacle, which is removed at t = 0. Damping (beam_damping, as the engines' law): mass- or
+stiffness-proportional on every slab's bending and twist, matched to bridge.damping_ratio on the deck's first
+mode; either is classical, so each mode n keeps its own ratio (zeta omega_1 / omega_n or zeta omega_n / omega_1).
+
+Outputs at mid-span of every slab, by mode acceleration (analytic/outputs.py): the static response to the
+instantaneous tire forces from the harmonic series (deck_modes.static_slab_response) plus the modes'
+dynamic part; sagging moment [N m] and deflection [m, down] of each slab's axis, totals without self-weight.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from models.contact import contact_events
+from models.deck import SlabHistories
+from models.response import Response
+from models.settings import BEAM_DAMPING, ModelSettings, check_choice, check_positive
+
+from .deck_modes import deck_modes, static_slab_response
+from .half_car import FRONT_WHEEL, REAR_WHEEL, VEHICLE_DOFS, masses, suspensions
+from .outputs import AffineRows, stack
+from .peaks import refined_maximum
+from .phases import integrate
+from .solvers import ExactSolver
+from .stages import obstacle_state
+from .system import CoupledSystem, Spring
+
+WHEELS = ("front_left", "front_right", "rear_left", "rear_right")  # left: the wheel line nearer slab 1
+AXLE_OF_WHEEL = ("front", "front", "rear", "rear")
+
+
+@dataclass(frozen=True)
+class DeckSettings(ModelSettings):
+    """harmonic_count: the harmonics sin(k pi x / l) whose every mode is a coordinate (the static part is
+    exact for any count); output_step_s [s]; beam_damping: the slabs' damping law (models/settings.py)."""
+
+    harmonic_count: int = 12
+    output_step_s: float = 5e-4
+    beam_damping: str = "mass_proportional"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive("harmonic_count", self.harmonic_count, integer=True)
+        check_positive("output_step_s", self.output_step_s)
+        if self.output_step_s > self.duration_s:
+            raise ValueError(f"output_step_s = {self.output_step_s} exceeds duration_s = {self.duration_s}")
+        check_choice("beam_damping", self.beam_damping, BEAM_DAMPING)
+        if self.span_outputs or self.acceleration_stations_m:
+            raise ValueError("modal_deck: span outputs and acceleration sensors are not modelled on the deck "
+                             "(span_outputs = False, acceleration_stations_m = ())")
+
+    @property
+    def times_s(self) -> np.ndarray:
+        return np.arange(int(round(self.duration_s / self.output_step_s)) + 1) * self.output_step_s
+
+
+def check_deck_inputs(params) -> None:
+    """A deck model needs the parameter set's [deck] (ValueError naming what is missing)."""
+    if params.deck is None:
+        raise ValueError(f"{params.name}: no [deck] in the parameter set: the 3D deck models need one "
+                         "(models/README.md, or the slab-bridge study's slab file)")
+
+
+class DeckModel:
+    """The drop on the deck for one parameter set (with its [deck]) and settings; run() per height."""
+
+    def __init__(self, params, settings: DeckSettings = DeckSettings()):
+        check_deck_inputs(params)
+        self.params, self.deck, self.settings = params, params.deck, settings
+        self.midspan_m = params.bridge.span_m / 2.0
+        self.modes = deck_modes(self.deck, params.bridge.span_m, settings.harmonic_count)
+        self.wheel_points = self._wheel_points()
+        self.system = self._system()
+        self._slab_terms, self._flexibility = self._slab_output_terms()
+        self._rows, self._solvers = {}, {}
+
+    def _wheel_points(self) -> list[tuple[float, float]]:
+        """(x, y) of each of WHEELS at rest."""
+        left, right = self.deck.wheel_lines_y_m
+        front, rear = self.params.front_axle_x_m, self.params.rear_axle_x_m
+        return [(front, left), (front, right), (rear, left), (rear, right)]
+
+    def _system(self) -> CoupledSystem:
+        v, count = self.params.vehicle, self.modes.count
+        size = VEHICLE_DOFS + count
+        front_load, rear_load = self.params.static_axle_loads_N()
+        axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, front_load),
+                "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, rear_load)}
+        tires = []
+        for (x, y), name in zip(self.wheel_points, AXLE_OF_WHEEL):
+            wheel, k, c, load = axle[name]
+            b = np.zeros(size)
+            b[wheel] = 1.0
+            b[VEHICLE_DOFS:] = -self.modes.point_values(self.deck, x, y)
+            tires.append(Spring(k / 2.0, c / 2.0, b, load / 2.0))
+        stiffness, damping = np.zeros((size, size)), np.zeros((size, size))
+        for b, k, c in suspensions(v):
+            row = np.concatenate([b, np.zeros(count)])
+            stiffness += k * np.outer(row, row)
+            damping += c * np.outer(row, row)
+        for tire in tires:
+            stiffness += tire.stiffness_N_m * np.outer(tire.compression, tire.compression)
+            damping += tire.damping_N_s_m * np.outer(tire.compression, tire.compression)
+        omega = self.modes.omega_rad_s
+        deck = slice(VEHICLE_DOFS, size)
+        stiffness[deck, deck] += np.diag(omega**2)
+        damping[deck, deck] += np.diag(2.0 * self.modal_damping_ratios() * omega)
+        mass = np.diag(np.concatenate([masses(v), np.ones(count)]))
+        return CoupledSystem(mass, damping, stiffness, tuple(tires), count, omega**2)
+
+    def modal_damping_ratios(self) -> np.ndarray:
+        """zeta_n of each mode: zeta omega_1 / omega_n (mass-proportional) or zeta omega_n / omega_1."""
+        omega, zeta = self.modes.omega_rad_s, self.params.bridge.damping_ratio
+        if self.settings.beam_damping == "mass_proportional":
+            return zeta * omega[0] / omega
+        return zeta * omega / omega[0]
+
+    def _slab_output_terms(self):
+        """([(modal rows, static series) of the slabs' deflection, then moment], the modal flexibility at the
+        wheels): modal rows (slabs, modes) per unit q; static series (slabs, wheels) per unit wheel force;
+        flexibility Phi_n(wheel) / omega_n^2 (modes, wheels)."""
+        deflection, moment = self.modes.slab_rows(self.deck, self.midspan_m)
+        static_deflection, static_moment = static_slab_response(self.deck, self.params.bridge.span_m,
+                                                                self.midspan_m, self.wheel_points)
+        flexibility = np.array([self.modes.point_values(self.deck, x, y) for x, y in self.wheel_points]).T \
+            / self.modes.omega_rad_s[:, None] ** 2
+        return [(deflection, static_deflection), (moment, static_moment)], flexibility
+
+    def rows_for(self, in_contact) -> AffineRows:
+        """The monitors, then the outputs (`_outputs`) in a contact configuration, kept per configuration."""
+        if in_contact not in self._rows:
+            self._rows[in_contact] = stack(self._monitors(), self._outputs(in_contact))
+        return self._rows[in_contact]
+
+    def _monitors(self) -> AffineRows:
+        n = self.system.size
+        tires = self.system.tires
+        rows = [np.concatenate([t.compression, np.zeros(n)]) for t in tires]
+        rows += [np.concatenate([t.stiffness_N_m * t.compression, t.damping_N_s_m * t.compression]) for t in tires]
+        offsets = [t.static_compression_m for t in tires] + [t.static_load_N for t in tires]
+        names = tuple(f"{w}_compression" for w in WHEELS) + tuple(f"{w}_linear_force" for w in WHEELS)
+        return AffineRows(names, np.vstack(rows), np.array(offsets))
+
+    def _outputs(self, in_contact) -> AffineRows:
+        """Slab deflections, slab moments (mode acceleration: static series x the tire forces + the modes'
+        part beyond their static response), wheel forces, wheel compressions."""
+        n = self.system.size
+        forces = []
+        for tire, touching in zip(self.system.tires, in_contact):
+            if touching:
+                forces.append((np.concatenate([tire.stiffness_N_m * tire.compression,
+                                               tire.damping_N_s_m * tire.compression]), tire.static_load_N))
+            else:
+                forces.append((np.zeros(2 * n), 0.0))
+        force_rows = np.array([r for r, _ in forces])
+        force_offsets = np.array([o for _, o in forces])
+        static_loads = np.array([t.static_load_N for t in self.system.tires])
+        blocks, offsets = [], []
+        for modal, static in self._slab_terms:
+            truncated = modal @ self._flexibility                       # (slabs, wheels)
+            rows = np.zeros((modal.shape[0], 2 * n))
+            rows[:, VEHICLE_DOFS:n] = modal
+            rows += (static - truncated) @ force_rows
+            blocks.append(rows)
+            offsets.append(static @ force_offsets - truncated @ (force_offsets - static_loads))
+        compressions = np.array([np.concatenate([t.compression, np.zeros(n)]) for t in self.system.tires])
+        blocks += [force_rows, compressions]
+        offsets += [force_offsets, np.array([t.static_compression_m for t in self.system.tires])]
+        slabs = range(1, self.deck.slab_count + 1)
+        names = tuple(f"slab{i}_deflection" for i in slabs) + tuple(f"slab{i}_moment" for i in slabs) + \
+            tuple(f"{w}_force" for w in WHEELS) + tuple(f"{w}_compression" for w in WHEELS)
+        return AffineRows(names, np.vstack(blocks), np.concatenate(offsets))
+
+    def solver_for(self, in_contact) -> ExactSolver:
+        if in_contact not in self._solvers:
+            self._solvers[in_contact] = ExactSolver(self.system.configuration(in_contact))
+        return self._solvers[in_contact]
+
+    def static_wheel_loads_N(self) -> np.ndarray:
+        """The standing vehicle's point loads [N] on the deck, per wheel (half an axle's each)."""
+        return np.array([t.static_load_N for t in self.system.tires])
+
+    def static_slab_moments_Nm(self) -> np.ndarray:
+        """Each slab's mid-span moment [N m] under the vehicle standing on the deck (exact series)."""
+        return self._slab_terms[1][1] @ self.static_wheel_loads_N()
+
+    def solve(self, height_m: float):
+        """The piecewise-exact solution of the drop from h (every wheel compression-only)."""
+        height_m = self.params.check_bump_height(height_m)
+        state = obstacle_state(self.system, height_m, self.system.tires[2:])
+        values = self._monitors().rows @ state + self._monitors().offsets
+        count = len(WHEELS)
+        in_contact = tuple(bool(c) for c in (values[:count] > 0) & (values[count:] > 0))
+        return integrate(self.solver_for, self.rows_for, state, in_contact, self.settings.times_s,
+                         switching=WHEELS, max_changes=10**9, tires=WHEELS)
+
+    def run(self, height_m: float) -> Response:
+        """The shared Response for the governing slab (the largest peak mid-span moment), with every slab's
+        histories and peaks in `slabs`; tire forces per axle (its two wheels' sum), compressions their mean."""
+        solution = self.solve(height_m)
+        times = self.settings.times_s
+        values = solution.samples
+        n = self.deck.slab_count
+        deflections, moments = values[:n], values[n:2 * n]
+        wheel_forces, wheel_compressions = values[2 * n:2 * n + 4], values[2 * n + 4:2 * n + 8]
+        peak_moments = np.array([self._peak(solution, n + i, moments[i]) for i in range(n)])
+        peak_deflections = np.array([self._peak(solution, i, deflections[i]) for i in range(n)])
+        governing = int(np.argmax(peak_moments))
+        forces = {"front": wheel_forces[0] + wheel_forces[1], "rear": wheel_forces[2] + wheel_forces[3]}
+        compressions = {"front": wheel_compressions[:2].mean(axis=0), "rear": wheel_compressions[2:].mean(axis=0)}
+        slabs = SlabHistories(deflections.T, moments.T, tuple(peak_deflections), tuple(peak_moments), governing,
+                              tuple(float(f) for f in np.max(wheel_forces, axis=1)))
+        return Response(
+            model="modal_deck", height_m=float(height_m), time_s=times,
+            midspan_deflection_m=deflections[governing], midspan_moment_Nm=moments[governing],
+            front_tire_force_N=forces["front"], rear_tire_force_N=forces["rear"],
+            front_tire_compression_m=compressions["front"], rear_tire_compression_m=compressions["rear"],
+            contact=contact_events(self.params, times, forces, compressions),
+            peak_midspan_deflection_m=float(peak_deflections[governing]),
+            peak_midspan_moment_Nm=float(peak_moments[governing]),
+            settings={"model": "modal_deck", "harmonic_count": self.settings.harmonic_count,
+                      "mode_count": self.modes.count, "output_step_s": self.settings.output_step_s,
+                      "duration_s": self.settings.duration_s, "beam_damping": self.settings.beam_damping,
+                      "joint": self.deck.joint, "wheel_lines_y_m": list(self.deck.wheel_lines_y_m),
+                      "contact_changes": [{"time_s": c.time_s, "tire": c.tire, "kind": c.kind}
+                                          for c in solution.changes]},
+            slabs=slabs,
+        )
+
+    def _peak(self, solution, row: int, samples) -> float:
+        """The largest value of output row `row` (after the monitors), refined between samples (exact there)."""
+        monitors = 2 * len(WHEELS)
+
+        def signal(t):
+            return solution.outputs(self.rows_for, t)[monitors + row]
+        return refined_maximum(signal, self.settings.times_s, samples)[1]
+
+    def peak_midspan_moment_Nm(self, height_m: float) -> float:
+        """The governing slab's peak mid-span moment [N m] for h: the quantity of Eq. 18 on the deck."""
+        return self.run(height_m).peak_midspan_moment_Nm
+
+
+def simulate_drop(params, height_m: float, settings: DeckSettings = DeckSettings()) -> Response:
+    return DeckModel(params, settings).run(height_m)

@@ -1,0 +1,124 @@
+"""A deck of parallel slabs (or girders) side by side, each simply supported over the span, joined along
+its edges: the [deck] table of a parameter file (models/README.md), or built from a slab-bridge file's
+section (models/slab_bridge.py).
+
+Coordinates: y across the deck from its edge at slab 1 [m]; slab i spans [y_(i-1), y_i] with its shear
+centre at the middle. Each slab bends (deflection w, down positive) and twists (theta, positive when its
+edge at larger y goes down): a point at y on slab i deflects w_i + (y - yc_i) theta_i (small angles).
+Joints between neighbours (JOINTS): "hinged" carries vertical shear only (the edge deflections equal, the
+hinged-slab method of Section 5); "rigid" also carries the transverse moment (the twists equal too: the
+cross-section then moves as one rigid line).
+"""
+
+import math
+from dataclasses import dataclass
+
+from .errors import ParameterError
+
+JOINTS = ("hinged", "rigid")
+SLAB_KEYS = ("slab_widths_m", "slab_bending_stiffnesses_Nm2", "slab_torsional_stiffnesses_Nm2",
+             "slab_masses_kg_m", "slab_polar_inertias_kg_m")
+
+
+@dataclass(frozen=True)
+class Deck:
+    """Per slab: width b [m], bending stiffness EI [N m^2], torsional stiffness GJ [N m^2], mass m [kg/m] and
+    polar mass moment I_p [kg m^2 / m] about its axis; the joint type; the vehicle's wheel lines (its centre
+    line at y = vehicle_centre_y_m, the two wheels of each axle track_width_m apart)."""
+
+    slab_widths_m: tuple[float, ...]
+    slab_bending_stiffnesses_Nm2: tuple[float, ...]
+    slab_torsional_stiffnesses_Nm2: tuple[float, ...]
+    slab_masses_kg_m: tuple[float, ...]
+    slab_polar_inertias_kg_m: tuple[float, ...]
+    joint: str
+    vehicle_centre_y_m: float
+    track_width_m: float
+
+    def __post_init__(self):
+        counts = {key: len(getattr(self, key)) for key in SLAB_KEYS}
+        if len(set(counts.values())) != 1 or counts["slab_widths_m"] < 2:
+            raise ParameterError(f"deck: {', '.join(f'{k} has {n}' for k, n in counts.items())} values: expected "
+                                 "one per slab, the same number (at least 2) in every list")
+        for key in SLAB_KEYS:
+            values = getattr(self, key)
+            if not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in values):
+                raise ParameterError(f"deck.{key} = {list(values)}: expected finite numbers > 0")
+        if self.joint not in JOINTS:
+            raise ParameterError(f"deck.joint = {self.joint!r}: expected one of {', '.join(JOINTS)}")
+        for y in self.wheel_lines_y_m:
+            if not 0.0 <= y <= self.width_m:
+                raise ParameterError(
+                    f"deck.vehicle_centre_y_m = {self.vehicle_centre_y_m} m with deck.track_width_m = "
+                    f"{self.track_width_m} m puts a wheel line at y = {y:.6g} m: expected on the deck [0, "
+                    f"{self.width_m:.6g}] m")
+
+    @property
+    def slab_count(self) -> int:
+        return len(self.slab_widths_m)
+
+    @property
+    def width_m(self) -> float:
+        return float(sum(self.slab_widths_m))
+
+    @property
+    def edges_y_m(self) -> tuple[float, ...]:
+        """y of the slab edges, 0 .. the deck's width (slab i between edges i-1 and i)."""
+        edges = [0.0]
+        for width in self.slab_widths_m:
+            edges.append(edges[-1] + width)
+        return tuple(edges)
+
+    @property
+    def centres_y_m(self) -> tuple[float, ...]:
+        edges = self.edges_y_m
+        return tuple((a + b) / 2.0 for a, b in zip(edges, edges[1:]))
+
+    @property
+    def wheel_lines_y_m(self) -> tuple[float, float]:
+        """(y of the wheel line nearer slab 1, y of the other)."""
+        half = self.track_width_m / 2.0
+        return self.vehicle_centre_y_m - half, self.vehicle_centre_y_m + half
+
+    def slab_at(self, y_m: float) -> int:
+        """The 0-based slab under y (a wheel on a joint line: the slab at smaller y; the hinged joint makes
+        both give the same deflection there)."""
+        for index, right in enumerate(self.edges_y_m[1:]):
+            if y_m <= right + 1e-12:
+                return index
+        raise ParameterError(f"y = {y_m} m: expected on the deck [0, {self.width_m}] m")
+
+    @property
+    def total_bending_stiffness_Nm2(self) -> float:
+        return float(sum(self.slab_bending_stiffnesses_Nm2))
+
+    @property
+    def total_mass_kg_m(self) -> float:
+        return float(sum(self.slab_masses_kg_m))
+
+
+@dataclass(frozen=True)
+class SlabHistories:
+    """A deck model's mid-span outputs of every slab: deflection [m, down] and sagging moment [N m], arrays
+    (time, slab); their peaks (refined where the model can); the governing slab (0-based: the largest peak
+    moment); each wheel's peak force [N] (front left, front right, rear left, rear right)."""
+
+    deflection_m: "object"
+    moment_Nm: "object"
+    peak_deflections_m: tuple[float, ...]
+    peak_moments_Nm: tuple[float, ...]
+    governing: int
+    peak_wheel_forces_N: tuple[float, ...]
+
+    def columns(self) -> dict:
+        """{"slab{i}_midspan_deflection_m": samples, "slab{i}_midspan_moment_Nm": samples} (1-based i)."""
+        columns = {}
+        for i in range(self.deflection_m.shape[1]):
+            columns[f"slab{i + 1}_midspan_deflection_m"] = self.deflection_m[:, i]
+            columns[f"slab{i + 1}_midspan_moment_Nm"] = self.moment_Nm[:, i]
+        return columns
+
+    def summary(self) -> dict:
+        return {"peak_midspan_deflections_m": list(self.peak_deflections_m),
+                "peak_midspan_moments_Nm": list(self.peak_moments_Nm), "governing_slab": self.governing + 1,
+                "peak_wheel_forces_N": list(self.peak_wheel_forces_N)}
