@@ -11,8 +11,8 @@ coupled one of analytic/system.py with the four tires (front pair, then the rear
 
 The drop is the corrected method's (stage 1 coupled_fall): the vehicle static with its rear tires on the
 obstacle, which is removed at t = 0. Damping (beam_damping, as the engines' law): mass- or
-stiffness-proportional on every slab's bending and twist, matched to bridge.damping_ratio on the deck's first
-mode; either is classical, so each mode n keeps its own ratio (zeta omega_1 / omega_n or zeta omega_n / omega_1).
+stiffness-proportional on every slab's bending and twist, matched to bridge.damping_ratio at the deck's beam
+frequency omega_r (Deck.beam_frequency_rad_s); either is classical, so each mode n keeps its own ratio.
 
 Outputs at mid-span of every slab, by mode acceleration (analytic/outputs.py): the static response to the
 instantaneous tire forces from the harmonic series (deck_modes.static_slab_response) plus the modes'
@@ -121,11 +121,14 @@ class DeckModel:
         return CoupledSystem(mass, damping, stiffness, tuple(tires), count, omega**2)
 
     def modal_damping_ratios(self) -> np.ndarray:
-        """zeta_n of each mode: zeta omega_1 / omega_n (mass-proportional) or zeta omega_n / omega_1."""
+        """zeta_n of each mode: zeta omega_r / omega_n (mass-proportional: c = 2 zeta omega_r on every slab's m
+        and I_p) or zeta omega_n / omega_r (stiffness-proportional: 2 zeta / omega_r on EI and GJ), omega_r the
+        deck's beam frequency (models/deck.py: its first mode for identical slabs)."""
         omega, zeta = self.modes.omega_rad_s, self.params.bridge.damping_ratio
+        reference = self.deck.beam_frequency_rad_s(self.params.bridge.span_m)
         if self.settings.beam_damping == "mass_proportional":
-            return zeta * omega[0] / omega
-        return zeta * omega / omega[0]
+            return zeta * reference / omega
+        return zeta * omega / reference
 
     def _slab_output_terms(self):
         """([(modal rows, static series) of the slabs' deflection, then moment], the modal flexibility at the

@@ -23,7 +23,7 @@ __all__ = ["CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", 
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
-DECK_MODELS = ("modal_deck",)  # the 3D models of a parameter set's [deck] (models/deck.py)
+DECK_MODELS = ("modal_deck", "exudyn_deck")  # the 3D models of a parameter set's [deck] (models/deck.py)
 
 
 @dataclass(frozen=True)
@@ -173,7 +173,15 @@ def _modal_deck() -> ModelEntry:
     return ModelEntry("modal_deck", DeckSettings, {"harmonic_count": 6}, simulate_drop, check, limit)
 
 
-BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal, "modal_deck": _modal_deck}
+def _exudyn_deck() -> ModelEntry:
+    from multibody.exudyn.deck import ExudynDeckSettings, simulate_deck_drop
+
+    return ModelEntry("exudyn_deck", ExudynDeckSettings, {"element_count": 20, "max_step_s": 5e-4},
+                      simulate_deck_drop, lambda params, settings: settings.check_inputs(params))
+
+
+BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal, "modal_deck": _modal_deck,
+            "exudyn_deck": _exudyn_deck}
 
 
 def model_entry(name: str) -> ModelEntry:

@@ -88,6 +88,11 @@ class Deck:
                 return index
         raise ParameterError(f"y = {y_m} m: expected on the deck [0, {self.width_m}] m")
 
+    def beam_frequency_rad_s(self, span_m: float) -> float:
+        """omega_1 = (pi / l)^2 sqrt(sum EI / sum m) [rad/s]: the deck's first bending frequency as one beam (its
+        first mode for identical slabs), the reference of every deck model's damping law (a ratio zeta there)."""
+        return (math.pi / span_m) ** 2 * math.sqrt(self.total_bending_stiffness_Nm2 / self.total_mass_kg_m)
+
     @property
     def total_bending_stiffness_Nm2(self) -> float:
         return float(sum(self.slab_bending_stiffnesses_Nm2))

@@ -97,3 +97,41 @@ def engine_response(engine: str, params, height_m: float, histories: dict, setti
 def attached_tires(front_tire: str) -> tuple[str, ...]:
     """The tires a front tire law keeps attached to the deck."""
     return ("front",) if front_tire == "two_sided" else ()
+
+
+DECK_WHEELS = ("front_left", "front_right", "rear_left", "rear_right")  # left: the wheel line nearer slab 1
+
+
+def deck_wheel_points(params) -> dict:
+    """{wheel: (axle, x [m], y across the deck [m])} of the vehicle standing on params.deck's wheel lines."""
+    left, right = params.deck.wheel_lines_y_m
+    front, rear = params.front_axle_x_m, params.rear_axle_x_m
+    return {"front_left": ("front", front, left), "front_right": ("front", front, right),
+            "rear_left": ("rear", rear, left), "rear_right": ("rear", rear, right)}
+
+
+def deck_response(model: str, params, height_m: float, time_s, deflections_m, moments_Nm, wheel_forces_N,
+                  wheel_compressions_m, settings: dict) -> Response:
+    """The shared Response of a deck model from every slab's mid-span histories (time, slab) and each of
+    DECK_WHEELS' force and compression (wheel, time): the governing slab's (the largest peak moment) as the
+    mid-span histories, each axle's two tires summed (force) and averaged (compression), every slab in `slabs`."""
+    from dataclasses import replace
+
+    from models.deck import SlabHistories
+
+    deflections, moments = np.asarray(deflections_m, float), np.asarray(moments_Nm, float)
+    forces, compressions = np.asarray(wheel_forces_N, float), np.asarray(wheel_compressions_m, float)
+    for name, values in (("slab deflections", deflections), ("slab moments", moments), ("wheel forces", forces)):
+        if not np.all(np.isfinite(values)):
+            raise EngineError(model, 0.0, f"non-finite {name} (a failed or unstable solve)")
+    peaks = moments.max(axis=0)
+    governing = int(np.argmax(peaks))
+    histories = {"time_s": time_s, "midspan_deflection_m": deflections[:, governing],
+                 "midspan_moment_Nm": moments[:, governing],
+                 "front_tire_force_N": forces[0] + forces[1], "rear_tire_force_N": forces[2] + forces[3],
+                 "front_tire_compression_m": compressions[:2].mean(axis=0),
+                 "rear_tire_compression_m": compressions[2:].mean(axis=0)}
+    response = engine_response(model, params, height_m, histories, settings)
+    slabs = SlabHistories(deflections, moments, tuple(deflections.max(axis=0)), tuple(peaks), governing,
+                          tuple(forces.max(axis=1)))
+    return replace(response, slabs=slabs)

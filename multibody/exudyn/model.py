@@ -223,8 +223,9 @@ def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict
     The initial state puts the rear wheel on the obstacle: rear wheel up by h, the
     body pitched rigidly about the front wheel (mass centre up by h r_1 / a). `tires`
     holds the user-function law of each unilateral tire (a tire not in it is two-sided);
-    `deck` the marker each tire stands on ({"front": .., "rear": ..}: a point of the beam,
-    or a follower that moves along it). Every spring acts in y only, so the vehicle's own
+    `deck` the marker each axle's tire stands on ({"front": .., "rear": ..}: a point of the beam,
+    or a follower that moves along it), or per axle {tire name: marker} of its several tires (a deck's wheel
+    lines: each with the axle's stiffness and damping shared equally). Every spring acts in y only, so the vehicle's own
     x is a reference, not a position on the span. Returns (the tire connectors, the position
     markers of the wheel centres and the body points above the axles with their reference y).
     """
@@ -248,12 +249,14 @@ def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict
     _vertical_spring(mbs, front_wheel["marker"], body_front, v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m, suspension_offset)
     _vertical_spring(mbs, rear_wheel["marker"], body_rear, v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m, suspension_offset)
     tire_offset = [0.0, WHEEL_HEIGHT_M, 0.0]
-    connectors = {
-        "front": _vertical_spring(mbs, deck["front"], front_wheel["marker"], v.front_tire_stiffness_N_m,
-                                  v.front_tire_damping_N_s_m, tire_offset, tires.get("front", 0)),
-        "rear": _vertical_spring(mbs, deck["rear"], rear_wheel["marker"], v.rear_tire_stiffness_N_m,
-                                 v.rear_tire_damping_N_s_m, tire_offset, tires.get("rear", 0)),
-    }
+    connectors = {}
+    for axle, wheel, stiffness, damping in (
+            ("front", front_wheel, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+            ("rear", rear_wheel, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)):
+        points = deck[axle] if isinstance(deck[axle], dict) else {axle: deck[axle]}
+        for name, marker in points.items():  # an axle on a deck: one tire per wheel line, sharing the axle's
+            connectors[name] = _vertical_spring(mbs, marker, wheel["marker"], stiffness / len(points),
+                                                damping / len(points), tire_offset, tires.get(name, 0))
     points = {"front_wheel": (front_wheel["marker"], WHEEL_HEIGHT_M), "rear_wheel": (rear_wheel["marker"], WHEEL_HEIGHT_M),
               "body_front": (body_front, BODY_HEIGHT_M), "body_rear": (body_rear, BODY_HEIGHT_M)}
     return connectors, points

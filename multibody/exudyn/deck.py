@@ -1,0 +1,240 @@
+"""Exudyn model of the drop on a deck of slabs (models/deck.py): one 3D beam per slab, hinged edges.
+
+Frame: x along the span from the pin, y up (as the girder model), z across the deck (the deck's y, from
+its edge at slab 1). Each slab is a chain of ObjectBeamGeometricallyExact elements (Simo-Reissner, two
+rigid-body nodes with Lie-group rotation vectors): the 3D element of Exudyn 1.13 with torsion that solves
+statically and dynamically here (its ANCF 3D beam has no torsional stiffness matrix to give; the cable has
+no torsion at all). Section: EI (vertical bending, about local z), GJ (twist about x), mass m and polar
+mass moment I_p per length; Euler-Bernoulli as the other deck models: the shear and axial stiffnesses are
+STIFF_FACTOR (10 pi / l)^2 EI and the bending rotary inertia ROTARY_INERTIA_FACTOR I_p (their effects on the
+first ten frequencies: a few tenths of a per cent; stiffer or lighter stall the Newton iterations). The linear element's curvature is constant per
+element: the mid-span moment is extrapolated linearly from the two elements on each side (exact where the
+moment is linear, as between point loads) and averaged over both sides.
+
+Supports: fork bearings (deflection and twist held at both ends, the pin also holds x); every node is held
+laterally (z: the deck's in-plane stiffness is not the question). Joints (at every interior node along the span):
+"hinged", the edges' vertical displacements equal, as a linear constraint on the nodes' coordinates (small
+rotations; an ObjectJointGeneric between MarkerBodyRigid edges, geometrically exact, gives the same static
+state to 1e-8 at 2.5 x the cost: six equations per joint instead of one); "rigid" also the twists equal. Damping (beam_damping) as modal_deck:
+mass-proportional dashpots on every node's vertical and twist coordinates (2 zeta omega_r m and I_p per
+tributary length) or stiffness-proportional section damping (2 zeta / omega_r on EI and GJ), omega_r
+the deck's beam frequency. The vehicle: the girder model's half-car (model.py), each axle on two tires, one
+per wheel line, half its tire stiffness and damping each, each compression-only.
+"""
+
+from dataclasses import asdict, dataclass
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import (
+    CoordinateConstraint, CoordinateVectorConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
+    MarkerNodeCoordinates, MarkerNodeRigid, NodePointGround, NodeRigidBodyRotVecLG, ObjectBeamGeometricallyExact,
+    ObjectConnectorCoordinateSpringDamper, ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
+)
+
+from ..common import check_axles_inside_span, deck_response, deck_wheel_points, stations_with_nodes_at
+from .model import (
+    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
+    _solve_static, stored_data, symbolic_unilateral_tire,
+)
+
+STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
+ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
+NEWTON_RELATIVE_TOLERANCE = 1e-4  # the deck's Newton floor: 1e-6 stalls at ~1e-4 (stiffness contrast); peaks change < 1e-5
+STORE = dict(storeInternal=True, writeToFile=False)
+
+
+@dataclass(frozen=True)
+class ExudynDeckSettings(ExudynSettings):
+    """The girder model's settings (element_count per slab), with the deck's Newton tolerance; no span outputs or
+    acceleration sensors on the deck."""
+
+    newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
+
+    def check_inputs(self, params) -> None:
+        if params.deck is None:
+            raise ValueError(f"{ENGINE}_deck: {params.name} has no [deck] (models/README.md)")
+        if self.span_outputs or self.acceleration_stations_m:
+            raise ValueError(f"{ENGINE}_deck: span outputs and acceleration sensors are not modelled on the deck")
+        check_axles_inside_span(params, ENGINE)
+        self.step_for(params)
+
+
+@dataclass
+class ExudynSlab:
+    """One slab's items: its nodes at `stations_m`, its elements, its centre z [m]."""
+
+    nodes: list
+    elements: list
+    centre_z_m: float
+
+    def element_end(self, stations_m, x_m: float) -> tuple[int, float]:
+        """(element, local x) of the node at x: the end of the element left of it (the first element's start)."""
+        index = int(np.argmin(np.abs(stations_m - x_m)))
+        if index == 0:
+            return self.elements[0], -(stations_m[1] - stations_m[0]) / 2.0
+        return self.elements[index - 1], (stations_m[index] - stations_m[index - 1]) / 2.0
+
+
+def _section(deck, slab: int, span_m: float, damping: str, zeta: float, reference_rad_s: float):
+    """The slab's BeamSection: stiffness diag [EA, GA_y, GA_z, GJ, EI_y, EI_z] (local y up: EI_z bends it
+    vertically), inertia diag [I_p, rotary, rotary], damping on GJ and EI_z if stiffness-proportional."""
+    bending, torsion = deck.slab_bending_stiffnesses_Nm2[slab], deck.slab_torsional_stiffnesses_Nm2[slab]
+    stiff = STIFF_FACTOR * (10.0 * np.pi / span_m) ** 2 * bending
+    section = exu.BeamSection()
+    section.stiffnessMatrix = np.diag([stiff, stiff, stiff, torsion, bending, bending])
+    polar = deck.slab_polar_inertias_kg_m[slab]
+    section.inertia = np.diag([polar, ROTARY_INERTIA_FACTOR * polar, ROTARY_INERTIA_FACTOR * polar])
+    section.massPerLength = deck.slab_masses_kg_m[slab]
+    if damping == "stiffness_proportional":
+        factor = 2.0 * zeta / reference_rad_s
+        section.dampingMatrix = np.diag([0.0, 0.0, 0.0, factor * torsion, factor * bending, factor * bending])
+    return section
+
+
+def build_deck(mbs, params, settings: ExudynSettings, required_x_m) -> tuple[np.ndarray, list[ExudynSlab]]:
+    """The slabs (element_count elements each, nodes at 0, l and each required x), supports, joints, damping."""
+    deck, b = params.deck, params.bridge
+    stations = stations_with_nodes_at(b.span_m, settings.element_count, required_x_m)
+    reference = deck.beam_frequency_rad_s(b.span_m)
+    ground = mbs.AddObject(ObjectGround())
+    ground_node = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    held = {axis: mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=axis)) for axis in range(3)}
+    slabs = []
+    for i, centre in enumerate(deck.centres_y_m):
+        section = _section(deck, i, b.span_m, settings.beam_damping, b.damping_ratio, reference)
+        nodes = [mbs.AddNode(NodeRigidBodyRotVecLG(referenceCoordinates=[x, 0.0, centre, 0.0, 0.0, 0.0])) for x in stations]
+        elements = [mbs.AddObject(ObjectBeamGeometricallyExact(nodeNumbers=[nodes[j], nodes[j + 1]],
+                                                               length=stations[j + 1] - stations[j], sectionData=section))
+                    for j in range(len(stations) - 1)]
+        slabs.append(ExudynSlab(nodes, elements, centre))
+        _add_supports(mbs, ground, nodes, stations, centre)
+        for node in nodes[1:-1]:
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[held[2], mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=2))]))
+        if settings.beam_damping == "mass_proportional" and b.damping_ratio > 0:
+            _add_dashpots(mbs, held[1], nodes, stations, 2.0 * b.damping_ratio * reference,
+                          deck.slab_masses_kg_m[i], deck.slab_polar_inertias_kg_m[i])
+    _add_joints(mbs, deck, slabs, len(stations))
+    return stations, slabs
+
+
+def _add_joints(mbs, deck, slabs, node_count: int) -> None:
+    """At every interior node: the edges' vertical displacements equal (small rotations: y_i - (b_i/2) rot_x,i =
+    y_(i+1) + (b_(i+1)/2) rot_x,(i+1), Exudyn's rotation about x taking a point at +z down), and for a rigid
+    joint the twists equal too. CoordinateVectorConstraint: A_0 q_0 - A_1 q_1 = 0."""
+    widths = deck.slab_widths_m
+    for i in range(deck.slab_count - 1):
+        for j in range(1, node_count - 1):  # at the supports the bearings already hold both edges
+            markers = [mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=slabs[k].nodes[j])) for k in (i, i + 1)]
+            rows = 2 if deck.joint == "rigid" else 1
+            left, right = np.zeros((rows, 6)), np.zeros((rows, 6))
+            left[0, 1], left[0, 3] = 1.0, -widths[i] / 2.0
+            right[0, 1], right[0, 3] = 1.0, widths[i + 1] / 2.0
+            if rows == 2:
+                left[1, 3] = right[1, 3] = 1.0
+            mbs.AddObject(CoordinateVectorConstraint(markerNumbers=markers, scalingMarker0=left, scalingMarker1=right,
+                                                     offset=[0.0] * rows))
+
+
+
+
+def _add_supports(mbs, ground, nodes, stations, centre_z_m: float) -> None:
+    """Fork bearings: the pin holds x, y, z and the twist; the roller y, z and the twist."""
+    for node, x, axes in ((nodes[0], stations[0], [1, 1, 1, 1, 0, 0]), (nodes[-1], stations[-1], [0, 1, 1, 1, 0, 0])):
+        markers = [mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=[x, 0.0, centre_z_m])),
+                   mbs.AddMarker(MarkerNodeRigid(nodeNumber=node))]
+        mbs.AddObject(ObjectJointGeneric(markerNumbers=markers, constrainedAxes=axes))
+
+
+def _add_dashpots(mbs, ground_y, nodes, stations, rate_per_s: float, mass_kg_m: float, polar_kg_m: float) -> None:
+    """Grounded dashpots on each node's vertical displacement and twist: rate m and rate I_p per tributary length."""
+    lengths = np.diff(stations)
+    tributary = np.concatenate([[0.0], lengths]) / 2 + np.concatenate([lengths, [0.0]]) / 2
+    for node, length in zip(nodes, tributary):
+        for coordinate, per_length in ((1, mass_kg_m), (3, polar_kg_m)):
+            marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+            mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=[ground_y, marker], stiffness=0.0,
+                                                               damping=rate_per_s * per_length * length))
+
+
+def _midspan_sensors(mbs, slab: ExudynSlab, stations, midspan_m: float) -> dict:
+    """The mid-span node's displacement and the curvature at the centres of the two elements on each side."""
+    node = int(np.argmin(np.abs(stations - midspan_m)))
+    curvature = exu.OutputVariableType.CurvatureLocal
+    sensors = {"deflection": mbs.AddSensor(SensorNode(nodeNumber=slab.nodes[node],
+                                                      outputVariableType=exu.OutputVariableType.Displacement, **STORE))}
+    for name, element in (("left_near", node - 1), ("left_far", node - 2), ("right_near", node), ("right_far", node + 1)):
+        sensors[name] = mbs.AddSensor(SensorBody(bodyNumber=slab.elements[element], localPosition=[0.0, 0.0, 0.0],
+                                                 outputVariableType=curvature, **STORE))
+    return sensors
+
+
+def midspan_moment_Nm(data: dict, bending_stiffness_Nm2: float) -> np.ndarray:
+    """EI times the node's curvature: each side's two element-centre curvatures extrapolated to the node (uniform
+    elements: kappa_near + (kappa_near - kappa_far) / 2), averaged over both sides (sagging positive)."""
+    sides = [1.5 * data[f"{side}_near"][:, 3] - 0.5 * data[f"{side}_far"][:, 3] for side in ("left", "right")]
+    return bending_stiffness_Nm2 * 0.5 * (sides[0] + sides[1])
+
+
+def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = ExudynDeckSettings()):
+    """Static state with the rear wheels on the obstacle of height h, then the drop; the shared Response of the
+    governing slab, with every slab's in `slabs` (multibody/common.deck_response)."""
+    height_m = params.check_bump_height(height_m)
+    settings.check_inputs(params)
+    step = settings.step_for(params)
+    mbs = exu.SystemContainer().AddSystem()
+    midspan = params.bridge.span_m / 2.0
+    stations, slabs = build_deck(mbs, params, settings, [params.rear_axle_x_m, params.front_axle_x_m, midspan])
+    _check_midspan_stencil(stations, midspan)
+    deck_markers = {"front": {}, "rear": {}}
+    for name, (axle, x, y) in deck_wheel_points(params).items():
+        slab = slabs[params.deck.slab_at(y)]
+        element, local = slab.element_end(stations, x)
+        deck_markers[axle][name] = mbs.AddMarker(MarkerBodyPosition(bodyNumber=element,
+                                                                    localPosition=[local, 0.0, y - slab.centre_z_m]))
+    tires = {name: UnilateralTire(height_m if axle == "rear" else 0.0)
+             for axle, points in deck_markers.items() for name in points}
+    ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+    connectors, _ = _add_vehicle(mbs, ground_x, params, height_m, tires, deck_markers)
+    sensors = {f"slab{i} {name}": sensor for i, slab in enumerate(slabs)
+               for name, sensor in _midspan_sensors(mbs, slab, stations, midspan).items()}
+    for name, connector in connectors.items():
+        sensors[f"{name} force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
+        sensors[f"{name} displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
+    mbs.Assemble()
+    simulation = _simulation_settings(settings, step)
+    _solve_static(mbs, simulation)
+    for tire in tires.values():
+        tire.release()
+    compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
+        if settings.tire_function == "symbolic" else []
+    _solve_dynamic(mbs, simulation, settings)
+    del compiled
+    return _deck_response(mbs, sensors, params, height_m, settings, step, len(stations), tuple(connectors))
+
+
+def _check_midspan_stencil(stations, midspan_m: float) -> None:
+    """The moment's extrapolation needs two equal elements on each side of mid-span."""
+    node = int(np.argmin(np.abs(stations - midspan_m)))
+    lengths = np.diff(stations)[node - 2:node + 2]
+    if node < 2 or node > len(stations) - 3 or abs(lengths[0] - lengths[1]) > 1e-9 * lengths[1] \
+            or abs(lengths[2] - lengths[3]) > 1e-9 * lengths[2]:
+        raise ValueError(f"{ENGINE} deck: the elements around mid-span are not uniform ({list(lengths)} m): "
+                         "choose an element_count that gives two equal elements on each side")
+
+
+def _deck_response(mbs, sensors, params, height_m, settings, step_s, node_count, wheels):
+    """Histories in the shared convention (Exudyn's y up: deflection and compression down)."""
+    data = stored_data(mbs, sensors)
+    deck = params.deck
+    slabs = range(deck.slab_count)
+    deflections = np.column_stack([-data[f"slab{i} deflection"][:, 2] for i in slabs])
+    moments = np.column_stack([midspan_moment_Nm({k.split(" ", 1)[1]: v for k, v in data.items()
+                                                  if k.startswith(f"slab{i} ")}, deck.slab_bending_stiffnesses_Nm2[i])
+                               for i in slabs])
+    forces = np.array([-data[f"{w} force"][:, 2] for w in wheels])
+    compressions = np.array([-data[f"{w} displacement"][:, 2] for w in wheels])
+    return deck_response(ENGINE + "_deck", params, height_m, data[f"slab0 deflection"][:, 0], deflections, moments,
+                         forces, compressions, settings={"engine": ENGINE, "exudyn_version": exu.__version__,
+                                                         **asdict(settings), "step_used_s": step_s,
+                                                         "nodes_per_slab": node_count, "joint": deck.joint})
