@@ -9,11 +9,13 @@ from models.slab_file import load_slab_bridge
 
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
 from compare.report.parameters import parameter_rows
+from compare.registry import DECK_MODELS
+from compare.slab_bridge.deck import default_deck_models
 from compare.slab_bridge.pages import SLAB_PAGES
 from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags, slab_page_one
 
 NAME = "slab-bridge"
-OPTIONS = {"slabs", "phi_definitions"}
+OPTIONS = {"slabs", "phi_definitions", "deck_models"}
 DEFAULT_SLABS = SHIPPED_DIR / "tan2017_section5_slabs.toml"
 
 
@@ -23,6 +25,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--phi-definition", action="append", dest="phi_definitions", default=None,
                         choices=tuple(PHI_DEFINITIONS), help="a phi definition for --study slab-bridge, repeatable "
                         "(default: the slab file's slabs.phi_definition, else every one; models/distribution.py)")
+    parser.add_argument("--deck-model", action="append", dest="deck_models", default=None, choices=DECK_MODELS,
+                        help="a 3D deck model for --study slab-bridge, repeatable (default: modal_deck and the deck "
+                        "of each --model engine; with --quick modal_deck only: an engine deck's drop takes minutes)")
 
 
 def prepare(args) -> Job:
@@ -31,7 +36,8 @@ def prepare(args) -> Job:
     params = parameters_from_args(args, exit_on_error=False)
     design, source = design_moment(args, params)
     definitions = tuple(given(args.phi_definitions, [bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
-    inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions).check()
+    decks = tuple(given(args.deck_models, default_deck_models(args.engines, args.quick)))
+    inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions, decks).check()
     return Job(NAME, params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
 
 
@@ -40,6 +46,7 @@ def run(job: Job, files, argv, progress) -> int:
     data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.engines) | {
                 "readings": list(METHOD_READINGS), "heights_m": []},
             "limit_heights_m": slab["limit_heights_m"], "phi": slab["phi"],
+            "phi_dyn": slab["deck"]["phi_dyn"], "limit_heights_3d_m": slab["deck"]["limit_heights_3d_m"],
             "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
             "flags": slab_flags(slab["results_by_definition"])}
     data["verdict"] = {"lines": slab["verdict"], **slab_page_one(slab, data["flags"])}

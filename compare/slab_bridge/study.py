@@ -21,6 +21,7 @@ from models.slab_bridge import influence_matrix
 
 from compare.flags import contact_flags, flag_lines
 from compare.registry import DEFAULT_READING, check_model_inputs, method_guide, method_model, method_name, model_runner
+from compare.slab_bridge.deck import checked_deck_models, deck_verdict, run_deck_cases
 from compare.slab_bridge.section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
@@ -39,6 +40,7 @@ class SlabInputs:
     design_moment_Nm: float | None = None
     design_moment_source: str = ""
     phi_definitions: tuple[str, ...] = tuple(PHI_DEFINITIONS)
+    deck_models: tuple[str, ...] = ("modal_deck",)
 
     def check(self) -> "SlabInputs":
         if self.design_moment_Nm is None:
@@ -52,6 +54,10 @@ class SlabInputs:
             for phi in self.bridge.coefficients(self.params, definition).values():
                 for name in self.engines:
                     check_model_inputs(name, with_phi(self.params, phi), self.quick)
+        for case in self.bridge.cases:
+            deck = self.params.with_deck(self.bridge.deck(self.params, case), "the slab file")
+            for name in checked_deck_models(self.deck_models):
+                check_model_inputs(name, deck, self.quick)
         return self
 
 
@@ -124,9 +130,10 @@ def run_slab_study(inputs: SlabInputs, progress) -> dict:
               for phi in unique}
     engine = run_engine_cases(inputs, unique, progress)
     results = {d: {case: method[phi] | engine[phi] for case, phi in by_case.items()} for d, by_case in phis.items()}
+    deck = run_deck_cases(inputs, phis, progress, WORKERS)
     progress("slab bridge: section search")
     found = section_search(params, bridge, design, inputs.phi_definitions)
-    return summarise(inputs, phis, results, found)
+    return summarise(inputs, phis, results, found, deck)
 
 
 def run_engine_cases(inputs: SlabInputs, phis, progress) -> dict:
@@ -152,7 +159,7 @@ def run_engine_cases(inputs: SlabInputs, phis, progress) -> dict:
     return results
 
 
-def summarise(inputs: SlabInputs, phis: dict, results: dict, found: dict) -> dict:
+def summarise(inputs: SlabInputs, phis: dict, results: dict, found: dict, deck: dict) -> dict:
     """The study's data: `results[case][model]` of the primary (first) definition, and for every definition
     `results_by_definition`, `phi` and `limit_heights_m` (lists in the order of the cases, None where not reached)."""
     params, bridge, design = inputs.params, inputs.bridge, inputs.design_moment_Nm
@@ -185,7 +192,10 @@ def summarise(inputs: SlabInputs, phis: dict, results: dict, found: dict) -> dic
         "sensitivity": method_sensitivity(params, design),
         "failures": [{"engine": m, "purpose": f"slab bridge {d}, {c}", "error": r["error"]}
                      for d, by_case in results.items() for c, by_model in by_case.items()
-                     for m, r in by_model.items() if "error" in r],
+                     for m, r in by_model.items() if "error" in r]
+        + [{"engine": m, "purpose": f"slab bridge deck, {c}", "error": r["error"]}
+           for m, by_case in deck["results"].items() for c, r in by_case.items() if "error" in r],
+        "deck": deck,
     }
     summary["verdict"] = slab_verdict(summary)
     return summary
@@ -223,23 +233,28 @@ def slab_page_one(summary: dict, flags) -> dict:
     definition = summary["primary_definition"]
     names = [c["name"] for c in summary["cases"]]
     by_model = summary["limit_heights_m"][definition]
-    verified = [(h, model, name) for model in VERIFIED if model in by_model
+    deck = summary["deck"]["limit_heights_3d_m"]
+    verified = [(h, model, name, f"phi: {definition}") for model in VERIFIED if model in by_model
                 for h, name in zip(by_model[model], names) if h is not None]
+    verified += [(h, model, name, "the governing slab in 3D") for model, heights in deck.items()
+                 for h, name in zip(heights, names) if h is not None]
     bound = summary["search_bound"]["height_m"]
     moment = f"M_s = {summary['design_moment_Nm'] / 1e3:.1f} kN m"
     if verified:
-        h, model, name = min(verified)
-        headline = f"Lowest limit height of a verified model: {100 * h:.1f} cm ({model}, {name}; phi: {definition})"
+        h, model, name, how = min(verified)
+        headline = f"Lowest limit height of a verified model: {100 * h:.1f} cm ({model}, {name}; {how})"
     else:
-        headline = f"No verified model reaches {moment} up to h = {bound:.3g} m (phi: {definition})"
+        headline = f"No verified model reaches {moment} up to h = {bound:.3g} m (phi: {definition}, and in 3D)"
     source = [c["paper_limit_height_m"] for c in summary["cases"]]
     rows = [[d, model] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
             for d, models in summary["limit_heights_m"].items() for model, heights in models.items()]
+    rows += [["3D deck (no phi)", model] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
+             for model, heights in deck.items()]
     if any(h is not None for h in source):
         rows.append(["the source", ""] + ["-" if h is None else f"{100 * h:.0f}" for h in source])
     table = {"title": f"Limit bump heights [cm] for {moment} (not reached: up to h = {bound:.3g} m, the models' range)",
              "columns": ["phi definition", "model"] + names, "rows": rows}
-    return {"headline": headline, "answer": [], "table": table, "flags": flag_lines(flags)}
+    return {"headline": headline, "answer": deck_verdict(summary["deck"]), "table": table, "flags": flag_lines(flags)}
 
 
 def slab_verdict(summary: dict) -> list[str]:
@@ -257,7 +272,7 @@ def slab_verdict(summary: dict) -> list[str]:
     lines.append(f"  (not reached: not up to h = {bound['height_m']:.3g} m, {bound['reason']})")
     if any(h is not None for h in source):
         lines.append("  the source's limit heights: " + ", ".join("-" if h is None else f"{100 * h:.0f} cm" for h in source))
-    lines += _search_lines(summary["section_search"]) + _eq19_lines(summary)
+    lines += deck_verdict(summary["deck"]) + _search_lines(summary["section_search"]) + _eq19_lines(summary)
     for failure in summary["failures"]:
         lines.append(f"FAILED: {failure['error']}")
     return lines

@@ -1,0 +1,197 @@
+"""The slab-bridge study's test of phi: the deck in 3D against phi x the single girder (issue: Section 5 in 3D).
+
+Every single-girder model carries phi of the vehicle; the 3D deck models (registry DECK_MODELS: modal_deck,
+the engines' decks) carry the vehicle's wheels on the slabs themselves. Per case (its wheel lines from the slab
+file) and height h:
+
+- phi_dyn = M_slab(h) / M_beam(h): the loaded slab's peak mid-span moment over the peak moment of the whole
+  deck as one beam (sum EI, sum m, phi = 1) under the whole vehicle, both by drops from h (the corrected method
+  for the beam); its static counterpart is the standing vehicle's share of the loaded slab (modal_deck's
+  exact series);
+- the phi-based prediction of each definition, M_girder(h; phi) (the corrected method on one slab carrying
+  phi), against M_slab(h): a definition is safe for the drop where M_girder >= M_slab;
+- the limit height of the governing slab (the largest peak over the slabs, every slab judged against the same
+  design moment M_s, as the single-girder study) by the first-crossing search, beside the phi-based ones.
+"""
+
+import numpy as np
+
+from analytic.limit import Guide
+
+from compare.registry import DECK_MODELS, GUIDE_READING, method_model, model_runner
+
+PHI_DYN_HEIGHTS_M = (0.1, 0.2, 0.3)
+REFERENCE_DECK_MODEL = "modal_deck"
+ENGINE_DECKS = {"exudyn": "exudyn_deck", "mujoco": "mujoco_deck"}
+
+
+def default_deck_models(engines, quick: bool) -> tuple[str, ...]:
+    """modal_deck, and (outside --quick) the deck model of each requested engine that has one."""
+    engine_decks = () if quick else tuple(ENGINE_DECKS[e] for e in engines
+                                          if e in ENGINE_DECKS and ENGINE_DECKS[e] in DECK_MODELS)
+    return (REFERENCE_DECK_MODEL,) + engine_decks
+
+
+def checked_deck_models(models) -> tuple[str, ...]:
+    """The study's 3D models: distinct names of DECK_MODELS, modal_deck first (the reference) and always in."""
+    models = tuple(models)
+    unknown = [m for m in models if m not in DECK_MODELS]
+    if unknown or len(set(models)) != len(models):
+        raise ValueError(f"--deck-model {list(models)}: expected distinct names of {', '.join(DECK_MODELS)}")
+    return (REFERENCE_DECK_MODEL,) + tuple(m for m in models if m != REFERENCE_DECK_MODEL)
+
+
+def deck_as_beam(params):
+    """The whole deck as one girder under the whole vehicle: I = sum EI / E, A = sum m / density, phi = 1."""
+    b, deck = params.bridge, params.deck
+    return params.with_values({"bridge.second_moment_of_area_m4": deck.total_bending_stiffness_Nm2 / b.youngs_modulus_Pa,
+                               "bridge.cross_section_area_m2": deck.total_mass_kg_m / b.density_kg_m3,
+                               "bridge.distribution_coefficient": 1.0}, "the deck as one beam").with_deck(None, "")
+
+
+def deck_guide(params, design_Nm: float, bound, quick: bool) -> Guide:
+    """modal_deck's scan of the governing slab's M(h): the guide of an engine deck's limit search."""
+    run = model_runner(REFERENCE_DECK_MODEL, quick)
+    scan = run.limit_height(params, design_Nm, bound)
+    return Guide(REFERENCE_DECK_MODEL, lambda h: run(params, h).peak_midspan_moment_Nm, scan)
+
+
+def deck_case(model: str, quick: bool, params, loaded_slab: int, design_Nm: float, bound, heights,
+              search_limit: bool) -> dict:
+    """One 3D model on one case: each slab's peak moments and deflections at `heights`, the loaded slab's
+    (0-based) and the governing slab's; the limit height of the governing slab if search_limit. Failures come
+    back as text (runs in a worker process for an engine)."""
+    run = model_runner(model, quick)
+    responses = {}
+
+    def response(h):
+        if h not in responses:
+            responses[h] = run(params, h)
+        return responses[h]
+
+    try:
+        for h in heights:
+            response(h)
+        limit = None
+        if search_limit:
+            guide = None if model == REFERENCE_DECK_MODEL else deck_guide(params, design_Nm, bound, quick)
+            limit = run.limit_height(params, design_Nm, bound, guide, run=response).summary()
+    except Exception as error:  # an engine or search failure is reported, not raised
+        return {"error": f"{model}: {error}"}
+    return {"heights": {h: _slab_summary(response(h), loaded_slab) for h in heights}, "limit": limit,
+            "limit_height_m": None if limit is None else limit["height_m"]}
+
+
+def _slab_summary(response, loaded_slab: int) -> dict:
+    slabs = response.slabs
+    return {"peak_moments_Nm": list(slabs.peak_moments_Nm), "peak_deflections_m": list(slabs.peak_deflections_m),
+            "loaded_moment_Nm": slabs.peak_moments_Nm[loaded_slab],
+            "loaded_deflection_m": slabs.peak_deflections_m[loaded_slab], "governing_slab": slabs.governing + 1}
+
+
+def beam_references(params, phis_of_case: dict, heights) -> dict:
+    """{"beam": {h: M_beam}, definition: {h: M_girder(h; phi)}} by the corrected method."""
+    beam = method_model(deck_as_beam(params), GUIDE_READING)
+    result = {"beam": {h: beam.peak_midspan_moment_Nm(h) for h in heights}}
+    for definition, phi in phis_of_case.items():
+        girder = method_model(params.with_values({"bridge.distribution_coefficient": phi}, "the study's phi")
+                              .with_deck(None, ""), GUIDE_READING)
+        result[definition] = {h: girder.peak_midspan_moment_Nm(h) for h in heights}
+    return result
+
+
+def static_shares(params) -> list[float]:
+    """Each slab's share of the standing vehicle's mid-span moment (modal_deck's exact series)."""
+    from analytic.deck import DeckModel
+
+    moments = DeckModel(params).static_slab_moments_Nm()
+    return list(moments / moments.sum())
+
+
+def deck_summary(cases: list[dict], results: dict, references: dict, shares: dict, phis: dict) -> dict:
+    """phi_dyn, the phi definitions' ratios and safety, the 3D limit heights (JSON-ready, heights as text)."""
+    phi_dyn, ratios, limits = {}, {}, {}
+    for model, by_case in results.items():
+        phi_dyn[model] = {}
+        if all(r.get("limit") is not None for r in by_case.values()):  # a model not searched is not in it
+            limits[model] = [by_case[case["name"]]["limit_height_m"] for case in cases]
+        for case in cases:
+            result = by_case[case["name"]]
+            if "error" in result:
+                continue
+            beam = references[case["name"]]["beam"]
+            phi_dyn[model][case["name"]] = {f"{h:g}": r["loaded_moment_Nm"] / beam[h] for h, r in result["heights"].items()}
+    reference = results[REFERENCE_DECK_MODEL]
+    for definition in phis:
+        ratios[definition] = {}
+        for case in cases:
+            girder = references[case["name"]][definition]
+            heights = reference[case["name"]].get("heights", {})
+            ratios[definition][case["name"]] = {f"{h:g}": girder[h] / r["loaded_moment_Nm"] for h, r in heights.items()}
+    margins = {d: min((v for by_h in by_case.values() for v in by_h.values()), default=None)
+               for d, by_case in ratios.items()}
+    return {"phi_dyn": phi_dyn, "limit_heights_3d_m": limits, "girder_over_slab": ratios,
+            "safe_margin": {d: None if m is None else m - 1.0 for d, m in margins.items()},
+            "static_shares": shares, "reference_model": REFERENCE_DECK_MODEL}
+
+
+def deck_verdict(summary: dict) -> list[str]:
+    """Page 1's lines: which phi definition is safe for the drop (phi x the girder >= the loaded slab's moment in
+    every case and height), and by how much."""
+    margins = summary["safe_margin"]
+    safe = [d for d, m in margins.items() if m is not None and m >= 0]
+    lines = [f"3D deck ({summary['reference_model']}): phi x the single girder against the loaded slab's peak moment"]
+    for definition, margin in margins.items():
+        if margin is None:
+            continue
+        word = "safe" if margin >= 0 else "UNSAFE"
+        lines.append(f"  {definition}: {word} for the drop: phi x girder is {100 * margin:+.1f} % of the loaded "
+                     f"slab's moment at worst")
+    if not safe:
+        lines.append("  no phi definition is safe for the drop on this deck: use the 3D model's limit heights")
+    return lines
+
+
+def run_deck_cases(inputs, phis: dict, progress, pool_size: int) -> dict:
+    """Every 3D model on every case (modal_deck here, the engine decks in worker processes; their limit
+    searches only outside --quick: each is minutes); the beam references and static shares per case."""
+    import multiprocessing
+
+    from models.height_bound import height_bound
+
+    params, bridge, design = inputs.params, inputs.bridge, inputs.design_moment_Nm
+    models = checked_deck_models(inputs.deck_models)
+    cases = {case.name: (case, params.with_deck(bridge.deck(params, case), "the slab file's section and case"))
+             for case in bridge.cases}
+    progress(f"slab bridge: the deck in 3D ({', '.join(models)}; {len(cases)} cases)")
+    results = {model: {} for model in models}
+    pool = multiprocessing.get_context("spawn").Pool(pool_size) if len(models) > 1 else None
+    try:
+        pending = {}
+        for name, (case, deck_params) in cases.items():
+            args = (inputs.quick, deck_params, case.slab - 1, design, height_bound(deck_params), PHI_DYN_HEIGHTS_M)
+            for model in models[1:]:
+                pending[(model, name)] = pool.apply_async(deck_case, (model, *args, not inputs.quick))
+            results[REFERENCE_DECK_MODEL][name] = deck_case(REFERENCE_DECK_MODEL, *args, True)
+        for (model, name), result in pending.items():
+            try:
+                results[model][name] = result.get()
+            except Exception as error:  # a worker that died is a failed engine run
+                results[model][name] = {"error": f"{model}: worker process failed: {error}"}
+            progress(f"slab bridge: {model} on the deck, {name} done")
+        if pool is not None:
+            pool.close()
+    finally:
+        if pool is not None:
+            pool.terminate()
+            pool.join()
+    references = {name: beam_references(p, {d: phis[d][name] for d in phis}, PHI_DYN_HEIGHTS_M)
+                  for name, (_, p) in cases.items()}
+    shares = {name: static_shares(p) for name, (_, p) in cases.items()}
+    case_rows = [{"name": name, "slab": case.slab} for name, (case, _) in cases.items()]
+    summary = deck_summary(case_rows, results, references, shares, phis)
+    summary |= {"results": results, "beam_references_Nm": references, "models": list(models),
+                "heights_m": list(PHI_DYN_HEIGHTS_M),
+                "engine_limits": "searched" if not inputs.quick else "not searched in a --quick run (minutes each)",
+                "not_run": [m for m in DECK_MODELS if m not in models]}
+    return summary
