@@ -238,3 +238,15 @@ def _deck_response(mbs, sensors, params, height_m, settings, step_s, node_count,
                          forces, compressions, settings={"engine": ENGINE, "exudyn_version": exu.__version__,
                                                          **asdict(settings), "step_used_s": step_s,
                                                          "nodes_per_slab": node_count, "joint": deck.joint})
+
+
+def deck_frequencies_Hz(params, settings: ExudynDeckSettings = ExudynDeckSettings(), count: int = 10) -> np.ndarray:
+    """The lowest `count` undamped frequencies [Hz] of the deck alone (no vehicle), from Exudyn's eigenvalues of
+    the constrained system (the joints and supports projected out by its SVD of the constraint Jacobian)."""
+    mbs = exu.SystemContainer().AddSystem()
+    build_deck(mbs, params, settings, [params.bridge.span_m / 2.0])
+    mbs.Assemble()
+    squares, _ = mbs.ComputeODE2Eigenvalues(exu.SimulationSettings(), useSparseSolver=False,
+                                            ignoreAlgebraicEquations=False, convert2Frequencies=False,
+                                            useAbsoluteValues=True)
+    return np.sqrt(np.sort(np.abs(squares))[:count]) / (2.0 * np.pi)
