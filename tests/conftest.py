@@ -140,3 +140,43 @@ def layout_checked():
 def checked_layout():
     with layout_checked():
         yield
+
+
+SECTION5_SLABS = __import__("models.files", fromlist=["SHIPPED_DIR"]).SHIPPED_DIR / "tan2017_section5_slabs.toml"
+
+
+@pytest.fixture(scope="session")
+def bridge_of_slabs():
+    """The Section 5 slab bridge (its slab file)."""
+    from models.slab_file import load_slab_bridge
+
+    return load_slab_bridge(SECTION5_SLABS)
+
+
+@pytest.fixture(scope="session")
+def girder(bridge_of_slabs):
+    """The Section 5 girder: one slab of that bridge."""
+    from models.files import SHIPPED_DIR
+
+    return load_parameters(SHIPPED_DIR / bridge_of_slabs.parameter_file)
+
+
+@pytest.fixture(scope="session")
+def decks(bridge_of_slabs, girder):
+    """{case name: the girder's parameter set with the case's deck}."""
+    return {case.name: girder.with_deck(bridge_of_slabs.deck(girder, case), "the slab file")
+            for case in bridge_of_slabs.cases}
+
+
+def own_deck(girder, slabs=7, edge_m=0.5, joint="hinged"):
+    """A deck of our own: 7 slabs of the Section 5 section, the outer wheel line 0.5 m from the edge."""
+    from models.deck import Deck
+    from models.slab_file import load_slab_bridge
+
+    bridge = load_slab_bridge(SECTION5_SLABS)
+    d = bridge.deck(girder, bridge.cases[0], joint)
+    take = lambda values: (values[0],) * slabs  # noqa: E731
+    deck = Deck(take(d.slab_widths_m), take(d.slab_bending_stiffnesses_Nm2), take(d.slab_torsional_stiffnesses_Nm2),
+                take(d.slab_masses_kg_m), take(d.slab_polar_inertias_kg_m), joint, edge_m + d.track_width_m / 2.0,
+                d.track_width_m)
+    return girder.with_deck(deck, "the test's own deck")

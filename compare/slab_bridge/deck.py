@@ -14,7 +14,6 @@ file) and height h:
   design moment M_s, as the single-girder study) by the first-crossing search, beside the phi-based ones.
 """
 
-import numpy as np
 
 from analytic.limit import Guide
 

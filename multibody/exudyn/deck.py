@@ -234,7 +234,7 @@ def _deck_response(mbs, sensors, params, height_m, settings, step_s, node_count,
                                for i in slabs])
     forces = np.array([-data[f"{w} force"][:, 2] for w in wheels])
     compressions = np.array([-data[f"{w} displacement"][:, 2] for w in wheels])
-    return deck_response(ENGINE + "_deck", params, height_m, data[f"slab0 deflection"][:, 0], deflections, moments,
+    return deck_response(ENGINE + "_deck", params, height_m, data["slab0 deflection"][:, 0], deflections, moments,
                          forces, compressions, settings={"engine": ENGINE, "exudyn_version": exu.__version__,
                                                          **asdict(settings), "step_used_s": step_s,
                                                          "nodes_per_slab": node_count, "joint": deck.joint})

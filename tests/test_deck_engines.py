@@ -1,0 +1,90 @@
+"""The engines' 3D decks against modal_deck (issue: Section 5 in three dimensions); modal_deck's own tests:
+tests/test_deck.py. The suite runs coarse versions; pytest -m long the full ones."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from analytic.deck import DeckModel
+from analytic.deck_modes import deck_modes, static_slab_response
+from conftest import own_deck
+
+
+def test_exudyn_deck_frequencies_are_modal_decks(decks):
+    """The deck's first ten frequencies: Exudyn's 40 beam elements per slab within 0.5 % of the harmonic-exact
+    ones (the linear element's mesh error, +0.5 % at most on the third harmonic, less the shear and rotary
+    inertia's few tenths); all joints rigid: the first is the single beam's."""
+    from multibody.exudyn.deck import ExudynDeckSettings, deck_frequencies_Hz
+
+    params = decks["case 3"]
+    exact = deck_modes(params.deck, params.bridge.span_m, 6).omega_rad_s[:10] / (2.0 * np.pi)
+    assert deck_frequencies_Hz(params, ExudynDeckSettings(element_count=40)) == pytest.approx(exact, rel=5e-3)
+    rigid = params.with_deck(dataclasses.replace(params.deck, joint="rigid"), "the test")
+    first = deck_frequencies_Hz(rigid, ExudynDeckSettings(element_count=40), count=1)[0]
+    assert first == pytest.approx(params.deck.beam_frequency_rad_s(params.bridge.span_m) / (2.0 * np.pi), rel=2e-3)
+
+
+COARSE_EXUDYN = dict(element_count=20, max_step_s=5e-4, duration_s=0.6)  # the CI's version (-m long: the full one)
+
+
+def _engine_against_modal(model, params, height_m, settings, loaded):
+    from compare.registry import model_runner
+
+    engine = model_runner(model, **settings)(params, height_m)
+    reference = model_runner("modal_deck", duration_s=settings["duration_s"])(params, height_m)
+    # the governing slab's peak (Eq. 18 on the deck) too: where two slabs come within the models' difference the
+    # governing one may differ, its moment may not
+    return ([engine.slabs.peak_deflections_m[loaded], engine.slabs.peak_moments_Nm[loaded], engine.peak_midspan_moment_Nm],
+            [reference.slabs.peak_deflections_m[loaded], reference.slabs.peak_moments_Nm[loaded],
+             reference.peak_midspan_moment_Nm])
+
+
+@pytest.mark.parametrize("case", ["case 1", "case 2", "case 3"])
+@pytest.mark.parametrize("height_m", [0.1, 0.3])
+def test_exudyn_deck_drop_is_modal_decks(decks, bridge_of_slabs, case, height_m):
+    """The loaded slab's peak deflection within 1 % and peak moment within 2 % of modal_deck (coarse: 20
+    elements, 0.6 s: the peaks come within 0.4 s of the release; the mesh error of 20 linear elements is about
+    -1 % on the moment, a quarter of that at 40)."""
+    loaded = next(c.slab for c in bridge_of_slabs.cases if c.name == case) - 1
+    engine, reference = _engine_against_modal("exudyn_deck", decks[case], height_m, COARSE_EXUDYN, loaded)
+    assert engine[0] == pytest.approx(reference[0], rel=1e-2)
+    assert engine[1:] == pytest.approx(reference[1:], rel=2e-2)
+
+
+def test_exudyn_deck_on_a_deck_of_our_own(girder):
+    """Seven slabs, the outer wheel line 0.5 m from the edge: the edge slab governs in both, within 1 % / 2 %."""
+    params = own_deck(girder)
+    engine, reference = _engine_against_modal("exudyn_deck", params, 0.2, COARSE_EXUDYN, 0)
+    assert engine[0] == pytest.approx(reference[0], rel=1e-2)
+    assert engine[1:] == pytest.approx(reference[1:], rel=2e-2)
+
+
+def test_exudyn_deck_static_state_is_the_series(decks):
+    """h = 0: the first sample is the vehicle standing on the deck: every slab's deflection within 0.3 % of
+    modal_deck's exact series (20 linear elements: -0.2 %, -0.05 % at 40) and its moment within 2.5 % (the
+    moment from element curvatures converges like 1 / n on the slabs the hinges load at every node: 2.2 / 1.0 /
+    0.6 % at 20 / 40 / 80 on the worst), the slabs' total moment within 0.5 %; the axle loads carried whole."""
+    from compare.registry import model_runner
+
+    params = decks["case 1"]
+    model = DeckModel(params)
+    response = model_runner("exudyn_deck", **COARSE_EXUDYN | {"duration_s": 0.05})(params, 0.0)
+    exact = model.static_slab_moments_Nm()
+    deflection, _ = static_slab_response(params.deck, params.bridge.span_m, model.midspan_m, model.wheel_points)
+    assert response.slabs.deflection_m[0] == pytest.approx(deflection @ model.static_wheel_loads_N(), rel=3e-3)
+    assert response.slabs.moment_Nm[0] == pytest.approx(exact, rel=2.5e-2)
+    assert response.slabs.moment_Nm[0].sum() == pytest.approx(exact.sum(), rel=5e-3)
+    front, rear = params.static_axle_loads_N()
+    assert response.front_tire_force_N[0] == pytest.approx(front, rel=1e-6)
+    assert response.rear_tire_force_N[0] == pytest.approx(rear, rel=1e-6)
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("case", ["case 1", "case 3"])
+def test_exudyn_deck_full_drop_is_modal_decks(decks, bridge_of_slabs, case):
+    """The full version (pytest -m long; about a minute each): the default 40 elements and 2 s, within 1 % / 2 %."""
+    loaded = next(c.slab for c in bridge_of_slabs.cases if c.name == case) - 1
+    engine, reference = _engine_against_modal("exudyn_deck", decks[case], 0.2, {"duration_s": 2.0}, loaded)
+    assert engine[0] == pytest.approx(reference[0], rel=1e-2)
+    assert engine[1:] == pytest.approx(reference[1:], rel=2e-2)
