@@ -153,6 +153,21 @@ def test_slab_study_report_quick(tmp_path, checked_layout):
     expected = [flag for by_case in slab["results_by_definition"].values() for by_model in by_case.values()
                 for result in by_model.values() for flag in result.get("flags_at_limit", [])]
     assert len(data["flags"]) == len(expected) and all(flag["phi_definition"] for flag in data["flags"])
+    # the deck in 3D (a --quick run: modal_deck only, said so): phi_dyn = the loaded slab's peak over the deck-beam's
+    deck = slab["deck"]
+    assert list(data["phi_dyn"]) == ["modal_deck"] and deck["not_run"] == ["exudyn_deck"]
+    assert list(data["limit_heights_3d_m"]) == ["modal_deck"] and len(data["limit_heights_3d_m"]["modal_deck"]) == 3
+    for case in slab["cases"]:
+        result = deck["results"]["modal_deck"][case["name"]]
+        for height, value in data["phi_dyn"]["modal_deck"][case["name"]].items():
+            at = result["heights"][height]
+            assert at["loaded_moment_Nm"] == at["peak_moments_Nm"][case["slab"] - 1]
+            assert value == pytest.approx(at["loaded_moment_Nm"] / deck["beam_references_Nm"][case["name"]]["beam"][height])
+        # the first crossing of the governing slab: M_s reached there, not below (the search's certificate)
+        limit = result["limit"]
+        if limit["status"] != "not reached":
+            assert limit["height_m"] == data["limit_heights_3d_m"]["modal_deck"][slab["cases"].index(case)]
+    assert any(line.startswith("  wheel_lines: ") for line in data["verdict"]["answer"])
     pdf = (folder / "bump_audit_slab_bridge.pdf").read_bytes()
     assert pdf.startswith(b"%PDF") and len(__import__("re").findall(rb"/Type\s*/Page[^s]", pdf)) == len(SLAB_PAGES)
 

@@ -218,10 +218,9 @@ def deck_page(figure, data, _histories):
     rows += [[f"{model} ({d}, phi x girder)"] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
              for d, by_model in slab["limit_heights_m"].items() for model, heights in by_model.items()
              if model == "analytic[mechanics]"]
-    top = table(figure, ["model", *names], rows, top=top - 0.01,
-                title=f"Limit heights [cm] of the governing slab in 3D and by phi (M_s = "
-                      f"{slab['design_moment_Nm'] / 1e3:.1f} kN m on every slab; engines' 3D limits: "
-                      f"{deck['engine_limits']})")
+    top = table(figure, ["model", *names], rows, top=top - 0.03,
+                title=f"Limit heights [cm]: the governing slab in 3D, and by phi (M_s = "
+                      f"{slab['design_moment_Nm'] / 1e3:.1f} kN m on every slab)")
     grid = axes_grid(figure, 2, len(names), top=top, sharey_rows=True)
     middle = deck["heights_m"][len(deck["heights_m"]) // 2]
     for index, (case, upper, lower) in enumerate(zip(slab["cases"], grid[0], grid[1])):
@@ -235,7 +234,7 @@ def deck_page(figure, data, _histories):
         for number, (definition, phis) in enumerate(slab["phi"].items()):
             upper.axhline(phis[index], color="grey", ls=DEFINITION_LINES[number % len(DEFINITION_LINES)], lw=1,
                           label=f"phi ({definition})")
-        upper.set(xlabel="bump height h [cm]", ylabel="phi_dyn = M_slab / M_beam", title=f"{name}: slab {case['slab']}")
+        upper.set(xlabel="bump height h [cm]", ylabel="M_slab / M_beam", title=f"{name}: phi_dyn of slab {case['slab']}")
         upper.grid(alpha=0.3)
         reference = deck["results"][deck["reference_model"]][name]
         if "heights" in reference:
@@ -247,7 +246,7 @@ def deck_page(figure, data, _histories):
                 value = girder[key] if key in girder else girder[float(key)]
                 lower.axhline(value / 1e3, color="black", ls=DEFINITION_LINES[number % len(DEFINITION_LINES)],
                               lw=1, label=f"phi x girder ({definition})")
-        lower.set(xlabel="slab", ylabel=f"peak mid-span moment at h = {100 * middle:g} cm [kN m]")
+        lower.set(xlabel="slab", ylabel="peak moment [kN m]", title=f"every slab at h = {100 * middle:g} cm")
         lower.grid(alpha=0.3, axis="y")
         if index == 0:
             upper.legend(fontsize=TEXT_PT - 1)
