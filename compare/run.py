@@ -20,15 +20,16 @@ from models.cli import (
 from models.errors import ParameterError
 
 from compare.crossing import job as crossing_job
+from compare.deck import job as deck_job
 from compare.jobs import REPORT_NAME, Job
-from compare.registry import ENGINE_NAMES, checked_model_name, method_name, reading_of
+from compare.registry import DECK_MODELS, ENGINE_NAMES, checked_model_name, method_name, reading_of
 from compare.report.output import ReportSet
 from compare.report.progress import Progress
 from compare.slab_bridge import job as slab_bridge_job
 from compare.test_plan import job as test_plan_job
 from compare.validation import job as validation_job
 
-STUDIES = {study.NAME: study for study in (validation_job, slab_bridge_job, test_plan_job, crossing_job)}
+STUDIES = {study.NAME: study for study in (validation_job, slab_bridge_job, test_plan_job, crossing_job, deck_job)}
 DEFAULT_SLABS = slab_bridge_job.DEFAULT_SLABS
 
 
@@ -82,6 +83,10 @@ def _resolve_models(args) -> None:
         raise ParameterError(f"--model: {names} names a model twice")
     readings = [reading_of(name) for name in names if reading_of(name) is not None]
     engines = tuple(name for name in names if name in ENGINE_NAMES)
+    decks = [name for name in names if name in DECK_MODELS]
+    if decks:
+        raise ParameterError(f"--model {decks[0]}: a 3D deck model runs in --study deck (the parameter file's [deck]) "
+                             "or --study slab-bridge (--deck-model)")
     other = [name for name in names if reading_of(name) is None and name not in ENGINE_NAMES]
     if other:
         raise ParameterError(f"--model {other[0]}: runs crossings only (--study crossing runs it with the engines)")

@@ -52,7 +52,7 @@ def test_rigid_joints_make_one_beam(girder, decks):
     """All joints rigid: the deck's first frequency is the single beam's of sum EI and sum m; with the vehicle on
     the centre line its drop is the corrected method's on that beam (the slabs' moments sum to the beam's)."""
     from compare.registry import model_runner
-    from compare.slab_bridge.deck import deck_as_beam
+    from compare.deck3d.runs import deck_as_beam
 
     deck = dataclasses.replace(decks["case 3"].deck, joint="rigid")
     params = girder.with_deck(deck, "the test")
@@ -111,3 +111,40 @@ def test_a_parameter_file_deck_needs_every_key(tmp_path, girder):
                     % (SHIPPED_DIR / "tan2017_section5.toml"))
     with pytest.raises(ParameterError, match=r"\[deck\] is given without deck.slab_widths_m"):
         load_parameters(path)
+
+
+SEVEN_SLABS = SHIPPED_DIR.parent / "cases" / "seven_slab_deck.toml"
+
+
+def test_deck_study_on_a_users_deck(tmp_path, checked_layout, girder):
+    """--study deck on a parameter file with its own [deck] (7 slabs, the truck near an edge): phi_dyn and the
+    3D limit heights at the JSON's top level; the file's phi judged against the loaded (edge) slab."""
+    import json
+
+    from compare import run as run_module
+
+    assert run_module.main(["--study", "deck", "--params", str(SEVEN_SLABS), "--quick", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "bump_audit_deck" / "bump_audit_deck.json").read_text())
+    params = load_parameters(SEVEN_SLABS)
+    assert params.deck.slab_count == 7
+    case = "the file's wheel lines"
+    phi_dyn = data["phi_dyn"]["modal_deck"][case]
+    assert list(phi_dyn) == ["0.1", "0.2", "0.3"]
+    study = data["deck_study"]
+    assert study["cases"] == [{"name": case, "slab": 1}]  # the edge slab under the outer wheel line governs
+    reference = study["deck"]["results"]["modal_deck"][case]["heights"]["0.2"]
+    assert phi_dyn["0.2"] == pytest.approx(reference["loaded_moment_Nm"]
+                                           / study["deck"]["beam_references_Nm"][case]["beam"]["0.2"])
+    ratio = study["deck"]["girder_over_slab"]["the file's phi"][case]["0.2"]
+    girder_moment = study["deck"]["beam_references_Nm"][case]["the file's phi"]["0.2"]
+    assert ratio == pytest.approx(girder_moment / reference["loaded_moment_Nm"])
+    assert list(data["limit_heights_3d_m"]) == ["modal_deck"]
+
+
+def test_deck_models_are_refused_where_there_is_no_deck(tmp_path, capsys):
+    from compare import run as run_module
+
+    assert run_module.main(["--study", "deck", "--quick", "--out", str(tmp_path)]) == 2
+    assert "has no [deck] table" in capsys.readouterr().err
+    assert run_module.main(["--params", str(SEVEN_SLABS), "--model", "modal_deck", "--out", str(tmp_path)]) == 2
+    assert "a 3D deck model runs in --study deck" in capsys.readouterr().err

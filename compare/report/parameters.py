@@ -22,10 +22,13 @@ def parameters_page(figure, data, _histories):
     rows = [[p["key"], _value(p["value"]), p["unit"], p["source"]] for p in data["parameters"]]
     fits = (len(rows) + 1) * ROW_HEIGHT < PARAMETERS_TOP - FOOTER_BAND - 0.02
     table(figure, ["parameter", "value", "unit", "source"], rows, top=PARAMETERS_TOP, blocks=1 if fits else 2,
-          cuttable=[3])  # a long source is cut (the JSON has it whole), a key never
+          cuttable=[1, 3])  # a long list or source is cut (the JSON has it whole), a key never
 
 
 def _value(value) -> str:
+    """A number to 6 digits; a list item by item, or "n x v" for n > 2 equal items (a deck's identical slabs)."""
     if isinstance(value, (list, tuple)):
+        if len(value) > 2 and all(v == value[0] for v in value):
+            return f"{len(value)} x {_value(value[0])}"
         return ", ".join(_value(v) for v in value)
     return f"{value:.6g}" if isinstance(value, float) else str(value)

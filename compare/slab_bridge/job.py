@@ -10,7 +10,7 @@ from models.slab_file import load_slab_bridge
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
 from compare.report.parameters import parameter_rows
 from compare.registry import DECK_MODELS
-from compare.slab_bridge.deck import default_deck_models
+from compare.deck3d.runs import default_deck_models
 from compare.slab_bridge.pages import SLAB_PAGES
 from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags, slab_page_one
 

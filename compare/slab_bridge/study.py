@@ -21,7 +21,7 @@ from models.slab_bridge import influence_matrix
 
 from compare.flags import contact_flags, flag_lines
 from compare.registry import DEFAULT_READING, check_model_inputs, method_guide, method_model, method_name, model_runner
-from compare.slab_bridge.deck import checked_deck_models, deck_verdict, run_deck_cases
+from compare.deck3d.runs import checked_deck_models, deck_verdict, run_deck_cases, slab_cases
 from compare.slab_bridge.section_search import search as section_search
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
@@ -130,7 +130,7 @@ def run_slab_study(inputs: SlabInputs, progress) -> dict:
               for phi in unique}
     engine = run_engine_cases(inputs, unique, progress)
     results = {d: {case: method[phi] | engine[phi] for case, phi in by_case.items()} for d, by_case in phis.items()}
-    deck = run_deck_cases(inputs, phis, progress, WORKERS)
+    deck = run_deck_cases(inputs.deck_models, slab_cases(inputs), phis, design, inputs.quick, progress, WORKERS)
     progress("slab bridge: section search")
     found = section_search(params, bridge, design, inputs.phi_definitions)
     return summarise(inputs, phis, results, found, deck)

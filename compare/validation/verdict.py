@@ -29,9 +29,19 @@ def verdict(results: dict, params, heights, engines) -> dict:
     if "span" in results:
         lines += [""] + span_lines(results)
     lines += [""] + flag_lines(results["flags"])
-    return {"lines": lines, "headline": headline(results["limit"], engines),
-            "answer": answer_lines(results), "table": summary_table(results),
+    offer = deck_offer(params)
+    return {"lines": lines + offer, "headline": headline(results["limit"], engines),
+            "answer": answer_lines(results) + offer, "table": summary_table(results),
             "flags": flag_lines(results["flags"])}
+
+
+def deck_offer(params) -> list[str]:
+    """A parameter set with a [deck]: every model here is its single girder carrying phi; say where the 3D ones are."""
+    if params.deck is None:
+        return []
+    return [f"This file describes its deck ([deck]: {params.deck.slab_count} slabs): the girder here carries phi = "
+            f"{params.bridge.distribution_coefficient:g}; the deck in 3D (modal_deck, the engines' decks) runs with "
+            "--study deck"]
 
 
 LIMIT_PAGE = "Limit heights (Eq. 18)"  # the page that draws the limit height against M_s (its title in VALIDATION_PAGES)

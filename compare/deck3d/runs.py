@@ -151,33 +151,39 @@ def deck_verdict(summary: dict) -> list[str]:
     return lines
 
 
-def run_deck_cases(inputs, phis: dict, progress, pool_size: int) -> dict:
-    """Every 3D model on every case (modal_deck here, the engine decks in worker processes; their limit
-    searches only outside --quick: each is minutes); the beam references and static shares per case."""
+def slab_cases(inputs) -> dict:
+    """{case name: (its slab, 1-based; the parameter set with the case's deck)} of a slab-bridge study."""
+    params, bridge = inputs.params, inputs.bridge
+    return {case.name: (case.slab, params.with_deck(bridge.deck(params, case), "the slab file's section and case"))
+            for case in bridge.cases}
+
+
+def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, quick: bool, progress,
+                   pool_size: int) -> dict:
+    """Every 3D model on every case ({name: (loaded slab 1-based, parameter set with its deck)}): modal_deck
+    here, the engine decks in worker processes (their limit searches only outside --quick: each is minutes; none
+    without a design moment); the beam references (phis: {definition: {case: phi}}) and static shares."""
     import multiprocessing
 
     from models.height_bound import height_bound
 
-    params, bridge, design = inputs.params, inputs.bridge, inputs.design_moment_Nm
-    models = checked_deck_models(inputs.deck_models)
-    cases = {case.name: (case, params.with_deck(bridge.deck(params, case), "the slab file's section and case"))
-             for case in bridge.cases}
-    progress(f"slab bridge: the deck in 3D ({', '.join(models)}; {len(cases)} cases)")
+    models = checked_deck_models(models)
+    progress(f"the deck in 3D ({', '.join(models)}; {len(cases)} case{'s' * (len(cases) > 1)})")
     results = {model: {} for model in models}
     pool = multiprocessing.get_context("spawn").Pool(pool_size) if len(models) > 1 else None
     try:
         pending = {}
-        for name, (case, deck_params) in cases.items():
-            args = (inputs.quick, deck_params, case.slab - 1, design, height_bound(deck_params), PHI_DYN_HEIGHTS_M)
+        for name, (slab, deck_params) in cases.items():
+            args = (quick, deck_params, slab - 1, design_Nm, height_bound(deck_params), PHI_DYN_HEIGHTS_M)
             for model in models[1:]:
-                pending[(model, name)] = pool.apply_async(deck_case, (model, *args, not inputs.quick))
-            results[REFERENCE_DECK_MODEL][name] = deck_case(REFERENCE_DECK_MODEL, *args, True)
+                pending[(model, name)] = pool.apply_async(deck_case, (model, *args, not quick and design_Nm is not None))
+            results[REFERENCE_DECK_MODEL][name] = deck_case(REFERENCE_DECK_MODEL, *args, design_Nm is not None)
         for (model, name), result in pending.items():
             try:
                 results[model][name] = result.get()
             except Exception as error:  # a worker that died is a failed engine run
                 results[model][name] = {"error": f"{model}: worker process failed: {error}"}
-            progress(f"slab bridge: {model} on the deck, {name} done")
+            progress(f"{model} on the deck, {name} done")
         if pool is not None:
             pool.close()
     finally:
@@ -187,10 +193,10 @@ def run_deck_cases(inputs, phis: dict, progress, pool_size: int) -> dict:
     references = {name: beam_references(p, {d: phis[d][name] for d in phis}, PHI_DYN_HEIGHTS_M)
                   for name, (_, p) in cases.items()}
     shares = {name: static_shares(p) for name, (_, p) in cases.items()}
-    case_rows = [{"name": name, "slab": case.slab} for name, (case, _) in cases.items()]
+    case_rows = [{"name": name, "slab": slab} for name, (slab, _) in cases.items()]
     summary = deck_summary(case_rows, results, references, shares, phis)
     summary |= {"results": results, "beam_references_Nm": references, "models": list(models),
-                "heights_m": list(PHI_DYN_HEIGHTS_M),
-                "engine_limits": "searched" if not inputs.quick else "not searched in a --quick run (minutes each)",
+                "heights_m": list(PHI_DYN_HEIGHTS_M), "cases": case_rows,
+                "engine_limits": "searched" if not quick else "not searched in a --quick run (minutes each)",
                 "not_run": [m for m in DECK_MODELS if m not in models]}
     return summary

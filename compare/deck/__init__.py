@@ -1,0 +1,1 @@
+"""--study deck: a parameter file's own deck in 3D."""
