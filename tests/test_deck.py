@@ -144,7 +144,8 @@ def test_deck_study_on_a_users_deck(tmp_path, checked_layout, girder):
 def test_deck_models_are_refused_where_there_is_no_deck(tmp_path, capsys):
     from compare import run as run_module
 
-    assert run_module.main(["--study", "deck", "--quick", "--out", str(tmp_path)]) == 2
-    assert "has no [deck] table" in capsys.readouterr().err
-    assert run_module.main(["--params", str(SEVEN_SLABS), "--model", "modal_deck", "--out", str(tmp_path)]) == 2
-    assert "a 3D deck model runs in --study deck" in capsys.readouterr().err
+    for argv, message in ((["--study", "deck", "--quick"], "has no [deck] table"),
+                          (["--params", str(SEVEN_SLABS), "--model", "modal_deck"], "a 3D deck model runs in --study deck")):
+        with pytest.raises(SystemExit) as stop:
+            run_module.main(argv + ["--out", str(tmp_path)])
+        assert stop.value.code == 2 and message in capsys.readouterr().err
