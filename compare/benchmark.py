@@ -7,7 +7,8 @@ engine at most 2 x the runs of the previous bracket-by-doubling search (which as
 monotonic M(h)) on the shipped cases; a 2 s drop at today's accuracy <= 0.15 s in
 Exudyn and <= 0.3 s in MuJoCo, each speed measure shown with its time and its peaks
 against a finer reference; one crossing of the 20 m span at 10 km/h (about 10 s simulated)
-<= 3 s per engine, beside its drop; the whole default run of compare.run <= 30 s. Each figure is
+<= 3 s per engine, beside its drop; the 3D deck: modal_deck <= 50 ms per 2 s drop, an engine's deck <= 10 s;
+the whole default run of compare.run <= 30 s. Each figure is
 the best of several repeats (wall time), ratios are measured in the same run. The sweep's
 figures: python -m compare.sweep.benchmark.
 """
@@ -246,11 +247,40 @@ def _positive_count(text: str) -> int:
     return value
 
 
+def deck_rows(repeats: int, engines: bool) -> list[tuple[str, float, str]]:
+    """The 3D deck (Section 5, case 3, h = 0.2 m): modal_deck per 2 s drop (the model built once per case: its
+    phases' eigendecompositions are kept, as in a limit search), its first drop; the engine deck's 2 s drop
+    (--deck-engines: about a minute) and its coarse (CI) version."""
+    from analytic.deck import DeckModel
+    from compare.registry import model_runner
+    from models.files import SHIPPED_DIR
+    from models.slab_file import load_slab_bridge
+
+    bridge = load_slab_bridge(SHIPPED_DIR / "tan2017_section5_slabs.toml")
+    girder = load_parameters(SHIPPED_DIR / bridge.parameter_file)
+    params = girder.with_deck(bridge.deck(girder, bridge.cases[2]), "the benchmark")
+    model = DeckModel(params)
+    first_s = best_time_s(lambda: DeckModel(params).run(0.2), max(1, repeats // 10))
+    model.run(0.2)
+    run_s = best_time_s(lambda: model.run(0.25), repeats)
+    rows = [(f"modal_deck, 2 s drop, {model.modes.count} modes (built: kept phases)", run_s, "target <= 50 ms"),
+            ("modal_deck, model build + first drop", first_s, "")]
+    coarse = model_runner("exudyn_deck", element_count=20, max_step_s=5e-4, duration_s=0.6)
+    rows.append(("exudyn_deck, coarse (tests): 20 elements, 0.5 ms, 0.6 s", best_time_s(lambda: coarse(params, 0.2), 1),
+                 ""))
+    if engines:
+        full = model_runner("exudyn_deck")
+        rows.append(("exudyn_deck, default: 40 elements per slab, 2 s drop", best_time_s(lambda: full(params, 0.2), 1),
+                     "target <= 10 s"))
+    return rows
+
+
 def main(argv=None) -> None:
     parser = argument_parser("compare.benchmark", description=__doc__.splitlines()[0])
     add_version_argument(parser)
     parser.add_argument("--repeats", type=_positive_count, default=50, help="repeats per figure (best of), >= 1")
     parser.add_argument("--skip-default-run", action="store_true", help="leave out the whole-run row (about 20 s)")
+    parser.add_argument("--deck-engines", action="store_true", help="add the engine deck's full 2 s drop (minutes)")
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     from models.runtime import thread_setting
@@ -258,7 +288,7 @@ def main(argv=None) -> None:
     print(f"thread pools: {thread_setting()}")
     print(f"{'what':<62} {'time':>10}  note")
     rows = (analytic_rows(params, args.repeats) + engine_rows(params, max(1, args.repeats // 25)) + limit_rows()
-            + crossing_rows(params))
+            + crossing_rows(params) + deck_rows(max(1, args.repeats // 5), args.deck_engines))
     if not args.skip_default_run:
         rows += default_run_rows()
     for what, seconds, note in rows:
