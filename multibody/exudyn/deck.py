@@ -22,6 +22,7 @@ the deck's beam frequency. The vehicle: the girder model's half-car (model.py), 
 per wheel line, half its tire stiffness and damping each, each compression-only.
 """
 
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 
 import exudyn as exu
@@ -208,9 +209,24 @@ def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = E
         tire.release()
     compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
         if settings.tire_function == "symbolic" else []
-    _solve_dynamic(mbs, simulation, settings)
+    with _quiet_allocation_check():
+        _solve_dynamic(mbs, simulation, settings)
     del compiled
     return _deck_response(mbs, sensors, params, height_m, settings, step, len(stations), tuple(connectors))
+
+
+@contextmanager
+def _quiet_allocation_check():
+    """Exudyn's solver prints a warning when a step allocates memory; its geometrically exact beam does in every
+    step (Exudyn's own, not a user function's): the check is off during the deck's solve, restored after."""
+    import exudyn.solver
+
+    saved = exudyn.solver.solverCheckMemoryAllocationsThreshold
+    exudyn.solver.solverCheckMemoryAllocationsThreshold = float("inf")  # the switch in 1.13.6 is this threshold
+    try:
+        yield
+    finally:
+        exudyn.solver.solverCheckMemoryAllocationsThreshold = saved
 
 
 def _check_midspan_stencil(stations, midspan_m: float) -> None:
