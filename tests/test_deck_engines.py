@@ -25,7 +25,7 @@ def test_exudyn_deck_frequencies_are_modal_decks(decks):
     assert first == pytest.approx(params.deck.beam_frequency_rad_s(params.bridge.span_m) / (2.0 * np.pi), rel=2e-3)
 
 
-COARSE_EXUDYN = dict(element_count=20, max_step_s=5e-4, duration_s=0.6)  # the CI's version (-m long: the full one)
+COARSE_EXUDYN = dict(element_count=20, max_step_s=1e-3, duration_s=0.45)  # the CI's (-m long: the full one)
 
 
 def _engine_against_modal(model, params, height_m, settings, loaded):
@@ -44,8 +44,8 @@ def _engine_against_modal(model, params, height_m, settings, loaded):
 @pytest.mark.parametrize("height_m", [0.1, 0.3])
 def test_exudyn_deck_drop_is_modal_decks(decks, bridge_of_slabs, case, height_m):
     """The loaded slab's peak deflection within 1 % and peak moment within 2 % of modal_deck (coarse: 20
-    elements, 0.6 s: the peaks come within 0.4 s of the release; the mesh error of 20 linear elements is about
-    -1 % on the moment, a quarter of that at 40)."""
+    elements, a step of at most 1 ms, 0.45 s: the peaks come by 0.39 s after the release; the mesh error of 20
+    linear elements is about -1 % on the moment, a quarter of that at 40)."""
     loaded = next(c.slab for c in bridge_of_slabs.cases if c.name == case) - 1
     engine, reference = _engine_against_modal("exudyn_deck", decks[case], height_m, COARSE_EXUDYN, loaded)
     assert engine[0] == pytest.approx(reference[0], rel=1e-2)

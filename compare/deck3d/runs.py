@@ -20,6 +20,14 @@ from analytic.limit import Guide
 from compare.registry import DECK_MODELS, GUIDE_READING, method_model, model_runner
 
 PHI_DYN_HEIGHTS_M = (0.1, 0.2, 0.3)
+SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says nothing about it
+    "Euler-Bernoulli slabs (no shear deformation, no bending rotary inertia; Exudyn's beam: 0.3 % and 0.1 % at harmonic 3)",
+    "small rotations (the joints' and tires' kinematics linear in the angles; Exudyn's beam itself exact)",
+    "the half-car rigid in roll: each axle's two tires on one wheel, half its stiffness and damping each",
+    "the compression-only linear tire (k c + d c' while compressed and compressive)",
+    "the damping law: mass- or stiffness-proportional at bridge.damping_ratio on the deck's beam frequency",
+    "every slab judged against the same design moment M_s at mid-span",
+)
 REFERENCE_DECK_MODEL = "modal_deck"
 ENGINE_DECKS = {"exudyn": "exudyn_deck", "mujoco": "mujoco_deck"}
 
@@ -196,6 +204,7 @@ def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, qui
     case_rows = [{"name": name, "slab": slab} for name, (slab, _) in cases.items()]
     summary = deck_summary(case_rows, results, references, shares, phis)
     summary |= {"results": results, "beam_references_Nm": references, "models": list(models),
+                "shared_assumptions": list(SHARED_ASSUMPTIONS),
                 "heights_m": list(PHI_DYN_HEIGHTS_M), "cases": case_rows,
                 "engine_limits": "searched" if not quick else "not searched in a --quick run (minutes each)",
                 "not_run": [m for m in DECK_MODELS if m not in models]}
