@@ -265,8 +265,8 @@ def deck_rows(repeats: int, engines: bool) -> list[tuple[str, float, str]]:
     run_s = best_time_s(lambda: model.run(0.25), repeats)
     rows = [(f"modal_deck, 2 s drop, {model.modes.count} modes (built: kept phases)", run_s, "target <= 50 ms"),
             ("modal_deck, model build + first drop", first_s, "")]
-    coarse = model_runner("exudyn_deck", element_count=20, max_step_s=1e-3, duration_s=0.45)
-    rows.append(("exudyn_deck, coarse (tests): 20 elements, 1 ms, 0.45 s", best_time_s(lambda: coarse(params, 0.2), 1),
+    coarse = model_runner("exudyn_deck", element_count=20, max_step_s=1e-3, duration_s=0.45, newton_relative_tolerance=1e-3)
+    rows.append(("exudyn_deck, coarse (tests): 20 elements, 1 ms, 0.45 s, Newton 1e-3", best_time_s(lambda: coarse(params, 0.2), 1),
                  ""))
     if engines:
         full = model_runner("exudyn_deck")

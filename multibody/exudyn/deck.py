@@ -41,7 +41,7 @@ from .model import (
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
-NEWTON_RELATIVE_TOLERANCE = 1e-4  # the deck's Newton floor: 1e-6 stalls at ~1e-4 (stiffness contrast); peaks change < 1e-5
+NEWTON_RELATIVE_TOLERANCE = 1e-4  # 1e-6 stalls near 1e-4 (the stiffness contrast); peaks within 0.15 % of 1e-5's
 STORE = dict(storeInternal=True, writeToFile=False)
 
 
