@@ -221,6 +221,19 @@ def check_model_inputs(name: str, params, quick: bool = False) -> None:
     entry.check_inputs(params, entry.settings(quick))
 
 
+class RecordedRuns:
+    """h -> Response of one model on one parameter set, each height run once; `runs` holds them (the caller's
+    record of a limit search's runs, reused by its report)."""
+
+    def __init__(self, runner, params):
+        self.runner, self.params, self.runs = runner, params, {}
+
+    def __call__(self, height_m: float):
+        if height_m not in self.runs:
+            self.runs[height_m] = self.runner(self.params, height_m)
+        return self.runs[height_m]
+
+
 @dataclass(frozen=True)
 class _Runner:
     entry: ModelEntry
@@ -228,6 +241,9 @@ class _Runner:
 
     def __call__(self, params, height_m):
         return self.entry.run(params, Drop(height_m), self.settings)
+
+    def recording(self, params) -> RecordedRuns:
+        return RecordedRuns(self, params)
 
     def limit_height(self, params, design_Nm: float, bound=None, guide=None, run=None):
         """The entry's limit search (ModelEntry.limit_height) with this runner's settings."""

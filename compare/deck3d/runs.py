@@ -69,13 +69,7 @@ def deck_case(model: str, quick: bool, params, loaded_slab: int, design_Nm: floa
     (0-based) and the governing slab's; the limit height of the governing slab if search_limit. Failures come
     back as text (runs in a worker process for an engine)."""
     run = model_runner(model, quick)
-    responses = {}
-
-    def response(h):
-        if h not in responses:
-            responses[h] = run(params, h)
-        return responses[h]
-
+    response = run.recording(params)
     try:
         for h in heights:
             response(h)

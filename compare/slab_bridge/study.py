@@ -72,13 +72,8 @@ def engine_case(engine: str, quick: bool, params, design_Nm: float) -> dict:
     Runs in a worker process; failures come back as text.
     """
     run = model_runner(engine, quick)
-    responses = {}
-
-    def response(h):
-        if h not in responses:
-            responses[h] = run(params, h)
-        return responses[h]
-
+    response = run.recording(params)
+    responses = response.runs
     try:
         bound = height_bound(params)
         for h in CURVE_HEIGHTS_M:

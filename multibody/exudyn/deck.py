@@ -34,10 +34,7 @@ from exudyn.itemInterface import (
 )
 
 from ..common import check_axles_inside_span, deck_response, deck_wheel_points, stations_with_nodes_at
-from .model import (
-    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
-    _solve_static, stored_data, symbolic_unilateral_tire,
-)
+from .model import ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, static_then_drop, stored_data
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
@@ -202,16 +199,7 @@ def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = E
     for name, connector in connectors.items():
         sensors[f"{name} force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
         sensors[f"{name} displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
-    mbs.Assemble()
-    simulation = _simulation_settings(settings, step)
-    _solve_static(mbs, simulation)
-    for tire in tires.values():
-        tire.release()
-    compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
-        if settings.tire_function == "symbolic" else []
-    with _quiet_allocation_check():
-        _solve_dynamic(mbs, simulation, settings)
-    del compiled
+    static_then_drop(mbs, settings, step, tires, connectors, around=_quiet_allocation_check)
     return _deck_response(mbs, sensors, params, height_m, settings, step, len(stations), tuple(connectors))
 
 

@@ -7,6 +7,7 @@ beam is excluded, gravity acts on the vehicle only (as the paper's FEM output).
     response = simulate_drop(params, height_m=0.25, settings=ExudynSettings())
 """
 
+import contextlib
 import dataclasses
 import math
 from dataclasses import asdict, dataclass
@@ -192,16 +193,23 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
                     writeToFile=False, outputVariableType=exu.OutputVariableType.Position))
                     for name, (marker, _) in points.items()}
     references = {name: y for name, (_, y) in points.items()}
+    static_then_drop(mbs, settings, step, tires, connectors)
+    return _response(mbs, sensors, params, height_m, settings, step, beam, references)
+
+
+def static_then_drop(mbs, settings, step_s: float, tires: dict, connectors: dict, around=contextlib.nullcontext):
+    """Assemble; the static state with the tires two-sided (the rear on its obstacle); release them; the drop
+    (inside `around()`), each released tire's law symbolic where the settings say."""
     mbs.Assemble()
-    simulation = _simulation_settings(settings, step)
+    simulation = _simulation_settings(settings, step_s)
     _solve_static(mbs, simulation)
     for tire in tires.values():
         tire.release()
     compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
         if settings.tire_function == "symbolic" else []
-    _solve_dynamic(mbs, simulation, settings)
+    with around():
+        _solve_dynamic(mbs, simulation, settings)
     del compiled  # the symbolic functions live until the solve is done
-    return _response(mbs, sensors, params, height_m, settings, step, beam, references)
 
 
 def _unilateral_law(mbs, t, item, displacement, velocity, stiffness, damping, offset):
