@@ -1,6 +1,6 @@
 """--study deck: the parameter file's [deck] in 3D (models/deck.py) beside its single girder carrying phi.
 
-The 3D models (modal_deck; the engines' decks outside --quick or by --deck-model) drop the vehicle on the deck's
+The 3D models (modal_deck; an engine's deck by --deck-model) drop the vehicle on the deck's
 wheel lines; beside them the corrected method on the file's girder with the file's phi, and on the whole deck
 as one beam (phi_dyn). The loaded slab: the one modal_deck finds governing at the first height of the scan.
 """
@@ -12,7 +12,7 @@ from models.errors import ParameterError
 
 from compare.deck3d.pages import deck_page
 from compare.deck3d.runs import (
-    PHI_DYN_HEIGHTS_M, checked_deck_models, deck_verdict, default_deck_models, run_deck_cases,
+    PHI_DYN_HEIGHTS_M, checked_deck_models, deck_verdict, DEFAULT_DECK_MODELS, run_deck_cases,
 )
 from compare.flags import flag_lines
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
@@ -46,7 +46,7 @@ def prepare(args) -> Job:
         raise ParameterError(f"--study deck: {params.name} has no [deck] table: expected a parameter file that "
                              "describes its deck (models/README.md), e.g. models/data/cases/seven_slab_deck.toml")
     design, source = design_moment(args, params)
-    models = checked_deck_models(given(args.deck_models, default_deck_models(args.engines, args.quick)))
+    models = checked_deck_models(given(args.deck_models, DEFAULT_DECK_MODELS))
     for name in models:
         check_model_inputs(name, params, args.quick)
     inputs = DeckInputs(params, models, args.quick, design, source)

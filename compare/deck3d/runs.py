@@ -29,14 +29,9 @@ SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says
     "every slab judged against the same design moment M_s at mid-span",
 )
 REFERENCE_DECK_MODEL = "modal_deck"
-ENGINE_DECKS = {"exudyn": "exudyn_deck", "mujoco": "mujoco_deck"}
 
 
-def default_deck_models(engines, quick: bool) -> tuple[str, ...]:
-    """modal_deck, and (outside --quick) the deck model of each requested engine that has one."""
-    engine_decks = () if quick else tuple(ENGINE_DECKS[e] for e in engines
-                                          if e in ENGINE_DECKS and ENGINE_DECKS[e] in DECK_MODELS)
-    return (REFERENCE_DECK_MODEL,) + engine_decks
+DEFAULT_DECK_MODELS = (REFERENCE_DECK_MODEL,)  # an engine deck's 2 s drop takes about 80 s: it is asked for
 
 
 def checked_deck_models(models) -> tuple[str, ...]:
@@ -201,5 +196,6 @@ def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, qui
                 "shared_assumptions": list(SHARED_ASSUMPTIONS),
                 "heights_m": list(PHI_DYN_HEIGHTS_M), "cases": case_rows,
                 "engine_limits": "searched" if not quick else "not searched in a --quick run (minutes each)",
+                "how_to_add": "--deck-model NAME (e.g. exudyn_deck: about 80 s per drop)",
                 "not_run": [m for m in DECK_MODELS if m not in models]}
     return summary

@@ -10,7 +10,7 @@ from models.slab_file import load_slab_bridge
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
 from compare.report.parameters import parameter_rows
 from compare.registry import DECK_MODELS
-from compare.deck3d.runs import default_deck_models
+from compare.deck3d.runs import DEFAULT_DECK_MODELS
 from compare.slab_bridge.pages import SLAB_PAGES
 from compare.slab_bridge.study import METHOD_READINGS, SlabInputs, run_slab_study, slab_flags, slab_page_one
 
@@ -26,8 +26,8 @@ def add_arguments(parser) -> None:
                         choices=tuple(PHI_DEFINITIONS), help="a phi definition for --study slab-bridge, repeatable "
                         "(default: the slab file's slabs.phi_definition, else every one; models/distribution.py)")
     parser.add_argument("--deck-model", action="append", dest="deck_models", default=None, choices=DECK_MODELS,
-                        help="a 3D deck model for --study slab-bridge, repeatable (default: modal_deck and the deck "
-                        "of each --model engine; with --quick modal_deck only: an engine deck's drop takes minutes)")
+                        help="a 3D deck model for --study slab-bridge and --study deck, repeatable (default: "
+                        "modal_deck, which is always run; exudyn_deck: about 80 s per 2 s drop)")
 
 
 def prepare(args) -> Job:
@@ -36,7 +36,7 @@ def prepare(args) -> Job:
     params = parameters_from_args(args, exit_on_error=False)
     design, source = design_moment(args, params)
     definitions = tuple(given(args.phi_definitions, [bridge.phi_definition] if bridge.phi_definition else PHI_DEFINITIONS))
-    decks = tuple(given(args.deck_models, default_deck_models(args.engines, args.quick)))
+    decks = tuple(given(args.deck_models, DEFAULT_DECK_MODELS))
     inputs = SlabInputs(params, bridge, args.engines, args.quick, design, source, definitions, decks).check()
     return Job(NAME, params, inputs, args.out, f"{REPORT_NAME}_slab_bridge", params.files + bridge.files)
 
