@@ -37,7 +37,8 @@ def deck_page(figure, data, _histories, key: str = "slab_bridge"):
         for number, (definition, phis) in enumerate(slab["phi"].items()):
             upper.axhline(phis[index], color="grey", ls=DEFINITION_LINES[number % len(DEFINITION_LINES)], lw=1,
                           label=f"phi ({definition})")
-        upper.set(xlabel="bump height h [cm]", ylabel="M_slab / M_beam", title=f"{name}: phi_dyn of slab {case['slab']}")
+        upper.set(xlabel="bump height h [cm]", ylabel="M_slab / M_beam",
+                  title=f"{name}: phi_dyn of slab {case['slab']}")
         upper.grid(alpha=0.3)
         reference = deck["results"][deck["reference_model"]][name]
         if "heights" in reference:

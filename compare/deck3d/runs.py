@@ -21,7 +21,8 @@ from compare.registry import DECK_MODELS, GUIDE_READING, method_model, model_run
 
 PHI_DYN_HEIGHTS_M = (0.1, 0.2, 0.3)
 SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says nothing about it
-    "Euler-Bernoulli slabs (no shear deformation, no bending rotary inertia; Exudyn's beam: 0.3 % and 0.1 % at harmonic 3)",
+    "Euler-Bernoulli slabs (no shear deformation, no bending rotary inertia; Exudyn's beam: 0.3 % and 0.1 % at "
+    "harmonic 3)",
     "small rotations (the joints' and tires' kinematics linear in the angles; Exudyn's beam itself exact)",
     "the half-car rigid in roll: each axle's two tires on one wheel, half its stiffness and damping each",
     "the compression-only linear tire (k c + d c' while compressed and compressive)",
@@ -46,7 +47,8 @@ def checked_deck_models(models) -> tuple[str, ...]:
 def deck_as_beam(params):
     """The whole deck as one girder under the whole vehicle: I = sum EI / E, A = sum m / density, phi = 1."""
     b, deck = params.bridge, params.deck
-    return params.with_values({"bridge.second_moment_of_area_m4": deck.total_bending_stiffness_Nm2 / b.youngs_modulus_Pa,
+    return params.with_values({"bridge.second_moment_of_area_m4":
+                               deck.total_bending_stiffness_Nm2 / b.youngs_modulus_Pa,
                                "bridge.cross_section_area_m2": deck.total_mass_kg_m / b.density_kg_m3,
                                "bridge.distribution_coefficient": 1.0}, "the deck as one beam").with_deck(None, "")
 
@@ -116,7 +118,8 @@ def deck_summary(cases: list[dict], results: dict, references: dict, shares: dic
             if "error" in result:
                 continue
             beam = references[case["name"]]["beam"]
-            phi_dyn[model][case["name"]] = {f"{h:g}": r["loaded_moment_Nm"] / beam[h] for h, r in result["heights"].items()}
+            phi_dyn[model][case["name"]] = {f"{h:g}": r["loaded_moment_Nm"] / beam[h]
+                                            for h, r in result["heights"].items()}
     reference = results[REFERENCE_DECK_MODEL]
     for definition in phis:
         ratios[definition] = {}
@@ -173,7 +176,8 @@ def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, qui
         for name, (slab, deck_params) in cases.items():
             args = (quick, deck_params, slab - 1, design_Nm, height_bound(deck_params), PHI_DYN_HEIGHTS_M)
             for model in models[1:]:
-                pending[(model, name)] = pool.apply_async(deck_case, (model, *args, not quick and design_Nm is not None))
+                search = not quick and design_Nm is not None
+                pending[(model, name)] = pool.apply_async(deck_case, (model, *args, search))
             results[REFERENCE_DECK_MODEL][name] = deck_case(REFERENCE_DECK_MODEL, *args, design_Nm is not None)
         for (model, name), result in pending.items():
             try:

@@ -1,25 +1,27 @@
 """Exudyn model of the drop on a deck of slabs (models/deck.py): one 3D beam per slab, hinged edges.
 
-Frame: x along the span from the pin, y up (as the girder model), z across the deck (the deck's y, from
-its edge at slab 1). Each slab is a chain of ObjectBeamGeometricallyExact elements (Simo-Reissner, two
-rigid-body nodes with Lie-group rotation vectors): the 3D element of Exudyn 1.13 with torsion that solves
-statically and dynamically here (its ANCF 3D beam has no torsional stiffness matrix to give; the cable has
-no torsion at all). Section: EI (vertical bending, about local z), GJ (twist about x), mass m and polar
-mass moment I_p per length; Euler-Bernoulli as the other deck models: the shear and axial stiffnesses are
-STIFF_FACTOR (10 pi / l)^2 EI and the bending rotary inertia ROTARY_INERTIA_FACTOR I_p (their effects on the
-first ten frequencies: a few tenths of a per cent; stiffer or lighter stall the Newton iterations). The linear element's curvature is constant per
-element: the mid-span moment is extrapolated linearly from the two elements on each side (exact where the
-moment is linear, as between point loads) and averaged over both sides.
+Frame: x along the span from the pin, y up (as the girder model), z across the deck (the deck's y, from its edge at
+slab 1). Each slab is a chain of ObjectBeamGeometricallyExact elements (Simo-Reissner, two rigid-body nodes with
+Lie-group rotation vectors). Exudyn 1.13 has two 3D beams with torsion, this one and ObjectANCFBeam (both marked
+"under construction" in its documentation; the ANCF cable has no torsion): this one because its nodes carry the
+twist as a coordinate, so a joint is one linear equation on two nodes, and it solved statically and dynamically
+here (verified against modal_deck: tests/test_deck_engines.py). Section: EI (vertical bending, about local z), GJ
+(twist about x), mass m and polar mass moment I_p per length; Euler-Bernoulli as the other deck models: the shear
+and axial stiffnesses are STIFF_FACTOR (10 pi / l)^2 EI and the bending rotary inertia ROTARY_INERTIA_FACTOR I_p
+(their effect on the first ten frequencies: a few tenths of a per cent; stiffer or lighter stall the Newton
+iterations). The linear element's curvature is constant per element: the mid-span moment is extrapolated
+linearly from the two elements on each side (exact where the moment is linear, as between point loads) and
+averaged over both sides.
 
 Supports: fork bearings (deflection and twist held at both ends, the pin also holds x); every node is held
-laterally (z: the deck's in-plane stiffness is not the question). Joints (at every interior node along the span):
-"hinged", the edges' vertical displacements equal, as a linear constraint on the nodes' coordinates (small
-rotations; an ObjectJointGeneric between MarkerBodyRigid edges, geometrically exact, gives the same static
-state to 1e-8 at 2.5 x the cost: six equations per joint instead of one); "rigid" also the twists equal. Damping (beam_damping) as modal_deck:
-mass-proportional dashpots on every node's vertical and twist coordinates (2 zeta omega_r m and I_p per
-tributary length) or stiffness-proportional section damping (2 zeta / omega_r on EI and GJ), omega_r
-the deck's beam frequency. The vehicle: the girder model's half-car (model.py), each axle on two tires, one
-per wheel line, half its tire stiffness and damping each, each compression-only.
+laterally (z: the deck's in-plane stiffness is not the question). Joints at every interior node: "hinged", the
+edges' vertical displacements equal, a linear constraint on the nodes' coordinates (small rotations; an
+ObjectJointGeneric between MarkerBodyRigid edges, geometrically exact, gives the same static state to 1e-8 at
+2.5 x the cost: six equations per joint instead of one); "rigid" also the twists equal. Damping (beam_damping) as
+modal_deck's: mass-proportional dashpots on every node's vertical and twist coordinates (2 zeta omega_r m and
+I_p per tributary length) or stiffness-proportional section damping (2 zeta / omega_r on EI and GJ), omega_r the
+deck's beam frequency. The vehicle: the girder model's half-car (model.py), each axle on two tires, one per wheel
+line, half its tire stiffness and damping each, each compression-only.
 """
 
 from contextlib import contextmanager
@@ -34,7 +36,9 @@ from exudyn.itemInterface import (
 )
 
 from ..common import check_axles_inside_span, deck_response, deck_wheel_points, stations_with_nodes_at
-from .model import ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, static_then_drop, stored_data
+from .model import (
+    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, static_then_drop, stored_data,
+)
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
@@ -101,14 +105,16 @@ def build_deck(mbs, params, settings: ExudynSettings, required_x_m) -> tuple[np.
     slabs = []
     for i, centre in enumerate(deck.centres_y_m):
         section = _section(deck, i, b.span_m, settings.beam_damping, b.damping_ratio, reference)
-        nodes = [mbs.AddNode(NodeRigidBodyRotVecLG(referenceCoordinates=[x, 0.0, centre, 0.0, 0.0, 0.0])) for x in stations]
+        nodes = [mbs.AddNode(NodeRigidBodyRotVecLG(referenceCoordinates=[x, 0.0, centre, 0.0, 0.0, 0.0]))
+                 for x in stations]
         elements = [mbs.AddObject(ObjectBeamGeometricallyExact(nodeNumbers=[nodes[j], nodes[j + 1]],
                                                                length=stations[j + 1] - stations[j], sectionData=section))
                     for j in range(len(stations) - 1)]
         slabs.append(ExudynSlab(nodes, elements, centre))
         _add_supports(mbs, ground, nodes, stations, centre)
         for node in nodes[1:-1]:
-            mbs.AddObject(CoordinateConstraint(markerNumbers=[held[2], mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=2))]))
+            lateral = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=2))
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[held[2], lateral]))
         if settings.beam_damping == "mass_proportional" and b.damping_ratio > 0:
             _add_dashpots(mbs, held[1], nodes, stations, 2.0 * b.damping_ratio * reference,
                           deck.slab_masses_kg_m[i], deck.slab_polar_inertias_kg_m[i])
@@ -161,7 +167,8 @@ def _midspan_sensors(mbs, slab: ExudynSlab, stations, midspan_m: float) -> dict:
     curvature = exu.OutputVariableType.CurvatureLocal
     sensors = {"deflection": mbs.AddSensor(SensorNode(nodeNumber=slab.nodes[node],
                                                       outputVariableType=exu.OutputVariableType.Displacement, **STORE))}
-    for name, element in (("left_near", node - 1), ("left_far", node - 2), ("right_near", node), ("right_far", node + 1)):
+    sides = (("left_near", node - 1), ("left_far", node - 2), ("right_near", node), ("right_far", node + 1))
+    for name, element in sides:
         sensors[name] = mbs.AddSensor(SensorBody(bodyNumber=slab.elements[element], localPosition=[0.0, 0.0, 0.0],
                                                  outputVariableType=curvature, **STORE))
     return sensors
