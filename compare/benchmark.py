@@ -268,6 +268,9 @@ def deck_rows(repeats: int, engines: bool) -> list[tuple[str, float, str]]:
     coarse = model_runner("exudyn_deck", element_count=20, max_step_s=1e-3, duration_s=0.45, newton_relative_tolerance=1e-3)
     rows.append(("exudyn_deck, coarse (tests): 20 elements, 1 ms, 0.45 s, Newton 1e-3", best_time_s(lambda: coarse(params, 0.2), 1),
                  ""))
+    mujoco = model_runner("mujoco_deck")
+    rows.append(("mujoco_deck, default: 20 links per slab at 0.2 ms, 2 s drop", best_time_s(lambda: mujoco(params, 0.2), 1),
+                 "target <= 10 s"))
     if engines:
         full = model_runner("exudyn_deck")
         rows.append(("exudyn_deck, default: 40 elements per slab, 2 s drop", best_time_s(lambda: full(params, 0.2), 1),

@@ -23,7 +23,7 @@ __all__ = ["CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", 
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
-DECK_MODELS = ("modal_deck", "exudyn_deck")  # the 3D models of a parameter set's [deck] (models/deck.py)
+DECK_MODELS = ("modal_deck", "exudyn_deck", "mujoco_deck")  # the 3D models of a parameter set's [deck] (models/deck.py)
 
 
 @dataclass(frozen=True)
@@ -180,8 +180,15 @@ def _exudyn_deck() -> ModelEntry:
                       simulate_deck_drop, lambda params, settings: settings.check_inputs(params))
 
 
+def _mujoco_deck() -> ModelEntry:
+    from multibody.mujoco.deck import MujocoDeckSettings, simulate_deck_drop
+
+    return ModelEntry("mujoco_deck", MujocoDeckSettings, {"link_count": 16}, simulate_deck_drop,
+                      lambda params, settings: settings.check_inputs(params))
+
+
 BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal, "modal_deck": _modal_deck,
-            "exudyn_deck": _exudyn_deck}
+            "exudyn_deck": _exudyn_deck, "mujoco_deck": _mujoco_deck}
 
 
 def model_entry(name: str) -> ModelEntry:

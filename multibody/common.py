@@ -29,6 +29,21 @@ BODY_HEIGHT_M = 1.5    # body mass centre above the deck line in the reference s
 
 
 
+def float_sign(value: float) -> float:
+    """sign(x) of a float: 1, 0 or -1 (exudyn.symbolic's sign, for the Python law)."""
+    return float((value > 0.0) - (value < 0.0))
+
+
+def released_tire_force(compression, rate, stiffness, damping, sign=float_sign):
+    """The compression-only tire law, one definition for every engine tire (Exudyn's Python and symbolic user
+    functions, its crossing's profile tire, MuJoCo's deck tires): f = (k c + d c') (sign(c) + 1)(sign(f) + 1) / 4
+    [N], c the compression [m] (positive pressed), c' its rate [m/s]: k c + d c' while compressed and compressive,
+    else 0 (the damper never pulls). `sign`: float_sign for floats, numpy.sign for arrays, exudyn.symbolic.sign
+    for a symbolic law (which has no branches)."""
+    force = stiffness * compression + damping * rate
+    return force * (sign(compression) + 1.0) * (sign(force) + 1.0) * 0.25 + 0.0  # + 0.0: no -0.0 force
+
+
 def equivalent_beam(params) -> tuple[float, float]:
     """(mass per length [kg/m], bending stiffness [N m^2]) of the beam carrying full loads: m/phi, EI/phi."""
     b = params.bridge

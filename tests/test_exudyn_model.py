@@ -237,7 +237,7 @@ def test_the_python_and_the_symbolic_tire_law_are_one_law(section41):
     """released_tire_force is the one definition of the compression-only law: pressed and compressive, pressed
     but pulling (the damper never pulls), lifted off; the Python and the symbolic user function give the same
     drop (peak deflection and moment within 1e-9, the same landings)."""
-    from multibody.exudyn.model import released_tire_force
+    from multibody.common import released_tire_force
 
     assert released_tire_force(0.01, 0.5, 1e6, 1e3) == pytest.approx(1e6 * 0.01 + 1e3 * 0.5)
     assert released_tire_force(0.01, -20.0, 1e6, 1e3) == 0.0 and released_tire_force(-0.01, 0.0, 1e6, 1e3) == 0.0

@@ -32,7 +32,7 @@ SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says
 REFERENCE_DECK_MODEL = "modal_deck"
 
 
-DEFAULT_DECK_MODELS = (REFERENCE_DECK_MODEL,)  # an engine deck's 2 s drop takes about 80 s: it is asked for
+DEFAULT_DECK_MODELS = (REFERENCE_DECK_MODEL,)  # an engine deck's 2 s drop takes 9-80 s: it is asked for
 
 
 def checked_deck_models(models) -> tuple[str, ...]:
@@ -200,6 +200,6 @@ def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, qui
                 "shared_assumptions": list(SHARED_ASSUMPTIONS),
                 "heights_m": list(PHI_DYN_HEIGHTS_M), "cases": case_rows,
                 "engine_limits": "searched" if not quick else "not searched in a --quick run (minutes each)",
-                "how_to_add": "--deck-model NAME (e.g. exudyn_deck: about 80 s per drop)",
+                "how_to_add": "--deck-model NAME (mujoco_deck: about 9 s, exudyn_deck: about 80 s per drop)",
                 "not_run": [m for m in DECK_MODELS if m not in models]}
     return summary

@@ -27,7 +27,7 @@ def add_arguments(parser) -> None:
                         "(default: the slab file's slabs.phi_definition, else every one; models/distribution.py)")
     parser.add_argument("--deck-model", action="append", dest="deck_models", default=None, choices=DECK_MODELS,
                         help="a 3D deck model for --study slab-bridge and --study deck, repeatable (default: "
-                        "modal_deck, which is always run; exudyn_deck: about 80 s per 2 s drop)")
+                        "modal_deck, which is always run; mujoco_deck: about 9 s, exudyn_deck: about 80 s per 2 s drop)")
 
 
 def prepare(args) -> Job:

@@ -27,8 +27,8 @@ from models.sensors import check_stations, sensor_columns
 from models.settings import EngineSettings, check_choice, check_positive
 from models.span import span_stations_m
 
-from ..common import (
-    BODY_HEIGHT_M, WHEEL_HEIGHT_M, attached_tires, check_axles_inside_span, engine_response,
+from ..common import (  # released_tire_force: the one compression-only law (here also for the crossing)
+    BODY_HEIGHT_M, WHEEL_HEIGHT_M, attached_tires, check_axles_inside_span, engine_response, released_tire_force,
 )
 from .beam import ExudynBeam, build_beam
 
@@ -126,20 +126,6 @@ class ExudynSettings(EngineSettings):
         if self.output_step_s is not None and self.output_step_s < step * (1 - 1e-9):
             raise ValueError(f"output_step_s = {self.output_step_s} s: expected at least the time step {step:.4g} s")
         return step
-
-
-def float_sign(value: float) -> float:
-    """sign(x) of a float: 1, 0 or -1 (exudyn.symbolic's sign, for the Python law)."""
-    return float((value > 0.0) - (value < 0.0))
-
-
-def released_tire_force(compression, rate, stiffness, damping, sign=float_sign):
-    """The compression-only tire law, one definition for the Python and the symbolic user functions and the
-    crossing's profile tire: f = (k c + d c') (sign(c) + 1)(sign(f) + 1) / 4 [N], c the compression [m] (positive
-    pressed), c' its rate [m/s]: k c + d c' while compressed and compressive, else 0 (the damper never pulls).
-    `sign` is float_sign for floats, exudyn.symbolic.sign for a symbolic law (which has no branches)."""
-    force = stiffness * compression + damping * rate
-    return force * (sign(compression) + 1.0) * (sign(force) + 1.0) * 0.25 + 0.0  # + 0.0: no -0.0 force
 
 
 class UnilateralTire:

@@ -1,0 +1,222 @@
+"""MuJoCo model of the drop on a deck of slabs (models/deck.py; the document: deck_mjcf.py).
+
+The tires are computed here, one per wheel line under each axle, by the engines' one compression-only law
+(common.released_tire_force, on arrays: f = k c + d c' while compressed and compressive, else 0; half the axle's
+k and d each), from the tire point's and the deck point's heights and vertical velocities, and
+applied each step as equal and opposite vertical forces (mj_applyFT). The static state on the obstacle: Newton
+on qacc(q) = 0 (finite-difference Jacobian, static.py's) with both tires two-sided and the rear ones h higher;
+then the obstacle is removed and the system is stepped (semi-implicit Euler) at step_s.
+"""
+
+import math
+from dataclasses import asdict, dataclass
+
+import mujoco
+import numpy as np
+
+from models.errors import EngineError
+from models.settings import EngineSettings, check_choice, check_positive
+
+from ..common import DECK_WHEELS, check_axles_inside_span, deck_response, released_tire_force
+from .bump import exact_constraint_solver
+from .deck_mjcf import WHEEL_AXLE, deck_mjcf, link_name
+from .mjcf import SOLVERS, chain_layout
+from .settings import ENGINE
+
+STEP_S = 2e-4       # 20 links of the Section 5 slab: the zig-zag mode's omega dt = 1.66 (stable below 2)
+MAX_ZIGZAG_OMEGA_DT = 1.9  # the explicit hinges' stability margin: a step with more is refused
+STATIC_TOLERANCE_M = 1e-10
+FD_STEP = 1e-7
+
+
+@dataclass(frozen=True)
+class MujocoDeckSettings(EngineSettings):
+    """link_count links per slab; step_s the time step (None: STEP_S); output_step_s a multiple of it; solver
+    MuJoCo's constraint solver in the stepping (PGS: the same forces as Newton here, cheaper per step)."""
+
+    link_count: int = 20
+    output_step_s: float = 1e-3
+    solver: str = "PGS"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive("link_count", self.link_count, integer=True)
+        check_positive("output_step_s", self.output_step_s)
+        check_choice("solver", self.solver, SOLVERS)
+        ratio = self.output_step_s / self.step
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+            raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of the step {self.step} s")
+
+    @property
+    def step(self) -> float:
+        return self.step_s or STEP_S
+
+    def check_inputs(self, params) -> None:
+        if params.deck is None:
+            raise ValueError(f"{ENGINE}_deck: {params.name} has no [deck] (models/README.md)")
+        if params.deck.joint != "hinged":
+            raise ValueError(f"{ENGINE}_deck: deck.joint = {params.deck.joint!r}: only hinged joints are modelled in "
+                             "MuJoCo (modal_deck and exudyn_deck model rigid ones)")
+        if self.span_outputs or self.acceleration_stations_m or self.front_tire != "compression_only":
+            raise ValueError(f"{ENGINE}_deck: span outputs, acceleration sensors and a two-sided front tire are not "
+                             "modelled on the deck")
+        check_axles_inside_span(params, ENGINE)
+        self.check_step(params)
+
+    def check_step(self, params) -> None:
+        """The bending hinges are explicit: omega dt of the chain's zig-zag mode, (48 EI / (m dx^4))^0.5 dt, below
+        MAX_ZIGZAG_OMEGA_DT for every slab (a ValueError names the step to use)."""
+        dx = params.bridge.span_m / self.link_count
+        deck = params.deck
+        omega = max(math.sqrt(48.0 * ei / (m * dx**4)) for ei, m in zip(deck.slab_bending_stiffnesses_Nm2,
+                                                                          deck.slab_masses_kg_m))
+        if omega * self.step > MAX_ZIGZAG_OMEGA_DT:
+            raise ValueError(f"{ENGINE}_deck: step {self.step} s with {self.link_count} links: the chain's zig-zag "
+                             f"mode ({omega:.4g} rad/s) needs a step <= {MAX_ZIGZAG_OMEGA_DT / omega:.3g} s")
+
+
+class DeckTires:
+    """The four tires as applied forces; compression = obstacle - (z_tire - z_deck) [m], down positive."""
+
+    def __init__(self, model, data, params, height_m: float):
+        self.model, self.data = model, data
+        v = params.vehicle
+        axle = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+                "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+        self.tires = []
+        for wheel in DECK_WHEELS:
+            name, side = wheel.split("_")
+            k, c = axle[name]
+            self.tires.append((model.site(f"tire_{name}_{side}").id, model.site(f"deck_{wheel}").id,
+                               model.body(WHEEL_AXLE[name]).id, k / 2.0, c / 2.0, name))
+        self.deck_bodies = [int(model.site_bodyid[deck]) for _, deck, *_ in self.tires]
+        self.obstacle_m = height_m
+        self.two_sided = True
+        self.velocity = np.zeros(6)
+
+    def release(self) -> None:
+        self.obstacle_m, self.two_sided = 0.0, False
+
+    def compressions(self) -> np.ndarray:
+        d = self.data
+        return np.array([(self.obstacle_m if axle == "rear" else 0.0) - (d.site_xpos[tire][2] - d.site_xpos[deck][2])
+                         for tire, deck, _, _, _, axle in self.tires])
+
+    def rates(self) -> np.ndarray:
+        m, d, rates = self.model, self.data, []
+        for tire, deck, *_ in self.tires:
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, tire, self.velocity, 0)
+            up = self.velocity[5]
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, deck, self.velocity, 0)
+            rates.append(self.velocity[5] - up)
+        return np.array(rates)
+
+    def forces_N(self) -> np.ndarray:
+        """Each tire's force [N], compression positive (the released law, or two-sided before release)."""
+        compression, rate = self.compressions(), self.rates()
+        stiffness = np.array([t[3] for t in self.tires])
+        damping = np.array([t[4] for t in self.tires])
+        if self.two_sided:
+            return stiffness * compression + damping * rate
+        return released_tire_force(compression, rate, stiffness, damping, np.sign)
+
+    def apply(self) -> np.ndarray:
+        """The forces into qfrc_applied (the state's kinematics computed); returns them."""
+        d = self.data
+        d.qfrc_applied[:] = 0.0
+        forces = self.forces_N()
+        for (tire, deck, wheel_body, *_), body, force in zip(self.tires, self.deck_bodies, forces):
+            mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, force]), np.zeros(3), d.site_xpos[tire].copy(),
+                              wheel_body, d.qfrc_applied)
+            mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, -force]), np.zeros(3), d.site_xpos[deck].copy(),
+                              body, d.qfrc_applied)
+        return forces
+
+
+def _accelerations(m, d, tires: DeckTires) -> np.ndarray:
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    tires.apply()
+    mujoco.mj_forward(m, d)
+    return d.qacc.copy()
+
+
+def solve_static(m, d, tires: DeckTires) -> None:
+    with exact_constraint_solver(m):
+        _solve_static(m, d, tires)
+
+
+def _solve_static(m, d, tires: DeckTires) -> None:
+    """Newton on qacc(q) = 0 at zero velocity (the tires two-sided), finite-difference Jacobian, the step halved
+    while it does not reduce the residual (the chains' second-order kinematics bend the first steps)."""
+    d.qvel[:] = 0.0
+    residual = _accelerations(m, d, tires)
+    for _ in range(40):
+        base = d.qpos.copy()
+        jacobian = np.empty((m.nv, m.nv))
+        for j in range(m.nv):
+            d.qpos[:] = base
+            d.qpos[j] += FD_STEP
+            jacobian[:, j] = (_accelerations(m, d, tires) - residual) / FD_STEP
+        step = np.linalg.solve(jacobian, -residual)
+        for _ in range(30):
+            d.qpos[:] = base + step
+            trial = _accelerations(m, d, tires)
+            if np.linalg.norm(trial) < np.linalg.norm(residual):
+                break
+            step /= 2.0
+        residual = trial
+        if np.linalg.norm(step) < STATIC_TOLERANCE_M:
+            return
+    raise EngineError(ENGINE, 0.0, "the deck's static state on the obstacle not found in 40 Newton iterations")
+
+
+def _initial_pose(m, d, params, height_m: float) -> None:
+    v = params.vehicle
+    d.qpos[:] = 0.0
+    d.qpos[m.joint("rear_wheel_z").qposadr[0]] = height_m
+    d.qpos[m.joint("body_z").qposadr[0]] = height_m * v.front_axle_to_body_centre_m / v.axle_spacing_m
+    d.qpos[m.joint("body_pitch").qposadr[0]] = np.arcsin(height_m / v.axle_spacing_m)
+
+
+def simulate_deck_drop(params, height_m: float, settings: MujocoDeckSettings = MujocoDeckSettings()):
+    """Static state on the obstacle of height h, then the drop; the shared Response of the governing slab (every
+    slab's in `slabs`)."""
+    height_m = params.check_bump_height(height_m)
+    settings.check_inputs(params)
+    layout = chain_layout(params, settings.link_count)
+    m = mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, settings.step, settings.beam_damping, settings.solver))
+    d = mujoco.MjData(m)
+    tires = DeckTires(m, d, params, height_m)
+    _initial_pose(m, d, params, height_m)
+    solve_static(m, d, tires)
+    tires.release()
+    return _record(m, d, params, height_m, settings, layout, tires)
+
+
+def _record(m, d, params, height_m, settings, layout, tires):
+    deck = params.deck
+    midspan = layout.station(params.bridge.span_m / 2.0)
+    bodies = [m.body(link_name(i, midspan - 1)).id for i in range(deck.slab_count)]
+    hinges = [m.joint(f"s{i}_bend{midspan}").qposadr[0] for i in range(deck.slab_count)]
+    lengths = layout.lengths_m
+    per_radian = np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))
+    count = int(round(settings.duration_s / settings.output_step_s)) + 1
+    steps = int(round(settings.output_step_s / settings.step))
+    deflections, moments = np.empty((count, deck.slab_count)), np.empty((count, deck.slab_count))
+    forces, compressions = np.empty((4, count)), np.empty((4, count))
+    for k in range(count):
+        if k:
+            for _ in range(steps):
+                tires.apply()
+                mujoco.mj_step(m, d)
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_comPos(m, d)
+            if not np.all(np.isfinite(d.qpos)) or d.warning.number.any():
+                raise EngineError(ENGINE, d.time, "the deck's state became non-finite or MuJoCo warned (step?)")
+        deflections[k] = -d.xpos[bodies, 2]
+        moments[k] = per_radian * d.qpos[hinges]
+        forces[:, k], compressions[:, k] = tires.forces_N(), tires.compressions()
+    return deck_response(ENGINE + "_deck", params, height_m, np.arange(count) * settings.output_step_s, deflections,
+                         moments, forces, compressions, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__,
+                                                                  **asdict(settings), "step_used_s": settings.step})

@@ -1,0 +1,218 @@
+"""The MJCF document of the drop on a deck of slabs (models/deck.py): one chain of links per slab.
+
+Frame: x along the span from the pin, y across the deck (the deck's y, from its edge at slab 1), z up.
+- Each slab: a chain of links between common stations (mjcf.chain_layout: hinges at the axles and mid-span),
+  rooted at x = l by a bending hinge about y and a twist hinge about x; each later link by a bending hinge of
+  stiffness EI / dx and a twist hinge of GJ / dx (dx the mean of the two links). Link j carries m dx_j, the rotary
+  inertia m dx_j^3 / 12 (bending) and I_p dx_j (twist; about z too, where no joint turns it: MuJoCo's inertia
+  triangle). gravcomp: no self-weight. No slide: the chain's end at x = 0 is free along x (a pin there and a
+  roller slide at x = l would make its inextensible links' second-order shortening a stiff, nonlinear force).
+- Fork bearings: the height at x = 0 held (an equality on a fixed tendon, the height's linear expression in the
+  chain's angles); the twist at both ends through springs of the end links' outer halves, GJ / (dx / 2) (the
+  root's twist hinge at x = l, a fixed tendon on the first link's twist at x = 0): holding the end links rigidly
+  made the slabs 3 % too stiff in twist at 34 links (the twist span one link short).
+- Joints (every interior station): hinged, the two edges' heights equal, an equality on a fixed tendon of both
+  chains' angles (one row: the shear only; a `connect` of the edge points also holds their distance along x,
+  which the slabs' different bending changes at second order). A rigid joint is not modelled here.
+- Damping (beam_damping): mass-proportional, two vertical dampers per link to world anchors, at the link's
+  radius of gyration sqrt(I_p / m) either side of its axis, zeta omega_r m dx each (their sum 2 zeta omega_r m
+  dx on the deflection, 2 zeta omega_r I_p dx on the twist, as modal_deck); stiffness-proportional, hinge
+  damping 2 zeta k / omega_r on the hinges.
+- Vehicle: the girder model's half-car (wheels and body on vertical slides, pitch hinge, suspensions as spatial
+  tendons), each wheel carrying its two tire points at the wheel lines; the tires are forces applied in Python
+  (deck.py), not contacts.
+"""
+
+import math
+
+from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M, deck_wheel_points
+from .mjcf import CONNECT_TIMECONST_STEPS, DAMPER_ANCHOR_DEPTH_M, NEAR_HARD_IMPEDANCE, _n
+
+WHEEL_AXLE = {"front": "front_wheel", "rear": "rear_wheel"}
+
+
+def link_name(slab: int, link: int) -> str:
+    """Link j of slab i spans [x_j, x_(j+1)]; its frame sits at x_(j+1)."""
+    return f"s{slab}_link{link}"
+
+
+def _chain(params, layout, slab: int, beam_damping: str, extra: dict) -> str:
+    """The slab's nested links; extra: {link: more of its sites}."""
+    deck, b = params.deck, params.bridge
+    lengths, count = layout.lengths_m, len(layout.lengths_m)
+    bend = deck.slab_bending_stiffnesses_Nm2[slab] / (0.5 * (lengths[:-1] + lengths[1:]))
+    twist = deck.slab_torsional_stiffnesses_Nm2[slab] / (0.5 * (lengths[:-1] + lengths[1:]))
+    reference = deck.beam_frequency_rad_s(b.span_m)
+    ratio = b.damping_ratio if beam_damping == "stiffness_proportional" else 0.0
+    mass, polar = deck.slab_masses_kg_m[slab], deck.slab_polar_inertias_kg_m[slab]
+    gyration = math.sqrt(polar / mass)
+    parts = []
+    for j in reversed(range(count)):
+        if j == count - 1:
+            pos = f"{_n(layout.stations_m[-1])} {_n(deck.centres_y_m[slab])} 0"
+            end_twist = deck.slab_torsional_stiffnesses_Nm2[slab] / (0.5 * lengths[-1])  # the root link's outer half
+            joints = (f'<joint name="s{slab}_roller_hinge" type="hinge" axis="0 1 0"/>'
+                      f'<joint name="s{slab}_roller_twist" type="hinge" axis="1 0 0" stiffness="{_n(end_twist)}" '
+                      f'damping="{_n(2.0 * ratio * end_twist / reference)}"/>')
+        else:
+            pos = f"{_n(-lengths[j + 1])} 0 0"
+            k, t = bend[j], twist[j]
+            joints = (f'<joint name="s{slab}_bend{j + 1}" type="hinge" axis="0 1 0" stiffness="{_n(k)}" '
+                      f'damping="{_n(2.0 * ratio * k / reference)}"/>'
+                      f'<joint name="s{slab}_twist{j + 1}" type="hinge" axis="1 0 0" stiffness="{_n(t)}" '
+                      f'damping="{_n(2.0 * ratio * t / reference)}"/>')
+        dx = lengths[j]
+        rotary = mass * dx * dx**2 / 12.0
+        sites = "".join(f'<site name="s{slab}_damper{j}_{side}" pos="{_n(-dx / 2)} {_n(sign * gyration)} 0"/>'
+                        for side, sign in (("a", -1.0), ("b", 1.0)))
+        parts.append(f'<body name="{link_name(slab, j)}" pos="{pos}" gravcomp="1">{joints}'
+                     f'<inertial pos="{_n(-dx / 2.0)} 0 0" mass="{_n(mass * dx)}" '
+                     f'diaginertia="{_n(polar * dx)} {_n(rotary)} {_n(polar * dx)}"/>{sites}{extra.get(j, "")}')
+    return "\n".join(parts) + "</body>" * count
+
+
+def _dampers(params, layout) -> tuple[str, str]:
+    """(world anchors, spatial dampers) of the mass-proportional law."""
+    deck, b = params.deck, params.bridge
+    rate = b.damping_ratio * deck.beam_frequency_rad_s(b.span_m)
+    centres = 0.5 * (layout.stations_m[:-1] + layout.stations_m[1:])
+    anchors, tendons = [], []
+    for i in range(deck.slab_count):
+        gyration = math.sqrt(deck.slab_polar_inertias_kg_m[i] / deck.slab_masses_kg_m[i])
+        for j, (x, dx) in enumerate(zip(centres, layout.lengths_m)):
+            for side, sign in (("a", -1.0), ("b", 1.0)):
+                y = deck.centres_y_m[i] + sign * gyration
+                anchors.append(f'<site name="s{i}_damper{j}_{side}_anchor" pos="{_n(x)} {_n(y)} {_n(-DAMPER_ANCHOR_DEPTH_M)}"/>')
+                tendons.append(f'<spatial name="s{i}_damper{j}_{side}" damping="{_n(rate * deck.slab_masses_kg_m[i] * dx)}">'
+                               f'<site site="s{i}_damper{j}_{side}_anchor"/><site site="s{i}_damper{j}_{side}"/></spatial>')
+    return "".join(anchors), "\n    ".join(tendons)
+
+
+def _deck_sites(params, layout) -> dict[tuple[int, int], str]:
+    """{(slab, link): sites of the deck points under the wheels on that link}."""
+    deck = params.deck
+    items = {}
+    for wheel, (_, x, y) in deck_wheel_points(params).items():
+        slab = deck.slab_at(y)
+        link = layout.station(x) - 1
+        items[(slab, link)] = items.get((slab, link), "") + \
+            f'<site name="deck_{wheel}" pos="0 {_n(y - deck.centres_y_m[slab])} 0"/>'
+    return items
+
+
+def _vehicle(params) -> str:
+    v, deck = params.vehicle, params.deck
+    rear, front = params.rear_axle_x_m, params.front_axle_x_m
+    centre = deck.vehicle_centre_y_m
+    half = deck.track_width_m / 2.0
+
+    def wheel(axle, x, mass):
+        return (f'<body name="{axle}_wheel" pos="{_n(x)} {_n(centre)} {WHEEL_HEIGHT_M}">'
+                f'<joint name="{axle}_wheel_z" type="slide" axis="0 0 1"/>'
+                f'<inertial pos="0 0 0" mass="{_n(mass)}" diaginertia="1 1 1"/><site name="{axle}_wheel"/>'
+                f'<site name="tire_{axle}_left" pos="0 {_n(-half)} {-WHEEL_HEIGHT_M}"/>'
+                f'<site name="tire_{axle}_right" pos="0 {_n(half)} {-WHEEL_HEIGHT_M}"/></body>')
+
+    inertia = _n(v.body_pitch_inertia_kg_m2)
+    return (wheel("front", front, v.front_wheel_mass_kg) + wheel("rear", rear, v.rear_wheel_mass_kg)
+            + f'<body name="vehicle_body" pos="{_n(rear + v.rear_axle_to_body_centre_m)} {_n(centre)} {BODY_HEIGHT_M}">'
+            f'<joint name="body_z" type="slide" axis="0 0 1"/><joint name="body_pitch" type="hinge" axis="0 1 0"/>'
+            f'<inertial pos="0 0 0" mass="{_n(v.body_mass_kg)}" diaginertia="{inertia} {inertia} {inertia}"/>'
+            f'<site name="body_front" pos="{_n(v.front_axle_to_body_centre_m)} 0 0"/>'
+            f'<site name="body_rear" pos="{_n(-v.rear_axle_to_body_centre_m)} 0 0"/></body>')
+
+
+def _edge_terms(slab: int, station: int, offset_m: float, layout) -> list[tuple[str, float]]:
+    """(joint, coefficient) of the height of slab `slab`'s point at station j, offset_m across its axis, to first
+    order in the joint angles: every bending hinge between it and the root turns it by theta (x_k - x_j) (a turn
+    about +y raises the side toward x = 0), every twist hinge from station j to the root by offset theta."""
+    stations = layout.stations_m
+    last = len(stations) - 1
+    terms = [(f"s{slab}_bend{k}", stations[k] - stations[station]) for k in range(station + 1, last)]
+    terms.append((f"s{slab}_roller_hinge", stations[last] - stations[station]))
+    terms += [(f"s{slab}_twist{k}", offset_m) for k in range(max(station, 1), last)]  # station 0: link 0's far end
+    terms.append((f"s{slab}_roller_twist", offset_m))
+    return terms
+
+
+def _joint_tendons(params, layout) -> tuple[str, str]:
+    """(fixed tendons, their equalities): at every interior station the edge heights of neighbouring slabs
+    equal (a hinged joint's shear, linear in the angles: one row each)."""
+    deck = params.deck
+    tendons, equalities = [], []
+    for i in range(deck.slab_count - 1):
+        for j in range(1, len(layout.stations_m) - 1):
+            terms = _edge_terms(i, j, deck.slab_widths_m[i] / 2.0, layout)
+            terms += [(joint, -c) for joint, c in _edge_terms(i + 1, j, -deck.slab_widths_m[i + 1] / 2.0, layout)]
+            name = f"joint{i}_{j}"
+            tendons.append(f'<fixed name="{name}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
+                                                             for joint, c in terms) + "</fixed>")
+            equalities.append(f'<tendon tendon1="{name}" polycoef="0 0 0 0 0" SOFT/>')
+    return "\n    ".join(tendons), "\n    ".join(equalities)
+
+
+def _support_tendons(params, layout) -> tuple[str, str]:
+    """(fixed tendons, equalities) of the fork at x = 0: each slab's end held in height (an equality; along x it
+    is free, so the chain of inextensible links is not locked) and its twist by a spring of the first link's
+    outer half, GJ / (dx_0 / 2) (the interior hinges carry the rest of each link's twist flexibility, as the
+    root's own twist hinge does at x = l)."""
+    deck = params.deck
+    tendons, equalities = [], []
+    for i in range(deck.slab_count):
+        terms = _edge_terms(i, 0, 0.0, layout)
+        tendons.append(f'<fixed name="fork{i}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
+                                                         for joint, c in terms if c != 0.0) + "</fixed>")
+        equalities.append(f'<tendon tendon1="fork{i}" polycoef="0 0 0 0 0" SOFT/>')
+        twist = [joint for joint, _ in _edge_terms(i, 0, 1.0, layout) if "twist" in joint]
+        stiffness = deck.slab_torsional_stiffnesses_Nm2[i] / (0.5 * layout.lengths_m[0])
+        tendons.append(f'<fixed name="fork{i}_twist" stiffness="{_n(stiffness)}" springlength="0">'
+                       + "".join(f'<joint joint="{joint}" coef="1"/>' for joint in twist) + "</fixed>")
+    return "\n    ".join(tendons), "\n    ".join(equalities)
+
+
+def _equalities(params, layout, step_s: float, joints: str) -> str:
+    soft = f'solref="{_n(CONNECT_TIMECONST_STEPS * step_s)} 1" solimp="{NEAR_HARD_IMPEDANCE} {NEAR_HARD_IMPEDANCE} 0.001"'
+    return joints.replace("SOFT", soft)
+
+
+def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "PGS") -> str:
+    """The whole document (the tires are applied forces: deck.py); solver: MuJoCo's constraint solver of the
+    stepping (the static state takes Newton's)."""
+    sites = _deck_sites(params, layout)
+    chains = [_chain(params, layout, i, beam_damping, {link: text for (slab, link), text in sites.items() if slab == i})
+              for i in range(params.deck.slab_count)]
+    mass_dampers = beam_damping == "mass_proportional" and params.bridge.damping_ratio > 0
+    anchors, dampers = _dampers(params, layout) if mass_dampers else ("", "")
+    v = params.vehicle
+    suspension = BODY_HEIGHT_M - WHEEL_HEIGHT_M
+    springs = "\n    ".join(
+        f'<spatial name="{axle}_suspension" stiffness="{_n(k)}" damping="{_n(c)}" springlength="{_n(suspension)}">'
+        f'<site site="{axle}_wheel"/><site site="body_{axle}"/></spatial>'
+        for axle, k, c in (("front", v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m),
+                           ("rear", v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m)))
+    g = params.test.gravity_m_s2
+    joint_tendons, joint_equalities = _joint_tendons(params, layout)
+    fork_tendons, fork_equalities = _support_tendons(params, layout)
+    joint_tendons += "\n    " + fork_tendons
+    joint_equalities += "\n    " + fork_equalities
+    return f"""<mujoco model="vehicle bump test on a deck of slabs">
+  <compiler angle="radian"/>
+  <option timestep="{_n(step_s)}" integrator="Euler" solver="{solver}" gravity="0 0 {_n(-g)}">
+    <flag contact="disable"/>
+  </option>
+  <worldbody>
+    {"".join(chains)}
+    {anchors}
+    {_vehicle(params)}
+  </worldbody>
+  <equality>
+    {_equalities(params, layout, step_s, joint_equalities)}
+  </equality>
+  <tendon>
+    {springs}
+    {dampers}
+    {joint_tendons}
+  </tendon>
+</mujoco>
+"""
+
