@@ -155,7 +155,7 @@ def test_slab_study_report_quick(tmp_path, checked_layout):
     assert len(data["flags"]) == len(expected) and all(flag["phi_definition"] for flag in data["flags"])
     # the deck in 3D (a --quick run: modal_deck only, said so): phi_dyn = the loaded slab's peak over the deck-beam's
     deck = slab["deck"]
-    assert list(data["phi_dyn"]) == ["modal_deck"] and deck["not_run"] == ["exudyn_deck"]
+    assert list(data["phi_dyn"]) == ["modal_deck"] and deck["not_run"] == ["exudyn_deck", "mujoco_deck"]
     assert list(data["limit_heights_3d_m"]) == ["modal_deck"] and len(data["limit_heights_3d_m"]["modal_deck"]) == 3
     for case in slab["cases"]:
         result = deck["results"]["modal_deck"][case["name"]]
