@@ -19,7 +19,7 @@ from models.settings import EngineSettings, check_choice, check_positive
 
 from ..common import DECK_WHEELS, check_axles_inside_span, deck_response, released_tire_force
 from .bump import exact_constraint_solver
-from .deck_mjcf import WHEEL_AXLE, deck_mjcf, link_name
+from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, link_name
 from .mjcf import SOLVERS, chain_layout
 from .settings import ENGINE
 
@@ -92,6 +92,7 @@ class DeckTires:
         self.deck_bodies = [int(model.site_bodyid[deck]) for _, deck, *_ in self.tires]
         self.obstacle_m = height_m
         self.two_sided = True
+        self.damping = None  # the generalised damping matrix of the stepping (damping_matrix), none in the statics
         self.velocity = np.zeros(6)
 
     def release(self) -> None:
@@ -121,9 +122,10 @@ class DeckTires:
         return released_tire_force(compression, rate, stiffness, damping, np.sign)
 
     def apply(self) -> np.ndarray:
-        """The forces into qfrc_applied (the state's kinematics computed); returns them."""
+        """The tire forces and the beam's mass-proportional damping (`damping`, generalised) into qfrc_applied (the
+        state's kinematics computed); returns the tire forces."""
         d = self.data
-        d.qfrc_applied[:] = 0.0
+        d.qfrc_applied[:] = 0.0 if self.damping is None else -(self.damping @ d.qvel)
         forces = self.forces_N()
         for (tire, deck, wheel_body, *_), body, force in zip(self.tires, self.deck_bodies, forces):
             mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, force]), np.zeros(3), d.site_xpos[tire].copy(),
@@ -191,7 +193,21 @@ def simulate_deck_drop(params, height_m: float, settings: MujocoDeckSettings = M
     _initial_pose(m, d, params, height_m)
     solve_static(m, d, tires)
     tires.release()
+    if settings.beam_damping == "mass_proportional" and params.bridge.damping_ratio > 0:
+        tires.damping = damping_matrix(m, d, damper_sites(params, layout))
     return _record(m, d, params, height_m, settings, layout, tires)
+
+
+def damping_matrix(m, d, sites) -> np.ndarray:
+    """C = sum_s c_s j_s^T j_s [generalised], j_s the vertical row of site s's Jacobian at the static state: the
+    grounded vertical dampers of deck_mjcf.damper_sites (small rotations: C constant; explicit in the stepping,
+    2 zeta omega_r dt ~ 1e-3)."""
+    damping = np.zeros((m.nv, m.nv))
+    rows = np.zeros((3, m.nv))
+    for name, c in sites:
+        mujoco.mj_jacSite(m, d, rows, None, m.site(name).id)
+        damping += c * np.outer(rows[2], rows[2])
+    return damping
 
 
 def _record(m, d, params, height_m, settings, layout, tires):

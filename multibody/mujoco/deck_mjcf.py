@@ -14,9 +14,10 @@ Frame: x along the span from the pin, y across the deck (the deck's y, from its 
 - Joints (every interior station): hinged, the two edges' heights equal, an equality on a fixed tendon of both
   chains' angles (one row: the shear only; a `connect` of the edge points also holds their distance along x,
   which the slabs' different bending changes at second order). A rigid joint is not modelled here.
-- Damping (beam_damping): mass-proportional, two vertical dampers per link to world anchors, at the link's
-  radius of gyration sqrt(I_p / m) either side of its axis, zeta omega_r m dx each (their sum 2 zeta omega_r m
-  dx on the deflection, 2 zeta omega_r I_p dx on the twist, as modal_deck); stiffness-proportional, hinge
+- Damping (beam_damping): mass-proportional, two vertical dampers per link, grounded, at the link's radius of
+  gyration sqrt(I_p / m) either side of its axis, zeta omega_r m dx each (their sum 2 zeta omega_r m dx on the
+  deflection, 2 zeta omega_r I_p dx on the twist, as modal_deck): sites here, applied by deck.py as one
+  generalised damping matrix (as 200 spatial tendons they cost 40 % of a step); stiffness-proportional, hinge
   damping 2 zeta k / omega_r on the hinges.
 - Vehicle: the girder model's half-car (wheels and body on vertical slides, pitch hinge, suspensions as spatial
   tendons), each wheel carrying its two tire points at the wheel lines; the tires are forces applied in Python
@@ -26,7 +27,7 @@ Frame: x along the span from the pin, y across the deck (the deck's y, from its 
 import math
 
 from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M, deck_wheel_points
-from .mjcf import CONNECT_TIMECONST_STEPS, DAMPER_ANCHOR_DEPTH_M, NEAR_HARD_IMPEDANCE, _n
+from .mjcf import CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n
 
 WHEEL_AXLE = {"front": "front_wheel", "rear": "rear_wheel"}
 
@@ -71,21 +72,13 @@ def _chain(params, layout, slab: int, beam_damping: str, extra: dict) -> str:
     return "\n".join(parts) + "</body>" * count
 
 
-def _dampers(params, layout) -> tuple[str, str]:
-    """(world anchors, spatial dampers) of the mass-proportional law."""
+def damper_sites(params, layout) -> list[tuple[str, float]]:
+    """[(site, damping [N s/m])] of the mass-proportional law: per link the two sites at its radius of gyration,
+    zeta omega_r m dx each (deck.py applies them as one generalised damping matrix)."""
     deck, b = params.deck, params.bridge
     rate = b.damping_ratio * deck.beam_frequency_rad_s(b.span_m)
-    centres = 0.5 * (layout.stations_m[:-1] + layout.stations_m[1:])
-    anchors, tendons = [], []
-    for i in range(deck.slab_count):
-        gyration = math.sqrt(deck.slab_polar_inertias_kg_m[i] / deck.slab_masses_kg_m[i])
-        for j, (x, dx) in enumerate(zip(centres, layout.lengths_m)):
-            for side, sign in (("a", -1.0), ("b", 1.0)):
-                y = deck.centres_y_m[i] + sign * gyration
-                anchors.append(f'<site name="s{i}_damper{j}_{side}_anchor" pos="{_n(x)} {_n(y)} {_n(-DAMPER_ANCHOR_DEPTH_M)}"/>')
-                tendons.append(f'<spatial name="s{i}_damper{j}_{side}" damping="{_n(rate * deck.slab_masses_kg_m[i] * dx)}">'
-                               f'<site site="s{i}_damper{j}_{side}_anchor"/><site site="s{i}_damper{j}_{side}"/></spatial>')
-    return "".join(anchors), "\n    ".join(tendons)
+    return [(f"s{i}_damper{j}_{side}", rate * deck.slab_masses_kg_m[i] * dx)
+            for i in range(deck.slab_count) for j, dx in enumerate(layout.lengths_m) for side in ("a", "b")]
 
 
 def _deck_sites(params, layout) -> dict[tuple[int, int], str]:
@@ -181,8 +174,6 @@ def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "P
     sites = _deck_sites(params, layout)
     chains = [_chain(params, layout, i, beam_damping, {link: text for (slab, link), text in sites.items() if slab == i})
               for i in range(params.deck.slab_count)]
-    mass_dampers = beam_damping == "mass_proportional" and params.bridge.damping_ratio > 0
-    anchors, dampers = _dampers(params, layout) if mass_dampers else ("", "")
     v = params.vehicle
     suspension = BODY_HEIGHT_M - WHEEL_HEIGHT_M
     springs = "\n    ".join(
@@ -202,7 +193,6 @@ def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "P
   </option>
   <worldbody>
     {"".join(chains)}
-    {anchors}
     {_vehicle(params)}
   </worldbody>
   <equality>
@@ -210,7 +200,6 @@ def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "P
   </equality>
   <tendon>
     {springs}
-    {dampers}
     {joint_tendons}
   </tendon>
 </mujoco>
