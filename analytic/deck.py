@@ -29,10 +29,10 @@ from models.response import Response
 from models.settings import BEAM_DAMPING, ModelSettings, check_choice, check_positive
 
 from .deck_modes import deck_modes, static_slab_response
-from .half_car import FRONT_WHEEL, REAR_WHEEL, VEHICLE_DOFS, masses, suspensions
-from .outputs import AffineRows, stack
+from .half_car import FRONT_WHEEL, REAR_WHEEL, VEHICLE_DOFS, masses, suspension_matrices
+from .outputs import AffineRows, monitor_rows, stack, tire_force
 from .peaks import refined_maximum
-from .phases import integrate
+from .phases import contact_status, integrate
 from .solvers import ExactSolver
 from .stages import obstacle_state
 from .system import CoupledSystem, Spring
@@ -83,6 +83,7 @@ class DeckModel:
         self.modes = deck_modes(self.deck, params.bridge.span_m, settings.harmonic_count)
         self.wheel_points = self._wheel_points()
         self.system = self._system()
+        self.monitors = monitor_rows(self.system, WHEELS)
         self._slab_terms, self._flexibility = self._slab_output_terms()
         self._rows, self._solvers = {}, {}
 
@@ -106,10 +107,8 @@ class DeckModel:
             b[VEHICLE_DOFS:] = -self.modes.point_values(self.deck, x, y)
             tires.append(Spring(k / 2.0, c / 2.0, b, load / 2.0))
         stiffness, damping = np.zeros((size, size)), np.zeros((size, size))
-        for b, k, c in suspensions(v):
-            row = np.concatenate([b, np.zeros(count)])
-            stiffness += k * np.outer(row, row)
-            damping += c * np.outer(row, row)
+        vehicle = slice(0, VEHICLE_DOFS)
+        stiffness[vehicle, vehicle], damping[vehicle, vehicle] = suspension_matrices(v)
         for tire in tires:
             stiffness += tire.stiffness_N_m * np.outer(tire.compression, tire.compression)
             damping += tire.damping_N_s_m * np.outer(tire.compression, tire.compression)
@@ -144,29 +143,14 @@ class DeckModel:
     def rows_for(self, in_contact) -> AffineRows:
         """The monitors, then the outputs (`_outputs`) in a contact configuration, kept per configuration."""
         if in_contact not in self._rows:
-            self._rows[in_contact] = stack(self._monitors(), self._outputs(in_contact))
+            self._rows[in_contact] = stack(self.monitors, self._outputs(in_contact))
         return self._rows[in_contact]
-
-    def _monitors(self) -> AffineRows:
-        n = self.system.size
-        tires = self.system.tires
-        rows = [np.concatenate([t.compression, np.zeros(n)]) for t in tires]
-        rows += [np.concatenate([t.stiffness_N_m * t.compression, t.damping_N_s_m * t.compression]) for t in tires]
-        offsets = [t.static_compression_m for t in tires] + [t.static_load_N for t in tires]
-        names = tuple(f"{w}_compression" for w in WHEELS) + tuple(f"{w}_linear_force" for w in WHEELS)
-        return AffineRows(names, np.vstack(rows), np.array(offsets))
 
     def _outputs(self, in_contact) -> AffineRows:
         """Slab deflections, slab moments (mode acceleration: static series x the tire forces + the modes'
         part beyond their static response), wheel forces, wheel compressions."""
         n = self.system.size
-        forces = []
-        for tire, touching in zip(self.system.tires, in_contact):
-            if touching:
-                forces.append((np.concatenate([tire.stiffness_N_m * tire.compression,
-                                               tire.damping_N_s_m * tire.compression]), tire.static_load_N))
-            else:
-                forces.append((np.zeros(2 * n), 0.0))
+        forces = [tire_force(tire, touching, n) for tire, touching in zip(self.system.tires, in_contact)]
         force_rows = np.array([r for r, _ in forces])
         force_offsets = np.array([o for _, o in forces])
         static_loads = np.array([t.static_load_N for t in self.system.tires])
@@ -203,9 +187,8 @@ class DeckModel:
         """The piecewise-exact solution of the drop from h (every wheel compression-only)."""
         height_m = self.params.check_bump_height(height_m)
         state = obstacle_state(self.system, height_m, self.system.tires[2:])
-        values = self._monitors().rows @ state + self._monitors().offsets
-        count = len(WHEELS)
-        in_contact = tuple(bool(c) for c in (values[:count] > 0) & (values[count:] > 0))
+        values = self.monitors.rows @ state + self.monitors.offsets
+        in_contact = tuple(bool(c) for c in contact_status(values[:, None], len(WHEELS))[:, 0])
         return integrate(self.solver_for, self.rows_for, state, in_contact, self.settings.times_s,
                          switching=WHEELS, max_changes=10**9, tires=WHEELS)
 

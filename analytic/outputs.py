@@ -58,7 +58,7 @@ def section_rows(params, system: CoupledSystem, x_m: float, in_contact: tuple[bo
     n, count = system.size, system.mode_count
     shapes = _girder_row(n, mode_shapes(x_m, b.span_m, count))
     curvatures = _girder_row(n, b.bending_stiffness_Nm2 * mode_curvature_factors(x_m, b.span_m, count))
-    forces = [_tire_force(tire, touching, n) for tire, touching in zip(system.tires, in_contact)]
+    forces = [tire_force(tire, touching, n) for tire, touching in zip(system.tires, in_contact)]
     positions = (params.front_axle_x_m, params.rear_axle_x_m)
     influence = {
         "deflection": [float(point_load_deflection_m(x_m, xi, phi, b.span_m, b.bending_stiffness_Nm2)) for xi in positions],
@@ -88,8 +88,10 @@ def acceleration_rows(params, system: CoupledSystem, x_m: float, configuration) 
     return AffineRows(("acceleration",), rows[None, :], np.array([shape @ configuration.forcing[n:]]))
 
 
-def monitor_rows(system: CoupledSystem) -> AffineRows:
-    """Tire compressions and linear forces W + k b.u + c b.u' (the same in every configuration).
+def monitor_rows(system: CoupledSystem, tire_names=None) -> AffineRows:
+    """Tire compressions and linear forces W + k b.u + c b.u' (the same in every configuration): every tire's
+    compression, then every tire's linear force, named MONITOR_NAMES for the girder's two tires or
+    "<name>_compression", "<name>_linear_force" by tire_names (the deck's wheels).
 
     A tire is in contact while both are positive (the compression-only law).
     """
@@ -97,7 +99,9 @@ def monitor_rows(system: CoupledSystem) -> AffineRows:
     rows = [np.concatenate([t.compression, np.zeros(n)]) for t in system.tires]
     rows += [np.concatenate([t.stiffness_N_m * t.compression, t.damping_N_s_m * t.compression]) for t in system.tires]
     offsets = [t.static_compression_m for t in system.tires] + [t.static_load_N for t in system.tires]
-    return AffineRows(MONITOR_NAMES, np.vstack(rows), np.array(offsets))
+    names = MONITOR_NAMES if tire_names is None else \
+        tuple(f"{w}_compression" for w in tire_names) + tuple(f"{w}_linear_force" for w in tire_names)
+    return AffineRows(names, np.vstack(rows), np.array(offsets))
 
 
 def _girder_row(size: int, values: np.ndarray) -> np.ndarray:
@@ -106,7 +110,7 @@ def _girder_row(size: int, values: np.ndarray) -> np.ndarray:
     return row
 
 
-def _tire_force(tire, touching: bool, size: int) -> tuple[np.ndarray, float]:
+def tire_force(tire, touching: bool, size: int) -> tuple[np.ndarray, float]:
     """(row, offset) of a tire's force: W + k b.u + c b.u' in contact, 0 out of it."""
     if not touching:
         return np.zeros(2 * size), 0.0
