@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.contact import contact_events
-from models.deck import SlabHistories
+from models.deck import DECK_WHEELS, SlabHistories, axle_histories, wheel_points
 from models.response import Response
 from models.settings import BEAM_DAMPING, ModelSettings, check_choice, check_positive
 
@@ -36,9 +36,6 @@ from .phases import contact_status, integrate
 from .solvers import ExactSolver
 from .stages import obstacle_state
 from .system import CoupledSystem, Spring
-
-WHEELS = ("front_left", "front_right", "rear_left", "rear_right")  # left: the wheel line nearer slab 1
-AXLE_OF_WHEEL = ("front", "front", "rear", "rear")
 
 
 @dataclass(frozen=True)
@@ -81,17 +78,12 @@ class DeckModel:
         self.params, self.deck, self.settings = params, params.deck, settings
         self.midspan_m = params.bridge.span_m / 2.0
         self.modes = deck_modes(self.deck, params.bridge.span_m, settings.harmonic_count)
-        self.wheel_points = self._wheel_points()
+        points = wheel_points(params).values()  # in the order of DECK_WHEELS
+        self.axles, self.wheel_points = [axle for axle, _, _ in points], [(x, y) for _, x, y in points]
         self.system = self._system()
-        self.monitors = monitor_rows(self.system, WHEELS)
+        self.monitors = monitor_rows(self.system, DECK_WHEELS)
         self._slab_terms, self._flexibility = self._slab_output_terms()
         self._rows, self._solvers = {}, {}
-
-    def _wheel_points(self) -> list[tuple[float, float]]:
-        """(x, y) of each of WHEELS at rest."""
-        left, right = self.deck.wheel_lines_y_m
-        front, rear = self.params.front_axle_x_m, self.params.rear_axle_x_m
-        return [(front, left), (front, right), (rear, left), (rear, right)]
 
     def _system(self) -> CoupledSystem:
         v, count = self.params.vehicle, self.modes.count
@@ -100,7 +92,7 @@ class DeckModel:
         axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, front_load),
                 "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, rear_load)}
         tires = []
-        for (x, y), name in zip(self.wheel_points, AXLE_OF_WHEEL):
+        for (x, y), name in zip(self.wheel_points, self.axles):
             wheel, k, c, load = axle[name]
             b = np.zeros(size)
             b[wheel] = 1.0
@@ -167,7 +159,7 @@ class DeckModel:
         offsets += [force_offsets, np.array([t.static_compression_m for t in self.system.tires])]
         slabs = range(1, self.deck.slab_count + 1)
         names = tuple(f"slab{i}_deflection" for i in slabs) + tuple(f"slab{i}_moment" for i in slabs) + \
-            tuple(f"{w}_force" for w in WHEELS) + tuple(f"{w}_compression" for w in WHEELS)
+            tuple(f"{w}_force" for w in DECK_WHEELS) + tuple(f"{w}_compression" for w in DECK_WHEELS)
         return AffineRows(names, np.vstack(blocks), np.concatenate(offsets))
 
     def solver_for(self, in_contact) -> ExactSolver:
@@ -188,9 +180,9 @@ class DeckModel:
         height_m = self.params.check_bump_height(height_m)
         state = obstacle_state(self.system, height_m, self.system.tires[2:])
         values = self.monitors.rows @ state + self.monitors.offsets
-        in_contact = tuple(bool(c) for c in contact_status(values[:, None], len(WHEELS))[:, 0])
+        in_contact = tuple(bool(c) for c in contact_status(values[:, None], len(DECK_WHEELS))[:, 0])
         return integrate(self.solver_for, self.rows_for, state, in_contact, self.settings.times_s,
-                         switching=WHEELS, max_changes=10**9, tires=WHEELS)
+                         switching=DECK_WHEELS, max_changes=10**9, tires=DECK_WHEELS)
 
     def run(self, height_m: float) -> Response:
         """The shared Response for the governing slab (the largest peak mid-span moment), with every slab's
@@ -201,21 +193,19 @@ class DeckModel:
         n = self.deck.slab_count
         deflections, moments = values[:n], values[n:2 * n]
         wheel_forces, wheel_compressions = values[2 * n:2 * n + 4], values[2 * n + 4:2 * n + 8]
-        peak_moments = np.array([self._peak(solution, n + i, moments[i]) for i in range(n)])
-        peak_deflections = np.array([self._peak(solution, i, deflections[i]) for i in range(n)])
-        governing = int(np.argmax(peak_moments))
-        forces = {"front": wheel_forces[0] + wheel_forces[1], "rear": wheel_forces[2] + wheel_forces[3]}
-        compressions = {"front": wheel_compressions[:2].mean(axis=0), "rear": wheel_compressions[2:].mean(axis=0)}
-        slabs = SlabHistories(deflections.T, moments.T, tuple(peak_deflections), tuple(peak_moments), governing,
-                              tuple(float(f) for f in np.max(wheel_forces, axis=1)))
+        slabs = SlabHistories.of(deflections.T, moments.T, wheel_forces,
+                                 [self._peak(solution, i, deflections[i]) for i in range(n)],
+                                 [self._peak(solution, n + i, moments[i]) for i in range(n)])
+        governing = slabs.governing
+        forces, compressions = axle_histories(wheel_forces, wheel_compressions)
         return Response(
             model="modal_deck", height_m=float(height_m), time_s=times,
             midspan_deflection_m=deflections[governing], midspan_moment_Nm=moments[governing],
             front_tire_force_N=forces["front"], rear_tire_force_N=forces["rear"],
             front_tire_compression_m=compressions["front"], rear_tire_compression_m=compressions["rear"],
             contact=contact_events(self.params, times, forces, compressions),
-            peak_midspan_deflection_m=float(peak_deflections[governing]),
-            peak_midspan_moment_Nm=float(peak_moments[governing]),
+            peak_midspan_deflection_m=slabs.peak_deflections_m[governing],
+            peak_midspan_moment_Nm=slabs.peak_moments_Nm[governing],
             settings={"model": "modal_deck", "harmonic_count": self.settings.harmonic_count,
                       "mode_count": self.modes.count, "output_step_s": self.settings.output_step_s,
                       "duration_s": self.settings.duration_s, "beam_damping": self.settings.beam_damping,
@@ -227,7 +217,7 @@ class DeckModel:
 
     def _peak(self, solution, row: int, samples) -> float:
         """The largest value of output row `row` (after the monitors), refined between samples (exact there)."""
-        monitors = 2 * len(WHEELS)
+        monitors = 2 * len(DECK_WHEELS)
 
         def signal(t):
             return solution.outputs(self.rows_for, t)[monitors + row]

@@ -13,9 +13,12 @@ cross-section then moves as one rigid line).
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import ParameterError
 
 JOINTS = ("hinged", "rigid")
+DECK_WHEELS = ("front_left", "front_right", "rear_left", "rear_right")  # left: the wheel line nearer slab 1
 SLAB_KEYS = ("slab_widths_m", "slab_bending_stiffnesses_Nm2", "slab_torsional_stiffnesses_Nm2",
              "slab_masses_kg_m", "slab_polar_inertias_kg_m")
 
@@ -102,18 +105,45 @@ class Deck:
         return float(sum(self.slab_masses_kg_m))
 
 
+def wheel_points(params) -> dict:
+    """{wheel of DECK_WHEELS: (axle, x [m], y across the deck [m])} of the vehicle standing on params.deck's wheel
+    lines (rigid in roll: an axle's two tires on its wheel lines)."""
+    left, right = params.deck.wheel_lines_y_m
+    front, rear = params.front_axle_x_m, params.rear_axle_x_m
+    return {"front_left": ("front", front, left), "front_right": ("front", front, right),
+            "rear_left": ("rear", rear, left), "rear_right": ("rear", rear, right)}
+
+
+def axle_histories(wheel_forces_N, wheel_compressions_m) -> tuple[dict, dict]:
+    """({axle: force}, {axle: compression}) of the shared Response from DECK_WHEELS' histories (wheel, time): an
+    axle's force the sum of its two tires', its compression their mean."""
+    forces, compressions = np.asarray(wheel_forces_N, float), np.asarray(wheel_compressions_m, float)
+    return ({"front": forces[0] + forces[1], "rear": forces[2] + forces[3]},
+            {"front": compressions[:2].mean(axis=0), "rear": compressions[2:].mean(axis=0)})
+
+
 @dataclass(frozen=True)
 class SlabHistories:
     """A deck model's mid-span outputs of every slab: deflection [m, down] and sagging moment [N m], arrays
     (time, slab); their peaks (refined where the model can); the governing slab (0-based: the largest peak
     moment); each wheel's peak force [N] (front left, front right, rear left, rear right)."""
 
-    deflection_m: "object"
-    moment_Nm: "object"
+    deflection_m: np.ndarray
+    moment_Nm: np.ndarray
     peak_deflections_m: tuple[float, ...]
     peak_moments_Nm: tuple[float, ...]
     governing: int
     peak_wheel_forces_N: tuple[float, ...]
+
+    @classmethod
+    def of(cls, deflection_m, moment_Nm, wheel_forces_N, peak_deflections_m=None, peak_moments_Nm=None):
+        """From the histories (time, slab) and the wheels' forces (wheel, time); the peaks the samples' maxima
+        unless given (refined); the governing slab the one of the largest peak moment."""
+        deflection, moment = np.asarray(deflection_m, float), np.asarray(moment_Nm, float)
+        deflections = deflection.max(axis=0) if peak_deflections_m is None else np.asarray(peak_deflections_m)
+        moments = moment.max(axis=0) if peak_moments_Nm is None else np.asarray(peak_moments_Nm)
+        return cls(deflection, moment, tuple(float(v) for v in deflections), tuple(float(v) for v in moments),
+                   int(np.argmax(moments)), tuple(float(f) for f in np.max(wheel_forces_N, axis=1)))
 
     def columns(self) -> dict:
         """{"slab{i}_midspan_deflection_m": samples, "slab{i}_midspan_moment_Nm": samples} (1-based i)."""

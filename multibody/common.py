@@ -21,6 +21,7 @@ Shared settings, with one meaning in both engines:
 import numpy as np
 
 from models.contact import contact_events
+from models.deck import SlabHistories, axle_histories
 from models.errors import EngineError
 from models.response import HISTORIES, Response
 
@@ -77,10 +78,10 @@ def stations_with_nodes_at(span_m: float, element_count: int, required_x_m) -> n
 
 
 def engine_response(engine: str, params, height_m: float, histories: dict, settings: dict,
-                    model: str | None = None, attached=(), sensors=None, span=None) -> Response:
+                    model: str | None = None, attached=(), sensors=None, span=None, slabs=None) -> Response:
     """A Response from sampled histories {"time_s": .., and each of HISTORIES}; peaks are the samples' maxima.
 
-    attached: tires that cannot separate (a two-sided front tire). A non-finite sample
+    attached: tires that cannot separate (a two-sided front tire); slabs: a deck model's SlabHistories. A non-finite sample
     is an EngineError, never a number.
     """
     columns = {name: np.asarray(histories[name], float) for name in ("time_s", *HISTORIES)}
@@ -106,6 +107,7 @@ def engine_response(engine: str, params, height_m: float, histories: dict, setti
         settings=settings,
         sensors=sensors,
         span=span,
+        slabs=slabs,
     )
 
 
@@ -114,39 +116,20 @@ def attached_tires(front_tire: str) -> tuple[str, ...]:
     return ("front",) if front_tire == "two_sided" else ()
 
 
-DECK_WHEELS = ("front_left", "front_right", "rear_left", "rear_right")  # left: the wheel line nearer slab 1
-
-
-def deck_wheel_points(params) -> dict:
-    """{wheel: (axle, x [m], y across the deck [m])} of the vehicle standing on params.deck's wheel lines."""
-    left, right = params.deck.wheel_lines_y_m
-    front, rear = params.front_axle_x_m, params.rear_axle_x_m
-    return {"front_left": ("front", front, left), "front_right": ("front", front, right),
-            "rear_left": ("rear", rear, left), "rear_right": ("rear", rear, right)}
-
-
 def deck_response(model: str, params, height_m: float, time_s, deflections_m, moments_Nm, wheel_forces_N,
                   wheel_compressions_m, settings: dict) -> Response:
     """The shared Response of a deck model from every slab's mid-span histories (time, slab) and each of
-    DECK_WHEELS' force and compression (wheel, time): the governing slab's (the largest peak moment) as the
-    mid-span histories, each axle's two tires summed (force) and averaged (compression), every slab in `slabs`."""
-    from dataclasses import replace
-
-    from models.deck import SlabHistories
-
-    deflections, moments = np.asarray(deflections_m, float), np.asarray(moments_Nm, float)
-    forces, compressions = np.asarray(wheel_forces_N, float), np.asarray(wheel_compressions_m, float)
-    for name, values in (("slab deflections", deflections), ("slab moments", moments), ("wheel forces", forces)):
+    models.deck.DECK_WHEELS' force and compression (wheel, time): the governing slab's (the largest peak moment)
+    as the mid-span histories, each axle's two tires summed (force) and averaged (compression) (models.deck.
+    axle_histories), every slab in `slabs`."""
+    for name, values in (("slab deflections", deflections_m), ("slab moments", moments_Nm),
+                         ("wheel forces", wheel_forces_N)):
         if not np.all(np.isfinite(values)):
             raise EngineError(model, 0.0, f"non-finite {name} (a failed or unstable solve)")
-    peaks = moments.max(axis=0)
-    governing = int(np.argmax(peaks))
-    histories = {"time_s": time_s, "midspan_deflection_m": deflections[:, governing],
-                 "midspan_moment_Nm": moments[:, governing],
-                 "front_tire_force_N": forces[0] + forces[1], "rear_tire_force_N": forces[2] + forces[3],
-                 "front_tire_compression_m": compressions[:2].mean(axis=0),
-                 "rear_tire_compression_m": compressions[2:].mean(axis=0)}
-    response = engine_response(model, params, height_m, histories, settings)
-    slabs = SlabHistories(deflections, moments, tuple(deflections.max(axis=0)), tuple(peaks), governing,
-                          tuple(forces.max(axis=1)))
-    return replace(response, slabs=slabs)
+    slabs = SlabHistories.of(deflections_m, moments_Nm, wheel_forces_N)
+    forces, compressions = axle_histories(wheel_forces_N, wheel_compressions_m)
+    histories = {"time_s": time_s, "midspan_deflection_m": slabs.deflection_m[:, slabs.governing],
+                 "midspan_moment_Nm": slabs.moment_Nm[:, slabs.governing],
+                 "front_tire_force_N": forces["front"], "rear_tire_force_N": forces["rear"],
+                 "front_tire_compression_m": compressions["front"], "rear_tire_compression_m": compressions["rear"]}
+    return engine_response(model, params, height_m, histories, settings, slabs=slabs)

@@ -35,7 +35,9 @@ from exudyn.itemInterface import (
     ObjectConnectorCoordinateSpringDamper, ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
 )
 
-from ..common import check_axles_inside_span, deck_response, deck_wheel_points, stations_with_nodes_at
+from models.deck import wheel_points
+
+from ..common import check_axles_inside_span, deck_response, stations_with_nodes_at
 from .model import (
     ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, static_then_drop, stored_data,
 )
@@ -192,7 +194,7 @@ def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = E
     stations, slabs = build_deck(mbs, params, settings, [params.rear_axle_x_m, params.front_axle_x_m, midspan])
     _check_midspan_stencil(stations, midspan)
     deck_markers = {"front": {}, "rear": {}}
-    for name, (axle, x, y) in deck_wheel_points(params).items():
+    for name, (axle, x, y) in wheel_points(params).items():
         slab = slabs[params.deck.slab_at(y)]
         element, local = slab.element_end(stations, x)
         deck_markers[axle][name] = mbs.AddMarker(MarkerBodyPosition(bodyNumber=element,

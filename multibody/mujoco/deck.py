@@ -17,7 +17,9 @@ import numpy as np
 from models.errors import EngineError
 from models.settings import EngineSettings, check_choice, check_positive
 
-from ..common import DECK_WHEELS, check_axles_inside_span, deck_response, released_tire_force
+from models.deck import DECK_WHEELS
+
+from ..common import check_axles_inside_span, deck_response, released_tire_force
 from .bump import exact_constraint_solver
 from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, link_name
 from .mjcf import SOLVERS, chain_layout

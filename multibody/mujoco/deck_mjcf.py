@@ -26,7 +26,9 @@ Frame: x along the span from the pin, y across the deck (the deck's y, from its 
 
 import math
 
-from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M, deck_wheel_points
+from models.deck import wheel_points
+
+from ..common import BODY_HEIGHT_M, WHEEL_HEIGHT_M
 from .mjcf import CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n
 
 WHEEL_AXLE = {"front": "front_wheel", "rear": "rear_wheel"}
@@ -85,7 +87,7 @@ def _deck_sites(params, layout) -> dict[tuple[int, int], str]:
     """{(slab, link): sites of the deck points under the wheels on that link}."""
     deck = params.deck
     items = {}
-    for wheel, (_, x, y) in deck_wheel_points(params).items():
+    for wheel, (_, x, y) in wheel_points(params).items():
         slab = deck.slab_at(y)
         link = layout.station(x) - 1
         items[(slab, link)] = items.get((slab, link), "") + \
