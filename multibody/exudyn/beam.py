@@ -124,7 +124,9 @@ def build_beam(mbs, params, settings, required_x_m) -> ExudynBeam:
     beam = ExudynBeam(mbs, stations, nodes, elements, b.bending_stiffness_Nm2, _ground_markers(mbs))
     _add_supports(mbs, beam)
     if settings.beam_damping == "mass_proportional" and b.damping_ratio > 0:
-        _add_grounded_dashpots(mbs, beam, 2.0 * b.damping_ratio * b.natural_frequency_rad_s(1) * mass)
+        # Eq. 1's C dy/dt on the vertical coordinate
+        add_grounded_dashpots(mbs, beam.ground[1], beam.nodes, stations, 1,
+                              2.0 * b.damping_ratio * b.natural_frequency_rad_s(1) * mass)
     return beam
 
 
@@ -140,12 +142,13 @@ def _add_supports(mbs, beam: ExudynBeam) -> None:
         mbs.AddObject(CoordinateConstraint(markerNumbers=[beam.ground[axis], marker]))
 
 
-def _add_grounded_dashpots(mbs, beam: ExudynBeam, damping_per_length: float) -> None:
-    """Eq. 1's C dy/dt lumped at the nodes: damping_per_length [N s/m^2] times tributary length."""
-    lengths = np.diff(beam.stations_m)
+def add_grounded_dashpots(mbs, ground_marker, nodes, stations_m, coordinate: int, damping_per_length: float) -> None:
+    """A distributed grounded damper lumped at the nodes: on each node's `coordinate`, damping_per_length
+    [N s/m^2, or N m s/m for a rotation] times its tributary length (half of each element it joins)."""
+    lengths = np.diff(stations_m)
     tributary = np.concatenate([[0.0], lengths]) / 2 + np.concatenate([lengths, [0.0]]) / 2
-    for node, length in zip(beam.nodes, tributary):
-        marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=1))
+    for node, length in zip(nodes, tributary):
+        marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
         mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-            markerNumbers=[beam.ground[1], marker], stiffness=0.0, damping=damping_per_length * length,
+            markerNumbers=[ground_marker, marker], stiffness=0.0, damping=damping_per_length * length,
         ))

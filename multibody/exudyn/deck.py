@@ -32,12 +32,13 @@ import numpy as np
 from exudyn.itemInterface import (
     CoordinateConstraint, CoordinateVectorConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
     MarkerNodeCoordinates, MarkerNodeRigid, NodePointGround, NodeRigidBodyRotVecLG, ObjectBeamGeometricallyExact,
-    ObjectConnectorCoordinateSpringDamper, ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
+    ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
 )
 
 from models.deck import wheel_points
 
 from ..common import check_axles_inside_span, deck_response, stations_with_nodes_at
+from .beam import add_grounded_dashpots
 from .model import (
     ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, static_then_drop, stored_data,
 )
@@ -118,8 +119,9 @@ def build_deck(mbs, params, settings: ExudynSettings, required_x_m) -> tuple[np.
             lateral = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=2))
             mbs.AddObject(CoordinateConstraint(markerNumbers=[held[2], lateral]))
         if settings.beam_damping == "mass_proportional" and b.damping_ratio > 0:
-            _add_dashpots(mbs, held[1], nodes, stations, 2.0 * b.damping_ratio * reference,
-                          deck.slab_masses_kg_m[i], deck.slab_polar_inertias_kg_m[i])
+            rate = 2.0 * b.damping_ratio * reference  # on the deflection (m) and the twist (I_p)
+            add_grounded_dashpots(mbs, held[1], nodes, stations, 1, rate * deck.slab_masses_kg_m[i])
+            add_grounded_dashpots(mbs, held[1], nodes, stations, 3, rate * deck.slab_polar_inertias_kg_m[i])
     _add_joints(mbs, deck, slabs, len(stations))
     return stations, slabs
 
@@ -150,17 +152,6 @@ def _add_supports(mbs, ground, nodes, stations, centre_z_m: float) -> None:
         markers = [mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=[x, 0.0, centre_z_m])),
                    mbs.AddMarker(MarkerNodeRigid(nodeNumber=node))]
         mbs.AddObject(ObjectJointGeneric(markerNumbers=markers, constrainedAxes=axes))
-
-
-def _add_dashpots(mbs, ground_y, nodes, stations, rate_per_s: float, mass_kg_m: float, polar_kg_m: float) -> None:
-    """Grounded dashpots on each node's vertical displacement and twist: rate m and rate I_p per tributary length."""
-    lengths = np.diff(stations)
-    tributary = np.concatenate([[0.0], lengths]) / 2 + np.concatenate([lengths, [0.0]]) / 2
-    for node, length in zip(nodes, tributary):
-        for coordinate, per_length in ((1, mass_kg_m), (3, polar_kg_m)):
-            marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
-            mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=[ground_y, marker], stiffness=0.0,
-                                                               damping=rate_per_s * per_length * length))
 
 
 def _midspan_sensors(mbs, slab: ExudynSlab, stations, midspan_m: float) -> dict:
