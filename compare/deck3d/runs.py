@@ -18,6 +18,7 @@ file) and height h:
 from analytic.limit import Guide
 
 from compare.registry import DECK_MODELS, GUIDE_READING, method_model, model_runner
+from compare.workers import run_in_workers
 
 PHI_DYN_HEIGHTS_M = (0.1, 0.2, 0.3)
 SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says nothing about it
@@ -53,31 +54,37 @@ def deck_as_beam(params):
                                "bridge.distribution_coefficient": 1.0}, "the deck as one beam").with_deck(None, "")
 
 
-def deck_guide(params, design_Nm: float, bound, quick: bool) -> Guide:
-    """modal_deck's scan of the governing slab's M(h): the guide of an engine deck's limit search."""
+def deck_guide(params, quick: bool, scan) -> Guide:
+    """modal_deck as the guide of an engine deck's limit search: its M(h) and its scan of the same case (made
+    once, by the study)."""
     run = model_runner(REFERENCE_DECK_MODEL, quick)
-    scan = run.limit_height(params, design_Nm, bound)
     return Guide(REFERENCE_DECK_MODEL, lambda h: run(params, h).peak_midspan_moment_Nm, scan)
 
 
 def deck_case(model: str, quick: bool, params, loaded_slab: int, design_Nm: float, bound, heights,
-              search_limit: bool) -> dict:
-    """One 3D model on one case: each slab's peak moments and deflections at `heights`, the loaded slab's
-    (0-based) and the governing slab's; the limit height of the governing slab if search_limit. Failures come
-    back as text (runs in a worker process for an engine)."""
+              search_limit: bool, reference_scan=None):
+    """(result, limit search) of one 3D model on one case: each slab's peak moments and deflections at `heights`,
+    the loaded slab's (0-based) and the governing slab's; the limit height of the governing slab if search_limit
+    (an engine's guided by modal_deck's scan `reference_scan`). A failure comes back as text in the result."""
     run = model_runner(model, quick)
     response = run.recording(params)
     try:
         for h in heights:
             response(h)
-        limit = None
+        found = None
         if search_limit:
-            guide = None if model == REFERENCE_DECK_MODEL else deck_guide(params, design_Nm, bound, quick)
-            limit = run.limit_height(params, design_Nm, bound, guide, run=response).summary()
+            guide = None if model == REFERENCE_DECK_MODEL else deck_guide(params, quick, reference_scan)
+            found = run.limit_height(params, design_Nm, bound, guide, run=response)
     except Exception as error:  # an engine or search failure is reported, not raised
-        return {"error": f"{model}: {error}"}
+        return {"error": f"{model}: {error}"}, None
+    limit = None if found is None else found.summary()
     return {"heights": {h: _slab_summary(response(h), loaded_slab) for h in heights}, "limit": limit,
-            "limit_height_m": None if limit is None else limit["height_m"]}
+            "limit_height_m": None if limit is None else limit["height_m"]}, found
+
+
+def engine_deck_case(*args) -> dict:
+    """deck_case's result alone (a worker's task: its search stays in the worker)."""
+    return deck_case(*args)[0]
 
 
 def _slab_summary(response, loaded_slab: int) -> dict:
@@ -161,36 +168,22 @@ def slab_cases(inputs) -> dict:
 def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, quick: bool, progress,
                    pool_size: int) -> dict:
     """Every 3D model on every case ({name: (loaded slab 1-based, parameter set with its deck)}): modal_deck
-    here, the engine decks in worker processes (their limit searches only outside --quick: each is minutes; none
-    without a design moment); the beam references (phis: {definition: {case: phi}}) and static shares."""
-    import multiprocessing
-
+    here first, then the engine decks in worker processes (their limit searches only outside --quick: each is
+    minutes; none without a design moment; guided by modal_deck's scan); the beam references (phis: {definition:
+    {case: phi}}) and static shares."""
     from models.height_bound import height_bound
 
     models = checked_deck_models(models)
     progress(f"the deck in 3D ({', '.join(models)}; {len(cases)} case{'s' * (len(cases) > 1)})")
-    results = {model: {} for model in models}
-    pool = multiprocessing.get_context("spawn").Pool(pool_size) if len(models) > 1 else None
-    try:
-        pending = {}
-        for name, (slab, deck_params) in cases.items():
-            args = (quick, deck_params, slab - 1, design_Nm, height_bound(deck_params), PHI_DYN_HEIGHTS_M)
-            for model in models[1:]:
-                search = not quick and design_Nm is not None
-                pending[(model, name)] = pool.apply_async(deck_case, (model, *args, search))
-            results[REFERENCE_DECK_MODEL][name] = deck_case(REFERENCE_DECK_MODEL, *args, design_Nm is not None)
-        for (model, name), result in pending.items():
-            try:
-                results[model][name] = result.get()
-            except Exception as error:  # a worker that died is a failed engine run
-                results[model][name] = {"error": f"{model}: worker process failed: {error}"}
-            progress(f"{model} on the deck, {name} done")
-        if pool is not None:
-            pool.close()
-    finally:
-        if pool is not None:
-            pool.terminate()
-            pool.join()
+    results, tasks = {REFERENCE_DECK_MODEL: {}}, {}
+    for name, (slab, deck_params) in cases.items():
+        args = (quick, deck_params, slab - 1, design_Nm, height_bound(deck_params), PHI_DYN_HEIGHTS_M)
+        results[REFERENCE_DECK_MODEL][name], scan = deck_case(REFERENCE_DECK_MODEL, *args, design_Nm is not None)
+        search = not quick and scan is not None
+        tasks |= {(model, name): (model, engine_deck_case, (model, *args, search, scan)) for model in models[1:]}
+    done = run_in_workers(tasks, pool_size, lambda key: progress(f"{key[0]} on the deck, {key[1]} done"))
+    for model in models[1:]:
+        results[model] = {name: done[(model, name)] for name in cases}
     references = {name: beam_references(p, {d: phis[d][name] for d in phis}, PHI_DYN_HEIGHTS_M)
                   for name, (_, p) in cases.items()}
     shares = {name: static_shares(p) for name, (_, p) in cases.items()}

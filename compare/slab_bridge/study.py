@@ -9,7 +9,6 @@ and the section search (compare/slab_bridge/section_search.py).
 """
 
 import dataclasses
-import multiprocessing
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,6 +22,7 @@ from compare.flags import contact_flags, flag_lines
 from compare.registry import DEFAULT_READING, check_model_inputs, method_guide, method_model, method_name, model_runner
 from compare.deck3d.runs import checked_deck_models, deck_verdict, run_deck_cases, slab_cases
 from compare.slab_bridge.section_search import search as section_search
+from compare.workers import run_in_workers
 
 CURVE_HEIGHTS_M = (0.1, 0.2, 0.3)          # engine moment-vs-height points besides the search's own
 METHOD_CURVE_HEIGHTS_M = tuple(np.round(np.arange(0.0, 0.51, 0.05), 3))
@@ -133,25 +133,12 @@ def run_slab_study(inputs: SlabInputs, progress) -> dict:
 
 def run_engine_cases(inputs: SlabInputs, phis, progress) -> dict:
     """{phi: {engine: case result}}: one worker task per (engine, phi)."""
-    jobs = [(e, phi) for e in inputs.engines for phi in phis]
-    progress(f"slab bridge: engine limit-height searches ({len(jobs)}: {len(inputs.engines)} engines x {len(phis)} "
+    tasks = {(e, phi): (e, engine_case, (e, inputs.quick, with_phi(inputs.params, phi), inputs.design_moment_Nm))
+             for e in inputs.engines for phi in phis}
+    progress(f"slab bridge: engine limit-height searches ({len(tasks)}: {len(inputs.engines)} engines x {len(phis)} "
              f"distinct phi, {WORKERS} processes)")
-    results = {phi: {} for phi in phis}
-    pool = multiprocessing.get_context("spawn").Pool(WORKERS)
-    try:
-        pending = {job: pool.apply_async(engine_case, (job[0], inputs.quick, with_phi(inputs.params, job[1]),
-                                                       inputs.design_moment_Nm)) for job in jobs}
-        for (engine, phi), result in pending.items():
-            try:
-                results[phi][engine] = result.get()
-            except Exception as error:  # a worker that died is a failed engine run
-                results[phi][engine] = {"error": f"{engine}: worker process failed: {error}"}
-            progress(f"slab bridge: {engine} phi = {phi:.4f} done")
-        pool.close()
-    finally:
-        pool.terminate()  # an interrupt ends every worker at once
-        pool.join()
-    return results
+    done = run_in_workers(tasks, WORKERS, lambda key: progress(f"slab bridge: {key[0]} phi = {key[1]:.4f} done"))
+    return {phi: {e: done[(e, phi)] for e in inputs.engines} for phi in phis}
 
 
 def summarise(inputs: SlabInputs, phis: dict, results: dict, found: dict, deck: dict) -> dict:
