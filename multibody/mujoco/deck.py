@@ -20,7 +20,7 @@ from models.settings import EngineSettings, check_choice, check_positive
 from models.deck import DECK_WHEELS
 
 from ..common import check_axles_inside_span, deck_response, released_tire_force
-from .bump import exact_constraint_solver
+from . import static
 from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, link_name
 from .mjcf import SOLVERS, chain_layout
 from .settings import ENGINE
@@ -28,7 +28,6 @@ from .settings import ENGINE
 STEP_S = 2e-4       # 20 links of the Section 5 slab: the zig-zag mode's omega dt = 1.66 (stable below 2)
 MAX_ZIGZAG_OMEGA_DT = 1.9  # the explicit hinges' stability margin: a step with more is refused
 STATIC_TOLERANCE_M = 1e-10
-FD_STEP = 1e-7
 
 
 @dataclass(frozen=True)
@@ -137,42 +136,16 @@ class DeckTires:
         return forces
 
 
-def _accelerations(m, d, tires: DeckTires) -> np.ndarray:
-    mujoco.mj_kinematics(m, d)
-    mujoco.mj_comPos(m, d)
-    tires.apply()
-    mujoco.mj_forward(m, d)
-    return d.qacc.copy()
-
-
 def solve_static(m, d, tires: DeckTires) -> None:
-    with exact_constraint_solver(m):
-        _solve_static(m, d, tires)
+    """The girder model's static Newton (static.solve_static) with the tires (two-sided) applied before every
+    forward evaluation."""
+    def forward(model, data):
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        tires.apply()
+        mujoco.mj_forward(model, data)
 
-
-def _solve_static(m, d, tires: DeckTires) -> None:
-    """Newton on qacc(q) = 0 at zero velocity (the tires two-sided), finite-difference Jacobian, the step halved
-    while it does not reduce the residual (the chains' second-order kinematics bend the first steps)."""
-    d.qvel[:] = 0.0
-    residual = _accelerations(m, d, tires)
-    for _ in range(40):
-        base = d.qpos.copy()
-        jacobian = np.empty((m.nv, m.nv))
-        for j in range(m.nv):
-            d.qpos[:] = base
-            d.qpos[j] += FD_STEP
-            jacobian[:, j] = (_accelerations(m, d, tires) - residual) / FD_STEP
-        step = np.linalg.solve(jacobian, -residual)
-        for _ in range(30):
-            d.qpos[:] = base + step
-            trial = _accelerations(m, d, tires)
-            if np.linalg.norm(trial) < np.linalg.norm(residual):
-                break
-            step /= 2.0
-        residual = trial
-        if np.linalg.norm(step) < STATIC_TOLERANCE_M:
-            return
-    raise EngineError(ENGINE, 0.0, "the deck's static state on the obstacle not found in 40 Newton iterations")
+    static.solve_static(m, d, tolerance_m=STATIC_TOLERANCE_M, forward=forward)
 
 
 def _initial_pose(m, d, params, height_m: float) -> None:

@@ -15,9 +15,10 @@ STATIC_MAX_ITERATIONS = 20
 FD_STEP = 1e-7                # finite-difference step of the static Jacobian [m, rad]
 
 
-def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE) -> int:
+def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE, forward=mujoco.mj_forward) -> int:
     """Newton's method on qacc(q) = 0 at zero velocity over `dofs` (default all), until the Newton step is
-    below tolerance_m [m, rad]; returns the iterations used.
+    below tolerance_m [m, rad]; returns the iterations used. forward(m, d): the forward dynamics at a state
+    (the deck's: its tires' forces applied first).
 
     The Jacobian d qacc / d q is finite-differenced column by column (every joint is
     a hinge or a slide, so qpos and qvel have the same size).
@@ -25,19 +26,19 @@ def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE) -> int:
     d.qvel[:] = 0.0
     dofs = np.arange(m.nv) if dofs is None else np.asarray(dofs)
     with exact_constraint_solver(m):
-        return _newton_static(m, d, dofs, tolerance_m)
+        return _newton_static(m, d, dofs, tolerance_m, forward)
 
 
-def _newton_static(m, d, dofs, tolerance_m: float) -> int:
+def _newton_static(m, d, dofs, tolerance_m: float, forward) -> int:
     for iteration in range(1, STATIC_MAX_ITERATIONS + 1):
-        mujoco.mj_forward(m, d)
+        forward(m, d)
         residual = d.qacc[dofs].copy()
         jacobian = np.empty((len(dofs), len(dofs)))
         base = d.qpos.copy()
         for column, j in enumerate(dofs):
             d.qpos[:] = base
             d.qpos[j] += FD_STEP
-            mujoco.mj_forward(m, d)
+            forward(m, d)
             jacobian[:, column] = (d.qacc[dofs] - residual) / FD_STEP
         step = np.zeros(m.nv)
         try:
@@ -47,7 +48,7 @@ def _newton_static(m, d, dofs, tolerance_m: float) -> int:
                               "from the others that the finite differences lose it)") from None
         d.qpos[:] = base + step
         if np.linalg.norm(step) < tolerance_m:
-            mujoco.mj_forward(m, d)
+            forward(m, d)
             return iteration
     raise EngineError(ENGINE, 0.0, f"static state not found in {STATIC_MAX_ITERATIONS} Newton iterations")
 
