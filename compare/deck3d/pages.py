@@ -42,13 +42,11 @@ def deck_page(figure, data, _histories, key: str = "slab_bridge"):
         upper.grid(alpha=0.3)
         reference = deck["results"][deck["reference_model"]][name]
         if "heights" in reference:
-            key = next(k for k in reference["heights"] if abs(float(k) - middle) < 1e-12)
-            moments = np.asarray(reference["heights"][key]["peak_moments_Nm"]) / 1e3
+            moments = np.asarray(reference["heights"][middle]["peak_moments_Nm"]) / 1e3
             lower.bar(np.arange(1, len(moments) + 1), moments, color="lightgrey", label=f"{deck['reference_model']}")
             for number, definition in enumerate(slab["phi"]):
-                girder = deck["beam_references_Nm"][name][definition]
-                value = girder[key] if key in girder else girder[float(key)]
-                lower.axhline(value / 1e3, color="black", ls=DEFINITION_LINES[number % len(DEFINITION_LINES)],
+                girder = deck["beam_references_Nm"][name][definition][middle]
+                lower.axhline(girder / 1e3, color="black", ls=DEFINITION_LINES[number % len(DEFINITION_LINES)],
                               lw=1, label=f"phi x girder ({definition})")
         lower.set(xlabel="slab", ylabel="peak moment [kN m]", title=f"every slab at h = {100 * middle:g} cm")
         lower.grid(alpha=0.3, axis="y")
