@@ -11,11 +11,14 @@ DEFINITION_LINES = ("-", "--", ":")  # one dash per phi definition (as the slab-
 
 def deck_page(figure, data, _histories, key: str = "slab_bridge"):
     """The deck in 3D: phi_dyn against h per case and 3D model beside the phi definitions and the static share;
-    every slab's peak moment at the middle height beside each definition's phi x girder; the limits in 3D."""
+    every slab's peak moment at the middle height beside each definition's phi x girder; the limits in 3D; what the
+    3D models share."""
     slab = data[key]
     deck = slab["deck"]
     names = [c["name"] for c in slab["cases"]]
     top = wrapped_text(figure, deck_verdict(deck), 0.935, size=TEXT_PT + 1)
+    top = wrapped_text(figure, ["Shared by every 3D model here (their agreement says nothing of it): "
+                                + "; ".join(deck["shared_assumptions"]) + "."], top - 0.025, size=TEXT_PT)
     rows = [[model] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
             for model, heights in deck["limit_heights_3d_m"].items()]
     rows += [[f"{model} ({d}, phi x girder)"] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
