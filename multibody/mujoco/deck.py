@@ -188,7 +188,7 @@ def damping_matrix(m, d, sites) -> np.ndarray:
 def _record(m, d, params, height_m, settings, layout, tires):
     deck = params.deck
     midspan = layout.station(params.bridge.span_m / 2.0)
-    bodies = [m.body(link_name(i, midspan - 1)).id for i in range(deck.slab_count)]
+    bodies = [m.body(link_name(i, midspan - 1, "upper")).id for i in range(deck.slab_count)]
     hinges = [m.joint(f"s{i}_bend{midspan}").qposadr[0] for i in range(deck.slab_count)]
     lengths = layout.lengths_m
     per_radian = np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))

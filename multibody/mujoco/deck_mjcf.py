@@ -34,64 +34,74 @@ from .mjcf import CONNECT_TIMECONST_STEPS, NEAR_HARD_IMPEDANCE, _n
 WHEEL_AXLE = {"front": "front_wheel", "rear": "rear_wheel"}
 
 
-def link_name(slab: int, link: int) -> str:
-    """Link j of slab i spans [x_j, x_(j+1)]; its frame sits at x_(j+1)."""
-    return f"s{slab}_link{link}"
+def link_name(slab: int, link: int, half: str) -> str:
+    """Link j of slab i spans [x_j, x_(j+1)] in two bodies split by its twist hinge at the link's middle: the
+    "upper" half [x_(j+1/2), x_(j+1)] (its frame at x_(j+1), its bending hinge) and the "lower" half [x_j, x_(j+1/2)]
+    (its frame at the middle, the twist hinge)."""
+    return f"s{slab}_link{link}_{half}"
+
+
+def _half_body(name: str, pos: str, joint: str, mass_kg: float, polar_kg_m2: float, dx: float, gyration: float,
+               extra: str) -> str:
+    """A half link of length dx / 2, its centre dx / 4 toward x = 0 from its frame; its two damper sites there."""
+    half = dx / 2.0
+    sites = "".join(f'<site name="{name}_damper_{side}" pos="{_n(-half / 2)} {_n(sign * gyration)} 0"/>'
+                    for side, sign in (("a", -1.0), ("b", 1.0)))
+    return (f'<body name="{name}" pos="{pos}" gravcomp="1">{joint}<inertial pos="{_n(-half / 2.0)} 0 0" '
+            f'mass="{_n(mass_kg * half)}" diaginertia="{_n(polar_kg_m2 * half)} {_n(mass_kg * half**3 / 12.0)} '
+            f'{_n(polar_kg_m2 * half)}"/>{sites}{extra}')
 
 
 def _chain(params, layout, slab: int, beam_damping: str, extra: dict) -> str:
-    """The slab's nested links; extra: {link: more of its sites}."""
+    """The slab's nested half links from x = l; extra: {link: more sites of its lower half (at a station)}."""
     deck, b = params.deck, params.bridge
     lengths, count = layout.lengths_m, len(layout.lengths_m)
     bend = deck.slab_bending_stiffnesses_Nm2[slab] / (0.5 * (lengths[:-1] + lengths[1:]))
-    twist = deck.slab_torsional_stiffnesses_Nm2[slab] / (0.5 * (lengths[:-1] + lengths[1:]))
+    torsion = deck.slab_torsional_stiffnesses_Nm2[slab]
     reference = deck.beam_frequency_rad_s(b.span_m)
     ratio = b.damping_ratio if beam_damping == "stiffness_proportional" else 0.0
     mass, polar = deck.slab_masses_kg_m[slab], deck.slab_polar_inertias_kg_m[slab]
     gyration = math.sqrt(polar / mass)
+
+    def hinge(name, axis, k):
+        return (f'<joint name="s{slab}_{name}" type="hinge" axis="{axis}" stiffness="{_n(k)}" '
+                f'damping="{_n(2.0 * ratio * k / reference)}"/>')
+
     parts = []
     for j in reversed(range(count)):
-        if j == count - 1:
-            pos = f"{_n(layout.stations_m[-1])} {_n(deck.centres_y_m[slab])} 0"
-            end_twist = deck.slab_torsional_stiffnesses_Nm2[slab] / (0.5 * lengths[-1])  # the root link's outer half
-            joints = (f'<joint name="s{slab}_roller_hinge" type="hinge" axis="0 1 0"/>'
-                      f'<joint name="s{slab}_roller_twist" type="hinge" axis="1 0 0" stiffness="{_n(end_twist)}" '
-                      f'damping="{_n(2.0 * ratio * end_twist / reference)}"/>')
-        else:
-            pos = f"{_n(-lengths[j + 1])} 0 0"
-            k, t = bend[j], twist[j]
-            joints = (f'<joint name="s{slab}_bend{j + 1}" type="hinge" axis="0 1 0" stiffness="{_n(k)}" '
-                      f'damping="{_n(2.0 * ratio * k / reference)}"/>'
-                      f'<joint name="s{slab}_twist{j + 1}" type="hinge" axis="1 0 0" stiffness="{_n(t)}" '
-                      f'damping="{_n(2.0 * ratio * t / reference)}"/>')
         dx = lengths[j]
-        rotary = mass * dx * dx**2 / 12.0
-        sites = "".join(f'<site name="s{slab}_damper{j}_{side}" pos="{_n(-dx / 2)} {_n(sign * gyration)} 0"/>'
-                        for side, sign in (("a", -1.0), ("b", 1.0)))
-        parts.append(f'<body name="{link_name(slab, j)}" pos="{pos}" gravcomp="1">{joints}'
-                     f'<inertial pos="{_n(-dx / 2.0)} 0 0" mass="{_n(mass * dx)}" '
-                     f'diaginertia="{_n(polar * dx)} {_n(rotary)} {_n(polar * dx)}"/>{sites}{extra.get(j, "")}')
-    return "\n".join(parts) + "</body>" * count
+        if j == count - 1:  # the root at x = l: free to turn in bending, its twist held (the fork)
+            pos = f"{_n(layout.stations_m[-1])} {_n(deck.centres_y_m[slab])} 0"
+            bending = f'<joint name="s{slab}_roller_hinge" type="hinge" axis="0 1 0"/>'
+        else:
+            pos = f"{_n(-lengths[j + 1] / 2.0)} 0 0"
+            bending = hinge(f"bend{j + 1}", "0 1 0", bend[j])
+        parts.append(_half_body(link_name(slab, j, "upper"), pos, bending, mass, polar, dx, gyration, ""))
+        parts.append(_half_body(link_name(slab, j, "lower"), f"{_n(-dx / 2.0)} 0 0", hinge(f"twist{j}", "1 0 0", torsion / dx),
+                                mass, polar, dx, gyration, extra.get(j, "")))
+    return "\n".join(parts) + "</body>" * (2 * count)
 
 
 def damper_sites(params, layout) -> list[tuple[str, float]]:
-    """[(site, damping [N s/m])] of the mass-proportional law: per link the two sites at its radius of gyration,
-    zeta omega_r m dx each (deck.py applies them as one generalised damping matrix)."""
+    """[(site, damping [N s/m])] of the mass-proportional law: per half link the two sites at its radius of
+    gyration, zeta omega_r m dx / 2 each: their sum 2 zeta omega_r m dx on a link's deflection, 2 zeta omega_r I_p dx on
+    its twist, as modal_deck (deck.py applies them as one generalised damping matrix)."""
     deck, b = params.deck, params.bridge
     rate = b.damping_ratio * deck.beam_frequency_rad_s(b.span_m)
-    return [(f"s{i}_damper{j}_{side}", rate * deck.slab_masses_kg_m[i] * dx)
-            for i in range(deck.slab_count) for j, dx in enumerate(layout.lengths_m) for side in ("a", "b")]
+    return [(f"{link_name(i, j, half)}_damper_{side}", rate * deck.slab_masses_kg_m[i] * dx / 2.0)
+            for i in range(deck.slab_count) for j, dx in enumerate(layout.lengths_m)
+            for half in ("upper", "lower") for side in ("a", "b")]
 
 
 def _deck_sites(params, layout) -> dict[tuple[int, int], str]:
-    """{(slab, link): sites of the deck points under the wheels on that link}."""
+    """{(slab, link): sites of the deck points under the wheels in that link's lower half}: a wheel at station j
+    sits on link j's lower half, the body that carries station j's twist."""
     deck = params.deck
     items = {}
     for wheel, (_, x, y) in wheel_points(params).items():
-        slab = deck.slab_at(y)
-        link = layout.station(x) - 1
+        slab, link = deck.slab_at(y), layout.station(x)
         items[(slab, link)] = items.get((slab, link), "") + \
-            f'<site name="deck_{wheel}" pos="0 {_n(y - deck.centres_y_m[slab])} 0"/>'
+            f'<site name="deck_{wheel}" pos="{_n(-layout.lengths_m[link] / 2.0)} {_n(y - deck.centres_y_m[slab])} 0"/>'
     return items
 
 
@@ -120,13 +130,14 @@ def _vehicle(params) -> str:
 def _edge_terms(slab: int, station: int, offset_m: float, layout) -> list[tuple[str, float]]:
     """(joint, coefficient) of the height of slab `slab`'s point at station j, offset_m across its axis, to first
     order in the joint angles: every bending hinge between it and the root turns it by theta (x_k - x_j) (a turn
-    about +y raises the side toward x = 0), every twist hinge from station j to the root by offset theta."""
+    about +y raises the side toward x = 0), every twist hinge between it and the root (those of links j..) by
+    offset theta: the point's twist is that of the body around station j (link j-1's upper half and link j's lower
+    half, between two twist hinges), so deflection and twist meet at the stations as in the joints' equation."""
     stations = layout.stations_m
     last = len(stations) - 1
     terms = [(f"s{slab}_bend{k}", stations[k] - stations[station]) for k in range(station + 1, last)]
     terms.append((f"s{slab}_roller_hinge", stations[last] - stations[station]))
-    terms += [(f"s{slab}_twist{k}", offset_m) for k in range(max(station, 1), last)]  # station 0: link 0's far end
-    terms.append((f"s{slab}_roller_twist", offset_m))
+    terms += [(f"s{slab}_twist{k}", offset_m) for k in range(station, last)]
     return terms
 
 
@@ -147,21 +158,18 @@ def _joint_tendons(params, layout) -> tuple[str, str]:
 
 
 def _support_tendons(params, layout) -> tuple[str, str]:
-    """(fixed tendons, equalities) of the fork at x = 0: each slab's end held in height (an equality; along x it
-    is free, so the chain of inextensible links is not locked) and its twist by a spring of the first link's
-    outer half, GJ / (dx_0 / 2) (the interior hinges carry the rest of each link's twist flexibility, as the
-    root's own twist hinge does at x = l)."""
+    """(fixed tendons, equalities) of the fork at x = 0: each slab's end held in height (free along x, so the chain
+    of inextensible links is not locked) and in twist (the body around station 0, every twist hinge summed: the
+    fork at x = l holds the root's twist, which has no hinge)."""
     deck = params.deck
     tendons, equalities = [], []
     for i in range(deck.slab_count):
-        terms = _edge_terms(i, 0, 0.0, layout)
-        tendons.append(f'<fixed name="fork{i}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
-                                                         for joint, c in terms if c != 0.0) + "</fixed>")
-        equalities.append(f'<tendon tendon1="fork{i}" polycoef="0 0 0 0 0" SOFT/>')
-        twist = [joint for joint, _ in _edge_terms(i, 0, 1.0, layout) if "twist" in joint]
-        stiffness = deck.slab_torsional_stiffnesses_Nm2[i] / (0.5 * layout.lengths_m[0])
-        tendons.append(f'<fixed name="fork{i}_twist" stiffness="{_n(stiffness)}" springlength="0">'
-                       + "".join(f'<joint joint="{joint}" coef="1"/>' for joint in twist) + "</fixed>")
+        height = [(joint, c) for joint, c in _edge_terms(i, 0, 0.0, layout) if c != 0.0]
+        twist = [(joint, 1.0) for joint, _ in _edge_terms(i, 0, 1.0, layout) if "twist" in joint]
+        for name, terms in ((f"fork{i}", height), (f"fork{i}_twist", twist)):
+            tendons.append(f'<fixed name="{name}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
+                                                             for joint, c in terms) + "</fixed>")
+            equalities.append(f'<tendon tendon1="{name}" polycoef="0 0 0 0 0" SOFT/>')
     return "\n    ".join(tendons), "\n    ".join(equalities)
 
 
