@@ -3,9 +3,11 @@ The suite runs four of the Section 5 drops and the own deck; pytest -m long ever
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from analytic.deck import DeckModel
+from analytic.deck_modes import deck_modes
 from conftest import own_deck
 from test_deck_engines import _engine_against_modal
 
@@ -48,17 +50,30 @@ def test_mujoco_deck_twist_is_the_hinged_slabs_at_low_torsional_stiffness(decks)
     assert response.slabs.moment_Nm[0] / exact.sum() == pytest.approx(exact / exact.sum(), abs=1e-2)
 
 
-def test_mujoco_deck_refuses_what_it_does_not_model(decks):
-    from compare.registry import check_model_inputs
+def test_mujoco_deck_frequencies_are_modal_decks(decks):
+    """The deck's first ten frequencies: MuJoCo's chains (20 links per slab, each link's twist hinge at its
+    middle so that deflection and twist meet at the stations) within 0.5 % of the harmonic-exact ones, hinged
+    and rigid (measured: 0.21 % and 0.37 % at most; with the twist one-sided at the stations they were 1-2 %
+    high); all joints rigid, the first is the single beam's of sum EI and sum m (0.015 %: the chain's own error)."""
+    from multibody.mujoco.deck import deck_frequencies_Hz
 
-    rigid = decks["case 3"].with_deck(dataclasses.replace(decks["case 3"].deck, joint="rigid"), "the test")
-    with pytest.raises(ValueError, match="only hinged joints are modelled in MuJoCo"):
-        check_model_inputs("mujoco_deck", rigid)
+    params = decks["case 3"]
+    rigid = params.with_deck(dataclasses.replace(params.deck, joint="rigid"), "the test")
+    for deck in (params, rigid):
+        exact = deck_modes(deck.deck, deck.bridge.span_m, 6).omega_rad_s[:10] / (2.0 * np.pi)
+        assert deck_frequencies_Hz(deck) == pytest.approx(exact, rel=5e-3)
+    beam_Hz = params.deck.beam_frequency_rad_s(params.bridge.span_m) / (2.0 * np.pi)
+    assert deck_frequencies_Hz(rigid, count=1)[0] == pytest.approx(beam_Hz, rel=1e-3)
+
+
+def test_mujoco_deck_refuses_what_it_does_not_model(decks):
     from compare.registry import model_entry
 
     entry = model_entry("mujoco_deck")
     with pytest.raises(ValueError, match=r"needs a step <= .* s"):
         entry.check_inputs(decks["case 3"], entry.settings(link_count=60))
+    with pytest.raises(ValueError, match="a two-sided front tire are not modelled on the deck"):
+        entry.check_inputs(decks["case 3"], entry.settings(front_tire="two_sided"))
 
 
 @pytest.mark.long
@@ -70,3 +85,17 @@ def test_mujoco_deck_full_drop_is_modal_decks(decks, bridge_of_slabs, case, heig
     engine, reference = _engine_against_modal("mujoco_deck", decks[case], height_m, {"duration_s": 2.0}, loaded)
     assert engine[0] == pytest.approx(reference[0], rel=1e-2)
     assert engine[1:] == pytest.approx(reference[1:], rel=2e-2)
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("case", ["case 1", "case 3"])
+def test_mujoco_deck_rigid_drop_is_modal_decks(decks, case):
+    """Rigid joints (the twists equal too): every slab's peaks within 1 % / 2 % of modal_deck (measured at 0.2 m,
+    0.45 s: deflections +0.44..0.46 %, moments -0.64..+0.97 %)."""
+    from compare.registry import model_runner
+
+    params = decks[case].with_deck(dataclasses.replace(decks[case].deck, joint="rigid"), "the test")
+    engine = model_runner("mujoco_deck", **COARSE_MUJOCO)(params, 0.2)
+    reference = model_runner("modal_deck", **COARSE_MUJOCO)(params, 0.2)
+    assert engine.slabs.peak_deflections_m == pytest.approx(reference.slabs.peak_deflections_m, rel=1e-2)
+    assert engine.slabs.peak_moments_Nm == pytest.approx(reference.slabs.peak_moments_Nm, rel=2e-2)

@@ -21,7 +21,7 @@ from models.deck import DECK_WHEELS
 
 from ..common import check_axles_inside_span, deck_response, released_tire_force
 from . import static
-from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, link_name
+from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, station_body
 from .mjcf import SOLVERS, chain_layout
 from .settings import ENGINE
 
@@ -55,9 +55,6 @@ class MujocoDeckSettings(EngineSettings):
     def check_inputs(self, params) -> None:
         if params.deck is None:
             raise ValueError(f"{ENGINE}_deck: {params.name} has no [deck] (models/README.md)")
-        if params.deck.joint != "hinged":
-            raise ValueError(f"{ENGINE}_deck: deck.joint = {params.deck.joint!r}: only hinged joints are modelled in "
-                             "MuJoCo (modal_deck and exudyn_deck model rigid ones)")
         if self.span_outputs or self.acceleration_stations_m or self.front_tire != "compression_only":
             raise ValueError(f"{ENGINE}_deck: span outputs, acceleration sensors and a two-sided front tire are not "
                              "modelled on the deck")
@@ -188,7 +185,7 @@ def damping_matrix(m, d, sites) -> np.ndarray:
 def _record(m, d, params, height_m, settings, layout, tires):
     deck = params.deck
     midspan = layout.station(params.bridge.span_m / 2.0)
-    bodies = [m.body(link_name(i, midspan - 1, "upper")).id for i in range(deck.slab_count)]
+    bodies = [m.body(station_body(i, midspan, layout)).id for i in range(deck.slab_count)]
     hinges = [m.joint(f"s{i}_bend{midspan}").qposadr[0] for i in range(deck.slab_count)]
     lengths = layout.lengths_m
     per_radian = np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))
@@ -211,3 +208,30 @@ def _record(m, d, params, height_m, settings, layout, tires):
     return deck_response(ENGINE + "_deck", params, height_m, np.arange(count) * settings.output_step_s, deflections,
                          moments, forces, compressions, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__,
                                                                   **asdict(settings), "step_used_s": settings.step})
+
+
+def deck_frequencies_Hz(params, settings: MujocoDeckSettings = MujocoDeckSettings(), count: int = 10) -> np.ndarray:
+    """The lowest `count` undamped frequencies [Hz] of the deck alone (no vehicle), linearised about the straight
+    chains: MuJoCo's mass matrix M, the hinges' stiffnesses K (diagonal: the chains carry no other spring), the
+    equalities' fixed tendons as exact constraint rows G (their coefficients); K and M projected on G's null space
+    (SVD), K phi = omega^2 M phi."""
+    from scipy.linalg import eigh, null_space
+
+    settings.check_inputs(params)
+    layout = chain_layout(params, settings.link_count)
+    m = mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, settings.step, settings.beam_damping, settings.solver))
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    mass = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, mass)
+    stiffness = np.zeros(m.nv)
+    stiffness[m.jnt_dofadr] = m.jnt_stiffness
+    rows = np.zeros((int(np.count_nonzero(m.eq_type == mujoco.mjtEq.mjEQ_TENDON)), m.nv))
+    for row, tendon in enumerate(m.eq_obj1id[m.eq_type == mujoco.mjtEq.mjEQ_TENDON]):
+        for wrap in range(m.tendon_adr[tendon], m.tendon_adr[tendon] + m.tendon_num[tendon]):
+            rows[row, m.jnt_dofadr[m.wrap_objid[wrap]]] += m.wrap_prm[wrap]
+    dofs = [m.jnt_dofadr[j] for j in range(m.njnt) if m.joint(j).name[0] == "s"]  # the slabs' (s<i>_...)
+    basis = null_space(rows[:, dofs])
+    squares = eigh(basis.T @ np.diag(stiffness[dofs]) @ basis, basis.T @ mass[np.ix_(dofs, dofs)] @ basis,
+                   eigvals_only=True)
+    return np.sqrt(squares[:count]) / (2.0 * np.pi)

@@ -2,20 +2,23 @@
 
 Frame: x along the span from the pin, y across the deck (the deck's y, from its edge at slab 1), z up.
 - Each slab: a chain of links between common stations (mjcf.chain_layout: hinges at the axles and mid-span),
-  rooted at x = l by a bending hinge about y and a twist hinge about x; each later link by a bending hinge of
-  stiffness EI / dx and a twist hinge of GJ / dx (dx the mean of the two links). Link j carries m dx_j, the rotary
-  inertia m dx_j^3 / 12 (bending) and I_p dx_j (twist; about z too, where no joint turns it: MuJoCo's inertia
-  triangle). gravcomp: no self-weight. No slide: the chain's end at x = 0 is free along x (a pin there and a
-  roller slide at x = l would make its inextensible links' second-order shortening a stiff, nonlinear force).
-- Fork bearings: the height at x = 0 held (an equality on a fixed tendon, the height's linear expression in the
-  chain's angles); the twist at both ends through springs of the end links' outer halves, GJ / (dx / 2) (the
-  root's twist hinge at x = l, a fixed tendon on the first link's twist at x = 0): holding the end links rigidly
-  made the slabs 3 % too stiff in twist at 34 links (the twist span one link short).
+  rooted at mid-span (a vertical slide, a bending hinge about y and a twist hinge about x) with a branch to each
+  support; every interior station a bending hinge of EI / dx (dx the mean of its two links), every link's middle
+  a twist hinge of GJ / dx_j. So each link is two half bodies, and the body around station j (link j-1's upper
+  half, link j's lower half) turns in twist as one: the deflection and the twist meet at the stations, where the
+  joints and the wheels are (a twist per link, one-sided at the stations, was a first-order error: the deck's
+  twist-dominated frequencies 1-2 % high at 20 links). Each half carries m dx_j / 2, its bending rotary inertia
+  and I_p dx_j / 2 (about z too, where no joint turns it: MuJoCo's inertia triangle). gravcomp: no self-weight.
+  Rooted at mid-span, a station's height involves half the chain's joints (the equalities' rows half as dense as
+  from an end: 0.33 instead of 0.6 ms a step).
+- Fork bearings at x = 0 and x = l: each end's height and twist held (equalities on fixed tendons, their linear
+  expressions in the chain's coordinates); along x the ends are free (a pin and a roller slide would make the
+  inextensible links' second-order shortening a stiff, nonlinear force).
 - Joints (every interior station): hinged, the two edges' heights equal, an equality on a fixed tendon of both
   chains' angles (one row: the shear only; a `connect` of the edge points also holds their distance along x,
-  which the slabs' different bending changes at second order). A rigid joint is not modelled here.
-- Damping (beam_damping): mass-proportional, two vertical dampers per link, grounded, at the link's radius of
-  gyration sqrt(I_p / m) either side of its axis, zeta omega_r m dx each (their sum 2 zeta omega_r m dx on the
+  which the slabs' different bending changes at second order); rigid, the twists equal too (a second row).
+- Damping (beam_damping): mass-proportional, two vertical dampers per half link, grounded, at the radius of
+  gyration sqrt(I_p / m) either side of its axis, zeta omega_r m dx / 2 each (per link 2 zeta omega_r m dx on the
   deflection, 2 zeta omega_r I_p dx on the twist, as modal_deck): sites here, applied by deck.py as one
   generalised damping matrix (as 200 spatial tendons they cost 40 % of a step); stiffness-proportional, hinge
   damping 2 zeta k / omega_r on the hinges.
@@ -36,27 +39,36 @@ WHEEL_AXLE = {"front": "front_wheel", "rear": "rear_wheel"}
 
 def link_name(slab: int, link: int, half: str) -> str:
     """Link j of slab i spans [x_j, x_(j+1)] in two bodies split by its twist hinge at the link's middle: the
-    "upper" half [x_(j+1/2), x_(j+1)] (its frame at x_(j+1), its bending hinge) and the "lower" half [x_j, x_(j+1/2)]
-    (its frame at the middle, the twist hinge)."""
+    "lower" half [x_j, x_(j+1/2)] and the "upper" half [x_(j+1/2), x_(j+1)]."""
     return f"s{slab}_link{link}_{half}"
 
 
-def _half_body(name: str, pos: str, joint: str, mass_kg: float, polar_kg_m2: float, dx: float, gyration: float,
-               extra: str) -> str:
-    """A half link of length dx / 2, its centre dx / 4 toward x = 0 from its frame; its two damper sites there."""
-    half = dx / 2.0
-    sites = "".join(f'<site name="{name}_damper_{side}" pos="{_n(-half / 2)} {_n(sign * gyration)} 0"/>'
+def station_body(slab: int, station: int, layout) -> str:
+    """The body whose frame is at station j (the body around j carries its twist: link j-1's upper half and link
+    j's lower half, joined by station j's bending hinge): link j's lower half from mid-span on (the root at
+    mid-span is link mid's), link j-1's upper half before it."""
+    middle = layout.station(layout.stations_m[-1] / 2.0)
+    return link_name(slab, station, "lower") if station >= middle else link_name(slab, station - 1, "upper")
+
+
+def _half_body(name: str, pos: str, joints: str, centre_m: float, mass_kg: float, polar_kg_m2: float,
+               length_m: float, gyration_m: float, extra: str) -> str:
+    """An open body (the caller closes it): a half link of length_m at pos (MJCF text) in its parent's frame, its
+    centre centre_m along x from its own frame; its two damper sites there."""
+    sites = "".join(f'<site name="{name}_damper_{side}" pos="{_n(centre_m)} {_n(sign * gyration_m)} 0"/>'
                     for side, sign in (("a", -1.0), ("b", 1.0)))
-    return (f'<body name="{name}" pos="{pos}" gravcomp="1">{joint}<inertial pos="{_n(-half / 2.0)} 0 0" '
-            f'mass="{_n(mass_kg * half)}" diaginertia="{_n(polar_kg_m2 * half)} {_n(mass_kg * half**3 / 12.0)} '
-            f'{_n(polar_kg_m2 * half)}"/>{sites}{extra}')
+    return (f'<body name="{name}" pos="{pos}" gravcomp="1">{joints}<inertial pos="{_n(centre_m)} 0 0" '
+            f'mass="{_n(mass_kg * length_m)}" diaginertia="{_n(polar_kg_m2 * length_m)} '
+            f'{_n(mass_kg * length_m**3 / 12.0)} {_n(polar_kg_m2 * length_m)}"/>{sites}{extra}')
 
 
 def _chain(params, layout, slab: int, beam_damping: str, extra: dict) -> str:
-    """The slab's nested half links from x = l; extra: {link: more sites of its lower half (at a station)}."""
+    """The slab's chain rooted at mid-span (link mid's lower half: vertical slide, bending and twist hinges), two
+    branches of half links toward the supports; extra: {body name: more of its sites}."""
     deck, b = params.deck, params.bridge
     lengths, count = layout.lengths_m, len(layout.lengths_m)
-    bend = deck.slab_bending_stiffnesses_Nm2[slab] / (0.5 * (lengths[:-1] + lengths[1:]))
+    middle = layout.station(b.span_m / 2.0)
+    bend = deck.slab_bending_stiffnesses_Nm2[slab] / (0.5 * (lengths[:-1] + lengths[1:]))  # bend[j - 1] at x_j
     torsion = deck.slab_torsional_stiffnesses_Nm2[slab]
     reference = deck.beam_frequency_rad_s(b.span_m)
     ratio = b.damping_ratio if beam_damping == "stiffness_proportional" else 0.0
@@ -67,19 +79,25 @@ def _chain(params, layout, slab: int, beam_damping: str, extra: dict) -> str:
         return (f'<joint name="s{slab}_{name}" type="hinge" axis="{axis}" stiffness="{_n(k)}" '
                 f'damping="{_n(2.0 * ratio * k / reference)}"/>')
 
-    parts = []
-    for j in reversed(range(count)):
-        dx = lengths[j]
-        if j == count - 1:  # the root at x = l: free to turn in bending, its twist held (the fork)
-            pos = f"{_n(layout.stations_m[-1])} {_n(deck.centres_y_m[slab])} 0"
-            bending = f'<joint name="s{slab}_roller_hinge" type="hinge" axis="0 1 0"/>'
-        else:
-            pos = f"{_n(-lengths[j + 1] / 2.0)} 0 0"
-            bending = hinge(f"bend{j + 1}", "0 1 0", bend[j])
-        parts.append(_half_body(link_name(slab, j, "upper"), pos, bending, mass, polar, dx, gyration, ""))
-        parts.append(_half_body(link_name(slab, j, "lower"), f"{_n(-dx / 2.0)} 0 0", hinge(f"twist{j}", "1 0 0", torsion / dx),
-                                mass, polar, dx, gyration, extra.get(j, "")))
-    return "\n".join(parts) + "</body>" * (2 * count)
+    def body(link, half, x, joints, toward, y=0.0):  # toward: +1 the branch to x = l, -1 to x = 0
+        name = link_name(slab, link, half)
+        return _half_body(name, f"{_n(x)} {_n(y)} 0", joints, toward * lengths[link] / 4.0, mass, polar, lengths[link] / 2.0,
+                          gyration, extra.get(name, ""))
+
+    root = (f'<joint name="s{slab}_root_z" type="slide" axis="0 0 1"/><joint name="s{slab}_root_bend" type="hinge" '
+            f'axis="0 1 0"/><joint name="s{slab}_root_twist" type="hinge" axis="1 0 0"/>')
+    parts = [body(middle, "lower", b.span_m / 2.0, root, 1, deck.centres_y_m[slab])]
+    for j in range(middle, count):  # toward x = l: the twist hinge at the link's middle, the bending one at x_(j+1)
+        parts.append(body(j, "upper", lengths[j] / 2.0, hinge(f"twist{j}", "1 0 0", torsion / lengths[j]), 1))
+        if j + 1 < count:
+            parts.append(body(j + 1, "lower", lengths[j] / 2.0, hinge(f"bend{j + 1}", "0 1 0", bend[j]), 1))
+    parts.append("</body>" * (2 * (count - middle) - 1))
+    for j in reversed(range(middle)):  # toward x = 0: the bending hinge at x_(j+1), the twist one at the middle
+        parts.append(body(j, "upper", 0.0 if j == middle - 1 else -lengths[j + 1] / 2.0,
+                          hinge(f"bend{j + 1}", "0 1 0", bend[j]), -1))
+        parts.append(body(j, "lower", -lengths[j] / 2.0, hinge(f"twist{j}", "1 0 0", torsion / lengths[j]), -1))
+    parts.append("</body>" * (2 * middle) + "</body>")
+    return "\n".join(parts)
 
 
 def damper_sites(params, layout) -> list[tuple[str, float]]:
@@ -93,15 +111,14 @@ def damper_sites(params, layout) -> list[tuple[str, float]]:
             for half in ("upper", "lower") for side in ("a", "b")]
 
 
-def _deck_sites(params, layout) -> dict[tuple[int, int], str]:
-    """{(slab, link): sites of the deck points under the wheels in that link's lower half}: a wheel at station j
-    sits on link j's lower half, the body that carries station j's twist."""
+def _deck_sites(params, layout) -> dict[str, str]:
+    """{body: sites of the deck points under the wheels on it}: a wheel at station j on the body at j."""
     deck = params.deck
     items = {}
     for wheel, (_, x, y) in wheel_points(params).items():
-        slab, link = deck.slab_at(y), layout.station(x)
-        items[(slab, link)] = items.get((slab, link), "") + \
-            f'<site name="deck_{wheel}" pos="{_n(-layout.lengths_m[link] / 2.0)} {_n(y - deck.centres_y_m[slab])} 0"/>'
+        slab = deck.slab_at(y)
+        body = station_body(slab, layout.station(x), layout)
+        items[body] = items.get(body, "") + f'<site name="deck_{wheel}" pos="0 {_n(y - deck.centres_y_m[slab])} 0"/>'
     return items
 
 
@@ -129,47 +146,62 @@ def _vehicle(params) -> str:
 
 def _edge_terms(slab: int, station: int, offset_m: float, layout) -> list[tuple[str, float]]:
     """(joint, coefficient) of the height of slab `slab`'s point at station j, offset_m across its axis, to first
-    order in the joint angles: every bending hinge between it and the root turns it by theta (x_k - x_j) (a turn
-    about +y raises the side toward x = 0), every twist hinge between it and the root (those of links j..) by
-    offset theta: the point's twist is that of the body around station j (link j-1's upper half and link j's lower
-    half, between two twist hinges), so deflection and twist meet at the stations as in the joints' equation."""
+    order in the joint coordinates: the root's slide; every bending hinge at x_k between the point and the root
+    (the root's own at mid-span) turns it by theta (x_k - x_j) (a turn about +y raises the side toward x = 0);
+    every twist hinge between them, and the root's, by offset theta. The point's twist is that of the body around
+    station j (between two twist hinges), so deflection and twist meet at the stations as in the joints."""
     stations = layout.stations_m
-    last = len(stations) - 1
-    terms = [(f"s{slab}_bend{k}", stations[k] - stations[station]) for k in range(station + 1, last)]
-    terms.append((f"s{slab}_roller_hinge", stations[last] - stations[station]))
-    terms += [(f"s{slab}_twist{k}", offset_m) for k in range(station, last)]
-    return terms
+    middle = layout.station(stations[-1] / 2.0)
+    x = stations[station]
+    terms = [(f"s{slab}_root_z", 1.0), (f"s{slab}_root_bend", stations[middle] - x),
+             (f"s{slab}_root_twist", offset_m)]
+    if station < middle:
+        bends, twists = range(station + 1, middle + 1), range(station, middle)
+    else:
+        bends, twists = range(middle + 1, station + 1), range(middle, station)
+    terms += [(f"s{slab}_bend{k}", stations[k] - x) for k in bends]
+    terms += [(f"s{slab}_twist{k}", offset_m) for k in twists]
+    return [(joint, c) for joint, c in terms if c != 0.0]
 
 
 def _joint_tendons(params, layout) -> tuple[str, str]:
-    """(fixed tendons, their equalities): at every interior station the edge heights of neighbouring slabs
-    equal (a hinged joint's shear, linear in the angles: one row each)."""
+    """(fixed tendons, their equalities): at every interior station the edge heights of neighbouring slabs equal
+    (a hinged joint's shear, linear in the coordinates: one row each); a rigid joint also their twists."""
     deck = params.deck
     tendons, equalities = [], []
     for i in range(deck.slab_count - 1):
         for j in range(1, len(layout.stations_m) - 1):
-            terms = _edge_terms(i, j, deck.slab_widths_m[i] / 2.0, layout)
-            terms += [(joint, -c) for joint, c in _edge_terms(i + 1, j, -deck.slab_widths_m[i + 1] / 2.0, layout)]
-            name = f"joint{i}_{j}"
-            tendons.append(f'<fixed name="{name}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
-                                                             for joint, c in terms) + "</fixed>")
-            equalities.append(f'<tendon tendon1="{name}" polycoef="0 0 0 0 0" SOFT/>')
+            rows = {f"joint{i}_{j}": _edge_terms(i, j, deck.slab_widths_m[i] / 2.0, layout)
+                    + [(joint, -c) for joint, c in _edge_terms(i + 1, j, -deck.slab_widths_m[i + 1] / 2.0, layout)]}
+            if deck.joint == "rigid":
+                rows[f"joint{i}_{j}_twist"] = _twist_terms(i, j, layout) + [(joint, -1.0) for joint, _ in
+                                                                            _twist_terms(i + 1, j, layout)]
+            for name, terms in rows.items():
+                tendons.append(f'<fixed name="{name}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
+                                                                 for joint, c in terms) + "</fixed>")
+                equalities.append(f'<tendon tendon1="{name}" polycoef="0 0 0 0 0" SOFT/>')
     return "\n    ".join(tendons), "\n    ".join(equalities)
 
 
+def _twist_terms(slab: int, station: int, layout) -> list[tuple[str, float]]:
+    """(joint, 1) of the twist of the body around station j: its twist hinges back to the root's."""
+    return [(joint, 1.0) for joint, _ in _edge_terms(slab, station, 1.0, layout) if "twist" in joint]
+
+
 def _support_tendons(params, layout) -> tuple[str, str]:
-    """(fixed tendons, equalities) of the fork at x = 0: each slab's end held in height (free along x, so the chain
-    of inextensible links is not locked) and in twist (the body around station 0, every twist hinge summed: the
-    fork at x = l holds the root's twist, which has no hinge)."""
+    """(fixed tendons, equalities) of the fork bearings at x = 0 and x = l: each slab's end held in height and in
+    twist (the twist of the body around the end station). Along x each end is free: held at both, the chain of
+    inextensible links would make its second-order shortening a stiff, nonlinear force."""
     deck = params.deck
+    last = len(layout.stations_m) - 1
     tendons, equalities = [], []
     for i in range(deck.slab_count):
-        height = [(joint, c) for joint, c in _edge_terms(i, 0, 0.0, layout) if c != 0.0]
-        twist = [(joint, 1.0) for joint, _ in _edge_terms(i, 0, 1.0, layout) if "twist" in joint]
-        for name, terms in ((f"fork{i}", height), (f"fork{i}_twist", twist)):
-            tendons.append(f'<fixed name="{name}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
-                                                             for joint, c in terms) + "</fixed>")
-            equalities.append(f'<tendon tendon1="{name}" polycoef="0 0 0 0 0" SOFT/>')
+        for end, station in (("x0", 0), ("xl", last)):
+            height = _edge_terms(i, station, 0.0, layout)
+            for name, terms in ((f"fork{i}_{end}", height), (f"fork{i}_{end}_twist", _twist_terms(i, station, layout))):
+                tendons.append(f'<fixed name="{name}">' + "".join(f'<joint joint="{joint}" coef="{_n(c)}"/>'
+                                                                 for joint, c in terms) + "</fixed>")
+                equalities.append(f'<tendon tendon1="{name}" polycoef="0 0 0 0 0" SOFT/>')
     return "\n    ".join(tendons), "\n    ".join(equalities)
 
 
@@ -182,8 +214,7 @@ def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "P
     """The whole document (the tires are applied forces: deck.py); solver: MuJoCo's constraint solver of the
     stepping (the static state takes Newton's)."""
     sites = _deck_sites(params, layout)
-    chains = [_chain(params, layout, i, beam_damping, {link: text for (slab, link), text in sites.items() if slab == i})
-              for i in range(params.deck.slab_count)]
+    chains = [_chain(params, layout, i, beam_damping, sites) for i in range(params.deck.slab_count)]
     v = params.vehicle
     suspension = BODY_HEIGHT_M - WHEEL_HEIGHT_M
     springs = "\n    ".join(
