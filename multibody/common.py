@@ -77,6 +77,21 @@ def stations_with_nodes_at(span_m: float, element_count: int, required_x_m) -> n
     return np.concatenate(pieces + [[span_m]])
 
 
+LINE_LOAD_N_M = 1e5  # the static test's half-sine amplitude: a truck's order (Exudyn's static Newton has a noise
+                     # floor of mN from its stiff axial and shear terms: at 1e4 N/m it stalls above its tolerance)
+
+
+def half_sine_nodal_loads_N(stations_m, amplitude_N_m: float) -> np.ndarray:
+    """The line load p sin(pi x / l) [N/m] lumped on the stations (l the last one): p sin(pi x_j / l) times the
+    station's tributary length, half the two neighbouring intervals (the supports' shares included: they go into
+    the bearings). The static test of the decks' transverse distribution (a half-sine load excites the first
+    harmonic only: the hinged-slab influence ordinates)."""
+    stations = np.asarray(stations_m, dtype=float)
+    halves = np.diff(stations) / 2.0
+    tributary = np.concatenate(([halves[0]], halves[:-1] + halves[1:], [halves[-1]]))
+    return amplitude_N_m * np.sin(np.pi * stations / stations[-1]) * tributary
+
+
 def engine_response(engine: str, params, height_m: float, histories: dict, settings: dict,
                     model: str | None = None, attached=(), sensors=None, span=None, slabs=None) -> Response:
     """A Response from sampled histories {"time_s": .., and each of HISTORIES}; peaks are the samples' maxima.

@@ -9,6 +9,7 @@ import pytest
 from analytic.deck import DeckModel
 from analytic.deck_modes import deck_modes, static_slab_response
 from conftest import own_deck
+from models.slab_bridge import influence_matrix
 
 
 def test_exudyn_deck_frequencies_are_modal_decks(decks):
@@ -59,6 +60,50 @@ def test_exudyn_deck_on_a_deck_of_our_own(girder):
     engine, reference = _engine_against_modal("exudyn_deck", params, 0.2, COARSE_EXUDYN, 0)
     assert engine[0] == pytest.approx(reference[0], rel=1e-2)
     assert engine[1:] == pytest.approx(reference[1:], rel=2e-2)
+
+
+ENGINE_DECKS = ("exudyn_deck", "mujoco_deck")
+
+
+def _line_load_moments(model, params, slab):
+    from multibody.exudyn.deck import line_load_slab_moments_Nm as exudyn
+    from multibody.mujoco.deck import line_load_slab_moments_Nm as mujoco
+
+    return {"exudyn_deck": exudyn, "mujoco_deck": mujoco}[model](params, slab)
+
+
+@pytest.mark.parametrize("model", ENGINE_DECKS)
+def test_a_half_sine_line_load_gives_the_hinged_slab_ordinates(bridge_of_slabs, girder, decks, model):
+    """p sin(pi x / l) on one slab's centre line (lumped on the nodes or stations) excites the first harmonic only:
+    the slabs' mid-span moments share out as the hinged-slab influence ordinates eta[j] of models/slab_bridge.py,
+    within 1 % (measured: 0.07 % at most, Exudyn's 40 elements 0.01 %, MuJoCo's 20 links 0.03 %); slabs 1-3 (the
+    deck is symmetric)."""
+    eta = influence_matrix(bridge_of_slabs.slab_count, bridge_of_slabs.gamma(girder))
+    for slab in range(3):
+        moments = _line_load_moments(model, decks["case 3"], slab)
+        assert moments / moments.sum() == pytest.approx(eta[slab], rel=1e-2)
+
+
+@pytest.mark.parametrize("model", ENGINE_DECKS)
+def test_the_standing_truck_shares_out_as_its_point_loads_not_as_the_ordinates(bridge_of_slabs, girder, decks, model):
+    """The truck standing on the deck (h = 0, the first sample): the loaded slab's share of the slabs' moments is
+    modal_deck's point-load series within 3 % (measured: Exudyn -0.54 % at most at 40 elements, MuJoCo -1.23 %
+    at 20 links; both converge with the mesh: MuJoCo -0.55 % at 34 links, Exudyn's worst slab 2.2 / 1.0 / 0.6 % at
+    20 / 40 / 80 elements), and it is more than 3 % above the hinged-slab method's wheel_lines phi in every case
+    (measured: modal_deck 6.6-7.2 %, Exudyn 6.2-6.6 %, MuJoCo 5.8-5.9 %): the method spreads a half-sine load, and
+    a point wheel's higher harmonics (the twist's stiffness grows as k^2, the bending's as k^4) stay on the loaded
+    slab. The three models share the point wheel and the slabs' beam theory, not the half-sine: the gap is the
+    half-sine's (the test above: given a half-sine, they give the ordinates)."""
+    from compare.registry import model_runner
+
+    phi = bridge_of_slabs.coefficients(girder, "wheel_lines")
+    for case in bridge_of_slabs.cases:
+        params, loaded = decks[case.name], case.slab - 1
+        exact = DeckModel(params).static_slab_moments_Nm()
+        moments = model_runner(model, duration_s=0.002)(params, 0.0).slabs.moment_Nm[0]
+        share = moments[loaded] / moments.sum()
+        assert share == pytest.approx(exact[loaded] / exact.sum(), rel=3e-2)
+        assert share > 1.03 * phi[case.name]
 
 
 def test_exudyn_deck_static_state_is_the_series(decks):

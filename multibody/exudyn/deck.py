@@ -30,17 +30,18 @@ from dataclasses import asdict, dataclass
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
-    CoordinateConstraint, CoordinateVectorConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
-    MarkerNodeCoordinates, MarkerNodeRigid, NodePointGround, NodeRigidBodyRotVecLG, ObjectBeamGeometricallyExact,
+    CoordinateConstraint, CoordinateVectorConstraint, LoadForceVector, MarkerBodyPosition, MarkerBodyRigid,
+    MarkerNodeCoordinate, MarkerNodeCoordinates, MarkerNodePosition, MarkerNodeRigid, NodePointGround, NodeRigidBodyRotVecLG, ObjectBeamGeometricallyExact,
     ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
 )
 
 from models.deck import wheel_points
 
-from ..common import check_axles_inside_span, deck_response, stations_with_nodes_at
+from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, stations_with_nodes_at
 from .beam import add_grounded_dashpots
 from .model import (
-    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, static_then_drop, stored_data,
+    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, _simulation_settings, _solve_static,
+    static_then_drop, stored_data,
 )
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
@@ -172,6 +173,28 @@ def midspan_moment_Nm(data: dict, bending_stiffness_Nm2: float) -> np.ndarray:
     elements: kappa_near + (kappa_near - kappa_far) / 2), averaged over both sides (sagging positive)."""
     sides = [1.5 * data[f"{side}_near"][:, 3] - 0.5 * data[f"{side}_far"][:, 3] for side in ("left", "right")]
     return bending_stiffness_Nm2 * 0.5 * (sides[0] + sides[1])
+
+
+def line_load_slab_moments_Nm(params, loaded_slab: int, settings: ExudynDeckSettings = ExudynDeckSettings(),
+                              amplitude_N_m: float = LINE_LOAD_N_M) -> np.ndarray:
+    """Every slab's mid-span moment [N m] in the static state under p sin(pi x / l) [N/m, down] on slab
+    `loaded_slab`'s centre line (lumped on its nodes: common.half_sine_nodal_loads_N), by the drop's static
+    solve, the moment as in the drop (midspan_moment_Nm)."""
+    settings.check_inputs(params)
+    mbs = exu.SystemContainer().AddSystem()
+    midspan = params.bridge.span_m / 2.0
+    stations, slabs = build_deck(mbs, params, settings, [midspan])
+    _check_midspan_stencil(stations, midspan)
+    loads = half_sine_nodal_loads_N(stations, amplitude_N_m)
+    for node, load in zip(slabs[loaded_slab].nodes[1:-1], loads[1:-1]):
+        mbs.AddLoad(LoadForceVector(markerNumber=mbs.AddMarker(MarkerNodePosition(nodeNumber=node)),
+                                    loadVector=[0.0, -load, 0.0]))
+    sensors = [_midspan_sensors(mbs, slab, stations, midspan) for slab in slabs]
+    mbs.Assemble()
+    _solve_static(mbs, _simulation_settings(settings, settings.step_for(params)))
+    bending = params.deck.slab_bending_stiffnesses_Nm2
+    return np.array([midspan_moment_Nm({name: np.array([[0.0, *mbs.GetSensorValues(sensor)]])
+                                        for name, sensor in slab.items()}, ei)[0] for slab, ei in zip(sensors, bending)])
 
 
 def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = ExudynDeckSettings()):

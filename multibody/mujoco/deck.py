@@ -19,7 +19,7 @@ from models.settings import EngineSettings, check_choice, check_positive
 
 from models.deck import DECK_WHEELS
 
-from ..common import check_axles_inside_span, deck_response, released_tire_force
+from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, released_tire_force
 from . import static
 from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, station_body
 from .mjcf import SOLVERS, chain_layout
@@ -186,9 +186,6 @@ def _record(m, d, params, height_m, settings, layout, tires):
     deck = params.deck
     midspan = layout.station(params.bridge.span_m / 2.0)
     bodies = [m.body(station_body(i, midspan, layout)).id for i in range(deck.slab_count)]
-    hinges = [m.joint(f"s{i}_bend{midspan}").qposadr[0] for i in range(deck.slab_count)]
-    lengths = layout.lengths_m
-    per_radian = np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))
     count = int(round(settings.duration_s / settings.output_step_s)) + 1
     steps = int(round(settings.output_step_s / settings.step))
     deflections, moments = np.empty((count, deck.slab_count)), np.empty((count, deck.slab_count))
@@ -203,11 +200,47 @@ def _record(m, d, params, height_m, settings, layout, tires):
             if not np.all(np.isfinite(d.qpos)) or d.warning.number.any():
                 raise EngineError(ENGINE, d.time, "the deck's state became non-finite or MuJoCo warned (step?)")
         deflections[k] = -d.xpos[bodies, 2]
-        moments[k] = per_radian * d.qpos[hinges]
+        moments[k] = midspan_moments_Nm(m, d, params, layout)
         forces[:, k], compressions[:, k] = tires.forces_N(), tires.compressions()
     return deck_response(ENGINE + "_deck", params, height_m, np.arange(count) * settings.output_step_s, deflections,
                          moments, forces, compressions, settings={"engine": ENGINE, "mujoco_version": mujoco.__version__,
                                                                   **asdict(settings), "step_used_s": settings.step})
+
+
+def midspan_moments_Nm(m, d, params, layout) -> np.ndarray:
+    """Each slab's mid-span moment [N m, sagging positive]: its bending hinge's spring, EI / dx times the angle."""
+    deck = params.deck
+    midspan = layout.station(params.bridge.span_m / 2.0)
+    hinges = [m.joint(f"s{i}_bend{midspan}").qposadr[0] for i in range(deck.slab_count)]
+    lengths = layout.lengths_m
+    per_radian = np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))
+    return per_radian * d.qpos[hinges]
+
+
+def line_load_slab_moments_Nm(params, loaded_slab: int, settings: MujocoDeckSettings = MujocoDeckSettings(),
+                              amplitude_N_m: float = LINE_LOAD_N_M) -> np.ndarray:
+    """Every slab's mid-span moment [N m] in the static state under p sin(pi x / l) [N/m, down] on slab
+    `loaded_slab`'s centre line (lumped on its stations: common.half_sine_nodal_loads_N), by the drop's static
+    Newton on the slabs' coordinates (the vehicle, standing nowhere, left out)."""
+    settings.check_inputs(params)
+    layout = chain_layout(params, settings.link_count)
+    m = mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, settings.step, settings.beam_damping, settings.solver))
+    d = mujoco.MjData(m)
+    loads = half_sine_nodal_loads_N(layout.stations_m, amplitude_N_m)
+    bodies = [m.body(station_body(loaded_slab, j, layout)).id for j in range(1, len(loads) - 1)]
+
+    def forward(model, data):
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        data.qfrc_applied[:] = 0.0
+        for body, load in zip(bodies, loads[1:-1]):
+            mujoco.mj_applyFT(model, data, np.array([0.0, 0.0, -load]), np.zeros(3), data.xpos[body].copy(), body,
+                              data.qfrc_applied)
+        mujoco.mj_forward(model, data)
+
+    slabs = [m.jnt_dofadr[j] for j in range(m.njnt) if m.joint(j).name[0] == "s"]  # s<i>_...: not the vehicle's
+    static.solve_static(m, d, dofs=slabs, tolerance_m=STATIC_TOLERANCE_M, forward=forward)
+    return midspan_moments_Nm(m, d, params, layout)
 
 
 def deck_frequencies_Hz(params, settings: MujocoDeckSettings = MujocoDeckSettings(), count: int = 10) -> np.ndarray:
@@ -230,7 +263,7 @@ def deck_frequencies_Hz(params, settings: MujocoDeckSettings = MujocoDeckSetting
     for row, tendon in enumerate(m.eq_obj1id[m.eq_type == mujoco.mjtEq.mjEQ_TENDON]):
         for wrap in range(m.tendon_adr[tendon], m.tendon_adr[tendon] + m.tendon_num[tendon]):
             rows[row, m.jnt_dofadr[m.wrap_objid[wrap]]] += m.wrap_prm[wrap]
-    dofs = [m.jnt_dofadr[j] for j in range(m.njnt) if m.joint(j).name[0] == "s"]  # the slabs' (s<i>_...)
+    dofs = [m.jnt_dofadr[j] for j in range(m.njnt) if m.joint(j).name[0] == "s"]  # s<i>_...: not the vehicle's
     basis = null_space(rows[:, dofs])
     squares = eigh(basis.T @ np.diag(stiffness[dofs]) @ basis, basis.T @ mass[np.ix_(dofs, dofs)] @ basis,
                    eigvals_only=True)
