@@ -265,8 +265,8 @@ def deck_rows(repeats: int, engines: bool) -> list[tuple[str, float, str]]:
     run_s = best_time_s(lambda: model.run(0.25), repeats)
     rows = [(f"modal_deck, 2 s drop, {model.modes.count} modes (built: kept phases)", run_s, "target <= 50 ms"),
             ("modal_deck, model build + first drop", first_s, "")]
-    coarse = model_runner("exudyn_deck", element_count=20, max_step_s=1e-3, duration_s=0.45, newton_relative_tolerance=1e-3)
-    rows.append(("exudyn_deck, coarse (tests): 20 elements, 1 ms, 0.45 s, Newton 1e-3", best_time_s(lambda: coarse(params, 0.2), 1),
+    coarse = model_runner("exudyn_deck", element_count=20, duration_s=0.45)
+    rows.append(("exudyn_deck, coarse (tests): 20 elements, 0.45 s", best_time_s(lambda: coarse(params, 0.2), 1),
                  ""))
     mujoco = model_runner("mujoco_deck")
     rows.append(("mujoco_deck, default: 20 links per slab at 0.2 ms, 2 s drop", best_time_s(lambda: mujoco(params, 0.2), 1),
@@ -283,7 +283,7 @@ def main(argv=None) -> None:
     add_version_argument(parser)
     parser.add_argument("--repeats", type=_positive_count, default=50, help="repeats per figure (best of), >= 1")
     parser.add_argument("--skip-default-run", action="store_true", help="leave out the whole-run row (about 20 s)")
-    parser.add_argument("--deck-engines", action="store_true", help="add the engine deck's full 2 s drop (minutes)")
+    parser.add_argument("--deck-engines", action="store_true", help="add exudyn_deck's default 2 s drop (about 8 s)")
     args = parser.parse_args(argv)
     params = load_parameters(builtin_parameter_file("tan2017_section41"))
     from models.runtime import thread_setting

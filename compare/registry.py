@@ -176,7 +176,7 @@ def _modal_deck() -> ModelEntry:
 def _exudyn_deck() -> ModelEntry:
     from multibody.exudyn.deck import ExudynDeckSettings, simulate_deck_drop
 
-    return ModelEntry("exudyn_deck", ExudynDeckSettings, {"element_count": 20, "max_step_s": 5e-4},
+    return ModelEntry("exudyn_deck", ExudynDeckSettings, {"element_count": 20},
                       simulate_deck_drop, lambda params, settings: settings.check_inputs(params))
 
 

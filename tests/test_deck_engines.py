@@ -26,8 +26,8 @@ def test_exudyn_deck_frequencies_are_modal_decks(decks):
     assert first == pytest.approx(params.deck.beam_frequency_rad_s(params.bridge.span_m) / (2.0 * np.pi), rel=2e-3)
 
 
-# the CI's version (-m long: the full one): 20 elements, 1 ms, 0.45 s, Newton to 1e-3 (the peaks move 0.1 %)
-COARSE_EXUDYN = dict(element_count=20, max_step_s=1e-3, duration_s=0.45, newton_relative_tolerance=1e-3)
+# the CI's version (-m long: the full one): 20 elements instead of 40, 0.45 s (the peaks come by 0.39 s)
+COARSE_EXUDYN = dict(element_count=20, duration_s=0.45)
 
 
 def _engine_against_modal(model, params, height_m, settings, loaded):

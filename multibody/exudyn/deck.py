@@ -46,16 +46,22 @@ from .model import (
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
-NEWTON_RELATIVE_TOLERANCE = 1e-4  # 1e-6 stalls near 1e-4 (the stiffness contrast); peaks within 0.15 % of 1e-5's
+# The deck's drop (README, "the 3D deck"): at 1 ms and Newton to 1e-3 the loaded slab's peaks are within 0.3 % (moment)
+# and 0.03 % (deflection) of 0.25 ms and 1e-4's on the three Section 5 cases, at a seventh of the time (8 s per 2 s).
+NEWTON_RELATIVE_TOLERANCE = 1e-3  # the residual stalls near 1e-4..1e-3 (the stiffness contrast); finer costs steps
+NEWTON_MAX_ITERATIONS = 10        # a step that stalls is halved sooner (the same peaks as with 25, 10-25 % less time)
+DECK_MAX_STEP_S = 1e-3            # the girder's drop takes 0.25 ms (its moment's convergence); the deck's moves 0.3 %
 STORE = dict(storeInternal=True, writeToFile=False)
 
 
 @dataclass(frozen=True)
 class ExudynDeckSettings(ExudynSettings):
-    """The girder model's settings (element_count per slab), with the deck's Newton tolerance; no span outputs or
-    acceleration sensors on the deck."""
+    """The girder model's settings (element_count per slab), with the deck's step limit and Newton; no span outputs
+    or acceleration sensors on the deck."""
 
+    max_step_s: float | None = DECK_MAX_STEP_S
     newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
+    newton_max_iterations: int = NEWTON_MAX_ITERATIONS
 
     def check_inputs(self, params) -> None:
         if params.deck is None:

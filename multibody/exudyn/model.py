@@ -78,6 +78,7 @@ class ExudynSettings(EngineSettings):
     output_step_s: float | None = None  # None: every time step
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
+    newton_max_iterations: int = 25  # Exudyn's own; past it a step is halved
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
     tire_function: str = "symbolic"  # the released tire law as an exudyn.symbolic function, or "python"
 
@@ -99,6 +100,7 @@ class ExudynSettings(EngineSettings):
         if not 0 <= self.spectral_radius <= 1:
             raise ValueError(f"spectral_radius = {self.spectral_radius!r}: expected a number in [0, 1]")
         check_positive("newton_relative_tolerance", self.newton_relative_tolerance)
+        check_positive("newton_max_iterations", self.newton_max_iterations, integer=True)
         check_choice("tire_function", self.tire_function, TIRE_FUNCTIONS)
         check_choice("linear_solver", self.linear_solver, tuple(LINEAR_SOLVERS))
 
@@ -286,6 +288,7 @@ def _simulation_settings(settings: ExudynSettings, step_s: float):
     integration.numberOfSteps = int(round(settings.duration_s / step_s))
     integration.newton.useModifiedNewton = True
     integration.newton.relativeTolerance = settings.newton_relative_tolerance
+    integration.newton.maxIterations = settings.newton_max_iterations
     integration.generalizedAlpha.spectralRadius = settings.spectral_radius
     integration.verboseMode = 0
     simulation.linearSolver.solverType = LINEAR_SOLVERS[settings.linear_solver]
