@@ -250,7 +250,7 @@ def _positive_count(text: str) -> int:
 def deck_rows(repeats: int, engines: bool) -> list[tuple[str, float, str]]:
     """The 3D deck (Section 5, case 3, h = 0.2 m): modal_deck per 2 s drop (the model built once per case: its
     phases' eigendecompositions are kept, as in a limit search), its first drop; the engine deck's 2 s drop
-    (--deck-engines: about a minute) and its coarse (CI) version."""
+    (--deck-engines: about 8 s) and its coarse (CI) version."""
     from analytic.deck import DeckModel
     from compare.registry import model_runner
     from models.files import SHIPPED_DIR
