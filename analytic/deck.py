@@ -7,7 +7,11 @@ tire stiffness, damping and static load, each compression-only on its own (landi
 own instants). The deck's modes at unit generalised mass are the coordinates q; the system is the
 coupled one of analytic/system.py with the four tires (front pair, then the rear pair):
 
-    u = [y_t1, y_t2, y_b, theta, q_1 .. q_N],   a tire's compression changes by y_t - sum_n Phi_n(x, y) q_n.
+    u = [y_t1, y_t2, y_b, theta, (phi,) q_1 .. q_N],   a tire's compression changes by
+    y_t + (y - y_c) phi - sum_n Phi_n(x, y) q_n,
+
+phi the vehicle's roll (positive when its side at larger y goes down) with vehicle_roll = "free" (models/deck.py:
+the whole vehicle one roll inertia, on its tires alone); none when rigid in roll (the paper's).
 
 The drop is the corrected method's (stage 1 coupled_fall): the vehicle static with its rear tires on the
 obstacle, which is removed at t = 0. Damping (beam_damping, as the engines' law): mass- or
@@ -24,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.contact import contact_events
-from models.deck import DECK_WHEELS, SlabHistories, axle_histories, wheel_points
+from models.deck import DECK_WHEELS, VEHICLE_ROLL, SlabHistories, axle_histories, roll_inertia_kg_m2, wheel_points
 from models.response import Response
 from models.settings import BEAM_DAMPING, ModelSettings, check_choice, check_positive
 
@@ -41,11 +45,13 @@ from .system import CoupledSystem, Spring
 @dataclass(frozen=True)
 class DeckSettings(ModelSettings):
     """harmonic_count: the harmonics sin(k pi x / l) whose every mode is a coordinate (the static part is
-    exact for any count); output_step_s [s]; beam_damping: the slabs' damping law (models/settings.py)."""
+    exact for any count); output_step_s [s]; beam_damping: the slabs' damping law (models/settings.py);
+    vehicle_roll: models/deck.py's VEHICLE_ROLL."""
 
     harmonic_count: int = 12
     output_step_s: float = 5e-4
     beam_damping: str = "mass_proportional"
+    vehicle_roll: str = "rigid"
 
     def __post_init__(self):
         super().__post_init__()
@@ -54,6 +60,7 @@ class DeckSettings(ModelSettings):
         if self.output_step_s > self.duration_s:
             raise ValueError(f"output_step_s = {self.output_step_s} exceeds duration_s = {self.duration_s}")
         check_choice("beam_damping", self.beam_damping, BEAM_DAMPING)
+        check_choice("vehicle_roll", self.vehicle_roll, VEHICLE_ROLL)
         if self.span_outputs or self.acceleration_stations_m:
             raise ValueError("modal_deck: span outputs and acceleration sensors are not modelled on the deck "
                              "(span_outputs = False, acceleration_stations_m = ())")
@@ -77,6 +84,8 @@ class DeckModel:
         check_deck_inputs(params)
         self.params, self.deck, self.settings = params, params.deck, settings
         self.midspan_m = params.bridge.span_m / 2.0
+        self.roll_inertia_kg_m2 = roll_inertia_kg_m2("modal_deck", params, settings.vehicle_roll)
+        self.vehicle_dofs = VEHICLE_DOFS + (self.roll_inertia_kg_m2 is not None)  # the deck's modes after them
         self.modes = deck_modes(self.deck, params.bridge.span_m, settings.harmonic_count)
         points = wheel_points(params).values()  # in the order of DECK_WHEELS
         self.axles, self.wheel_points = [axle for axle, _, _ in points], [(x, y) for _, x, y in points]
@@ -86,8 +95,8 @@ class DeckModel:
         self._rows, self._solvers = {}, {}
 
     def _system(self) -> CoupledSystem:
-        v, count = self.params.vehicle, self.modes.count
-        size = VEHICLE_DOFS + count
+        v, count, first = self.params.vehicle, self.modes.count, self.vehicle_dofs
+        size = first + count
         front_load, rear_load = self.params.static_axle_loads_N()
         axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, front_load),
                 "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, rear_load)}
@@ -96,7 +105,9 @@ class DeckModel:
             wheel, k, c, load = axle[name]
             b = np.zeros(size)
             b[wheel] = 1.0
-            b[VEHICLE_DOFS:] = -self.modes.point_values(self.deck, x, y)
+            if self.roll_inertia_kg_m2 is not None:
+                b[VEHICLE_DOFS] = y - self.deck.vehicle_centre_y_m
+            b[first:] = -self.modes.point_values(self.deck, x, y)
             tires.append(Spring(k / 2.0, c / 2.0, b, load / 2.0))
         stiffness, damping = np.zeros((size, size)), np.zeros((size, size))
         vehicle = slice(0, VEHICLE_DOFS)
@@ -105,10 +116,11 @@ class DeckModel:
             stiffness += tire.stiffness_N_m * np.outer(tire.compression, tire.compression)
             damping += tire.damping_N_s_m * np.outer(tire.compression, tire.compression)
         omega = self.modes.omega_rad_s
-        deck = slice(VEHICLE_DOFS, size)
+        deck = slice(first, size)
         stiffness[deck, deck] += np.diag(omega**2)
         damping[deck, deck] += np.diag(2.0 * self.modal_damping_ratios() * omega)
-        mass = np.diag(np.concatenate([masses(v), np.ones(count)]))
+        roll = [] if self.roll_inertia_kg_m2 is None else [self.roll_inertia_kg_m2]
+        mass = np.diag(np.concatenate([masses(v), roll, np.ones(count)]))
         return CoupledSystem(mass, damping, stiffness, tuple(tires), count, omega**2)
 
     def modal_damping_ratios(self) -> np.ndarray:
@@ -150,7 +162,7 @@ class DeckModel:
         for modal, static in self._slab_terms:
             truncated = modal @ self._flexibility                       # (slabs, wheels)
             rows = np.zeros((modal.shape[0], 2 * n))
-            rows[:, VEHICLE_DOFS:n] = modal
+            rows[:, self.vehicle_dofs:n] = modal
             rows += (static - truncated) @ force_rows
             blocks.append(rows)
             offsets.append(static @ force_offsets - truncated @ (force_offsets - static_loads))
@@ -210,6 +222,7 @@ class DeckModel:
                       "mode_count": self.modes.count, "output_step_s": self.settings.output_step_s,
                       "duration_s": self.settings.duration_s, "beam_damping": self.settings.beam_damping,
                       "joint": self.deck.joint, "wheel_lines_y_m": list(self.deck.wheel_lines_y_m),
+                      "vehicle_roll": self.settings.vehicle_roll, "roll_inertia_kg_m2": self.roll_inertia_kg_m2,
                       "contact_changes": [{"time_s": c.time_s, "tire": c.tire, "kind": c.kind}
                                           for c in solution.changes]},
             slabs=slabs,

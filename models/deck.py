@@ -8,6 +8,12 @@ edge at larger y goes down): a point at y on slab i deflects w_i + (y - yc_i) th
 Joints between neighbours (JOINTS): "hinged" carries vertical shear only (the edge deflections equal, the
 hinged-slab method of Section 5); "rigid" also carries the transverse moment (the twists equal too: the
 cross-section then moves as one rigid line).
+
+The vehicle on the deck (VEHICLE_ROLL, a setting of every deck model): "rigid" in roll as the paper's half-car
+(an axle's two tires on their wheel lines, the axle kept level: whatever roll moment the tires' forces make is
+taken by nothing the model names); "free", the whole vehicle (body and axles, the suspensions rigid in roll) one
+roll coordinate with the deck's vehicle_roll_inertia_kg_m2 about its centre line, on its tires alone (roll stiffness
+k t^2 / 4 per axle). The paper gives no roll inertia: "free" needs the key, never a guess.
 """
 
 import math
@@ -18,6 +24,7 @@ import numpy as np
 from .errors import ParameterError
 
 JOINTS = ("hinged", "rigid")
+VEHICLE_ROLL = ("rigid", "free")
 DECK_WHEELS = ("front_left", "front_right", "rear_left", "rear_right")  # left: the wheel line nearer slab 1
 SLAB_KEYS = ("slab_widths_m", "slab_bending_stiffnesses_Nm2", "slab_torsional_stiffnesses_Nm2",
              "slab_masses_kg_m", "slab_polar_inertias_kg_m")
@@ -37,6 +44,7 @@ class Deck:
     joint: str
     vehicle_centre_y_m: float
     track_width_m: float
+    vehicle_roll_inertia_kg_m2: float | None = None  # the vehicle's roll mass moment about its centre line; optional
 
     def __post_init__(self):
         counts = {key: len(getattr(self, key)) for key in SLAB_KEYS}
@@ -47,6 +55,11 @@ class Deck:
             values = getattr(self, key)
             if not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in values):
                 raise ParameterError(f"deck.{key} = {list(values)}: expected finite numbers > 0")
+        roll = self.vehicle_roll_inertia_kg_m2
+        if roll is not None and not (isinstance(roll, (int, float)) and not isinstance(roll, bool)
+                                     and math.isfinite(roll) and roll > 0):
+            raise ParameterError(f"deck.vehicle_roll_inertia_kg_m2 = {roll!r}: expected a finite number > 0 [kg m^2] "
+                                 "(or leave it out: the vehicle then rolls only in the 'free' setting, which needs it)")
         if self.joint not in JOINTS:
             raise ParameterError(f"deck.joint = {self.joint!r}: expected one of {', '.join(JOINTS)}")
         for y in self.wheel_lines_y_m:
@@ -103,6 +116,20 @@ class Deck:
     @property
     def total_mass_kg_m(self) -> float:
         return float(sum(self.slab_masses_kg_m))
+
+
+def roll_inertia_kg_m2(model: str, params, vehicle_roll: str) -> float | None:
+    """The vehicle's roll inertia [kg m^2] for the setting vehicle_roll (VEHICLE_ROLL): None when rigid; "free"
+    without deck.vehicle_roll_inertia_kg_m2 is a ValueError naming the key (the paper gives none)."""
+    if vehicle_roll not in VEHICLE_ROLL:
+        raise ValueError(f"vehicle_roll = {vehicle_roll!r}: expected one of {VEHICLE_ROLL}")
+    if vehicle_roll == "rigid":
+        return None
+    inertia = params.deck.vehicle_roll_inertia_kg_m2
+    if inertia is None:
+        raise ValueError(f"{model}: vehicle_roll = 'free' needs deck.vehicle_roll_inertia_kg_m2 (the vehicle's roll "
+                         f"mass moment about its centre line [kg m^2]), which {params.name} does not give")
+    return inertia
 
 
 def wheel_points(params) -> dict:

@@ -13,7 +13,7 @@ from .deck import Deck
 from .parameters import Bridge, BumpTest, ParameterSet, Vehicle
 from .reference import Reference, parse_reference
 from .checks import check_geometry, checked_value
-from .schema import CHOICE, EXPECTED, KEYS, KEYS_BY_PATH, SECTIONS
+from .schema import CHOICE, DECK_OPTIONAL, EXPECTED, KEYS, KEYS_BY_PATH, SECTIONS
 
 CASE_KEYS = {"name", "citation", "notes", "based_on"}
 ENTRY_KEYS = {"value", "source"}
@@ -179,7 +179,7 @@ def _deck(path: Path, values: dict):
     given = _section_values(values, "deck")
     if not given:
         return None
-    missing = [k.path for k in KEYS if k.section == "deck" and k.name not in given]
+    missing = [k.path for k in KEYS if k.section == "deck" and k.name not in given and k.name not in DECK_OPTIONAL]
     if missing:
         raise ParameterError(f"{path}: [deck] is given without {', '.join(missing)} (a deck needs every key: "
                              "models/README.md)")

@@ -108,7 +108,10 @@ KEYS = (
     Key("deck", "vehicle_centre_y_m", NON_NEGATIVE, "deck: the vehicle's centre line from the deck edge at slab 1",
         optional=True),
     Key("deck", "track_width_m", POSITIVE, "deck: the distance between an axle's two wheel lines", optional=True),
+    Key("deck", "vehicle_roll_inertia_kg_m2", POSITIVE, "deck: the vehicle's roll mass moment about its centre line "
+        "(only the deck models' vehicle_roll = 'free' uses it; a deck needs it not)", optional=True),
 )
+DECK_OPTIONAL = ("vehicle_roll_inertia_kg_m2",)  # a [deck] is complete without these
 
 KEYS_BY_PATH = {key.path: key for key in KEYS}
 SECTIONS = tuple(dict.fromkeys(key.section for key in KEYS))

@@ -65,19 +65,61 @@ def test_rigid_joints_make_one_beam(girder, decks):
     assert response.slabs.peak_deflections_m[2] == pytest.approx(beam.peak_midspan_deflection_m, rel=1e-5)
 
 
-def test_undamped_drop_conserves_energy(decks):
+ROLL_INERTIA_KG_M2 = 4e4  # the tests' truck: about 38 t (2.5 m^2 + 2.5 m^2) / 12 (the paper gives no roll inertia)
+
+
+def with_roll_inertia(params, inertia_kg_m2=ROLL_INERTIA_KG_M2):
+    return params.with_deck(dataclasses.replace(params.deck, vehicle_roll_inertia_kg_m2=inertia_kg_m2), "the test")
+
+
+@pytest.mark.parametrize("vehicle_roll", ["rigid", "free"])
+def test_undamped_drop_conserves_energy(decks, vehicle_roll):
     """Without any damping the coupled deck-vehicle energy is constant through every contact change of the four
-    compression-only tires (each phase exact; a change passes no impulse)."""
-    params = decks["case 1"].with_values({"bridge.damping_ratio": 0.0, "vehicle.front_tire_damping_N_s_m": 0.0,
-                                          "vehicle.rear_tire_damping_N_s_m": 0.0,
-                                          "vehicle.front_suspension_damping_N_s_m": 0.0,
-                                          "vehicle.rear_suspension_damping_N_s_m": 0.0}, "the test")
-    model = DeckModel(params, DeckSettings(duration_s=1.0))
+    compression-only tires (each phase exact; a change passes no impulse), rigid in roll and with the roll free."""
+    params = with_roll_inertia(decks["case 1"]).with_values({
+        "bridge.damping_ratio": 0.0, "vehicle.front_tire_damping_N_s_m": 0.0, "vehicle.rear_tire_damping_N_s_m": 0.0,
+        "vehicle.front_suspension_damping_N_s_m": 0.0, "vehicle.rear_suspension_damping_N_s_m": 0.0}, "the test")
+    model = DeckModel(params, DeckSettings(duration_s=1.0, vehicle_roll=vehicle_roll))
     solution = model.solve(0.3)
     assert len(solution.changes) >= 2  # the rear wheels land (at least)
     energies = [model.system.energy_J(phase.solution.state(t), phase.in_contact)
                 for phase in solution.phases for t in (phase.start_s, min(phase.end_s, 1.0))]
     assert np.ptp(energies) < 1e-8 * np.max(np.abs(energies))
+
+
+def test_the_vehicle_rigid_in_roll_is_tested_on_its_own(decks):
+    """Every deck model keeps the paper's vehicle rigid in roll (a shared assumption): with the roll free, a huge
+    roll inertia (1e8 kg m^2) gives the rigid vehicle back (1e-6; measured 1.3e-7, falling as 1 / I: from 1e9 on the
+    nearly free roll mode costs the exact solver its precision, 1e-3), and the tests' truck (4e4 kg m^2; 1e3 and 1e5 too) moves the
+    loaded slab's peak moment by under 0.1 % on the Section 5 cases (measured: 0.05 % at most) while it shifts the
+    front wheels' peak forces between the wheel lines (by about 1 %: the roll takes part in the drop)."""
+    for case, loaded in (("case 1", 0), ("case 2", 1)):
+        rigid = DeckModel(decks[case]).run(0.2)
+        for inertia in (1e3, ROLL_INERTIA_KG_M2, 1e5):
+            free = DeckModel(with_roll_inertia(decks[case], inertia), DeckSettings(vehicle_roll="free")).run(0.2)
+            assert free.slabs.peak_moments_Nm[loaded] == pytest.approx(rigid.slabs.peak_moments_Nm[loaded], rel=1e-3)
+        front = np.array(free.slabs.peak_wheel_forces_N[:2]) - rigid.slabs.peak_wheel_forces_N[:2]
+        assert np.all(np.abs(front) > 1e-3 * rigid.slabs.peak_wheel_forces_N[0]) and front[0] * front[1] < 0
+        heavy = DeckModel(with_roll_inertia(decks[case], 1e8), DeckSettings(vehicle_roll="free")).run(0.2)
+        assert heavy.slabs.peak_moments_Nm == pytest.approx(rigid.slabs.peak_moments_Nm, rel=1e-6)
+
+
+def test_a_free_roll_needs_the_roll_inertia(decks):
+    from compare.registry import check_model_inputs, model_entry
+
+    for model in ("modal_deck", "mujoco_deck"):
+        entry = model_entry(model)
+        with pytest.raises(ValueError, match=r"vehicle_roll = 'free' needs deck.vehicle_roll_inertia_kg_m2"):
+            entry.check_inputs(decks["case 1"], entry.settings(vehicle_roll="free"))
+        check_model_inputs(model, with_roll_inertia(decks["case 1"]))
+    entry = model_entry("exudyn_deck")
+    with pytest.raises(ValueError, match=r"exudyn_deck: vehicle_roll = 'free' is not modelled in Exudyn's deck"):
+        entry.check_inputs(with_roll_inertia(decks["case 1"]), entry.settings(vehicle_roll="free"))
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ParameterError, match=r"deck.vehicle_roll_inertia_kg_m2 = .*expected a finite number > 0"):
+            with_roll_inertia(decks["case 1"], bad)
+    with pytest.raises(ValueError, match=r"vehicle_roll = 'wobbly': expected one of \('rigid', 'free'\)"):
+        DeckSettings(vehicle_roll="wobbly")
 
 
 def test_modal_deck_converges_in_harmonics(decks):
@@ -139,6 +181,10 @@ def test_deck_study_on_a_users_deck(tmp_path, checked_layout, girder):
     girder_moment = study["deck"]["beam_references_Nm"][case]["the file's phi"]["0.2"]
     assert ratio == pytest.approx(girder_moment / reference["loaded_moment_Nm"])
     assert list(data["limit_heights_3d_m"]) == ["modal_deck"]
+    roll = study["deck"]["roll_check"]  # the file gives the truck's roll inertia: the rigid roll tested on its own
+    assert roll["tested"] and roll["inertia_kg_m2"] == [params.deck.vehicle_roll_inertia_kg_m2]
+    row = roll["cases"][case]
+    assert row["change"] == pytest.approx(row["free_Nm"] / row["rigid_Nm"] - 1.0) and abs(row["change"]) < 1e-2
 
 
 def test_deck_models_are_refused_where_there_is_no_deck(tmp_path, capsys):

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from compare.deck3d.runs import deck_verdict
+from compare.deck3d.runs import deck_verdict, roll_line
 from compare.report.frame import TEXT_PT, model_style, wrapped_text
 from compare.report.layout import axes_grid, table
 
@@ -18,7 +18,8 @@ def deck_page(figure, data, _histories, key: str = "slab_bridge"):
     names = [c["name"] for c in slab["cases"]]
     top = wrapped_text(figure, deck_verdict(deck), 0.935, size=TEXT_PT + 1)
     top = wrapped_text(figure, ["Shared by every 3D model here (their agreement says nothing of it): "
-                                + "; ".join(deck["shared_assumptions"]) + "."], top - 0.025, size=TEXT_PT)
+                                + "; ".join(deck["shared_assumptions"]) + ".", roll_line(deck["roll_check"])],
+                       top - 0.025, size=TEXT_PT)
     rows = [[model] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]
             for model, heights in deck["limit_heights_3d_m"].items()]
     rows += [[f"{model} ({d}, phi x girder)"] + ["not reached" if h is None else f"{100 * h:.1f}" for h in heights]

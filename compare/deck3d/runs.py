@@ -25,7 +25,8 @@ SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says
     "Euler-Bernoulli slabs (no shear deformation, no bending rotary inertia; Exudyn's beam: 0.3 % and 0.1 % at "
     "harmonic 3)",
     "small rotations (the joints' and tires' kinematics linear in the angles; Exudyn's beam itself exact)",
-    "the half-car rigid in roll: each axle's two tires on one wheel, half its stiffness and damping each",
+    "the half-car rigid in roll: each axle's two tires on one wheel, half its stiffness and damping each (tested "
+    "on its own where the deck gives the vehicle's roll inertia: the roll check)",
     "the compression-only linear tire (k c + d c' while compressed and compressive)",
     "the damping law: mass- or stiffness-proportional at bridge.damping_ratio on the deck's beam frequency",
     "every slab judged against the same design moment M_s at mid-span",
@@ -33,7 +34,7 @@ SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says
 REFERENCE_DECK_MODEL = "modal_deck"
 
 
-DEFAULT_DECK_MODELS = (REFERENCE_DECK_MODEL,)  # an engine deck's 2 s drop takes 9-80 s: it is asked for
+DEFAULT_DECK_MODELS = (REFERENCE_DECK_MODEL,)  # an engine deck's 2 s drop takes 7-9 s, its search minutes: asked for
 
 
 def checked_deck_models(models) -> tuple[str, ...]:
@@ -113,6 +114,37 @@ def static_shares(params) -> list[float]:
     return list(moments / moments.sum())
 
 
+def roll_check(cases: dict) -> dict:
+    """The vehicle rigid in roll (every 3D model's assumption) tested on its own: modal_deck with the roll free
+    (the deck's vehicle_roll_inertia_kg_m2) against rigid at the middle height, the governing slab's peak moment
+    per case; where the deck gives no roll inertia, said so (never a guessed one)."""
+    from analytic.deck import DeckModel, DeckSettings
+
+    height = PHI_DYN_HEIGHTS_M[len(PHI_DYN_HEIGHTS_M) // 2]
+    inertias = {p.deck.vehicle_roll_inertia_kg_m2 for _, p in cases.values()}
+    if None in inertias:
+        return {"tested": False, "height_m": height,
+                "why": "the deck gives no deck.vehicle_roll_inertia_kg_m2 (the vehicle's roll inertia): not tested"}
+    rows = {}
+    for name, (_, params) in cases.items():
+        rigid = DeckModel(params).run(height).peak_midspan_moment_Nm
+        free = DeckModel(params, DeckSettings(vehicle_roll="free")).run(height).peak_midspan_moment_Nm
+        rows[name] = {"rigid_Nm": rigid, "free_Nm": free, "change": free / rigid - 1.0}
+    return {"tested": True, "height_m": height, "inertia_kg_m2": sorted(inertias), "cases": rows}
+
+
+def roll_line(check: dict) -> str:
+    """The roll check in one sentence (the deck page's)."""
+    h = check["height_m"]
+    if not check["tested"]:
+        return f"Vehicle rigid in roll: {check['why']}."
+    changes = [100 * row["change"] for row in check["cases"].values()]
+    inertia = ", ".join(f"{i:g}" for i in check["inertia_kg_m2"])
+    spread = f"{changes[0]:+.2f} %" if len(changes) == 1 else f"{min(changes):+.2f} .. {max(changes):+.2f} %"
+    return (f"Vehicle rigid in roll, tested on its own (modal_deck, h = {h:g} m, roll inertia {inertia} kg m^2): "
+            f"the roll free moves the governing slab's peak moment by {spread}.")
+
+
 def deck_summary(cases: list[dict], results: dict, references: dict, shares: dict, phis: dict) -> dict:
     """phi_dyn, the phi definitions' ratios and safety, the 3D limit heights (JSON-ready, heights as text)."""
     phi_dyn, ratios, limits = {}, {}, {}
@@ -190,9 +222,9 @@ def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, qui
     case_rows = [{"name": name, "slab": slab} for name, (slab, _) in cases.items()]
     summary = deck_summary(case_rows, results, references, shares, phis)
     summary |= {"results": results, "beam_references_Nm": references, "models": list(models),
-                "shared_assumptions": list(SHARED_ASSUMPTIONS),
+                "shared_assumptions": list(SHARED_ASSUMPTIONS), "roll_check": roll_check(cases),
                 "heights_m": list(PHI_DYN_HEIGHTS_M), "cases": case_rows,
                 "engine_limits": "searched" if not quick else "not searched in a --quick run (minutes each)",
-                "how_to_add": "--deck-model NAME (mujoco_deck: about 9 s, exudyn_deck: about 80 s per drop)",
+                "how_to_add": "--deck-model NAME (mujoco_deck: about 7 s, exudyn_deck: about 9 s per drop)",
                 "not_run": [m for m in DECK_MODELS if m not in models]}
     return summary

@@ -35,7 +35,8 @@ from exudyn.itemInterface import (
     ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
 )
 
-from models.deck import wheel_points
+from models.deck import VEHICLE_ROLL, wheel_points
+from models.settings import check_choice
 
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, stations_with_nodes_at
 from .beam import add_grounded_dashpots
@@ -62,10 +63,18 @@ class ExudynDeckSettings(ExudynSettings):
     max_step_s: float | None = DECK_MAX_STEP_S
     newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
     newton_max_iterations: int = NEWTON_MAX_ITERATIONS
+    vehicle_roll: str = "rigid"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_choice("vehicle_roll", self.vehicle_roll, VEHICLE_ROLL)
 
     def check_inputs(self, params) -> None:
         if params.deck is None:
             raise ValueError(f"{ENGINE}_deck: {params.name} has no [deck] (models/README.md)")
+        if self.vehicle_roll != "rigid":
+            raise ValueError(f"{ENGINE}_deck: vehicle_roll = {self.vehicle_roll!r} is not modelled in Exudyn's deck (its "
+                             "vehicle is the girder model's planar half-car): modal_deck and mujoco_deck model it")
         if self.span_outputs or self.acceleration_stations_m:
             raise ValueError(f"{ENGINE}_deck: span outputs and acceleration sensors are not modelled on the deck")
         check_axles_inside_span(params, ENGINE)

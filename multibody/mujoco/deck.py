@@ -17,7 +17,7 @@ import numpy as np
 from models.errors import EngineError
 from models.settings import EngineSettings, check_choice, check_positive
 
-from models.deck import DECK_WHEELS
+from models.deck import DECK_WHEELS, VEHICLE_ROLL, roll_inertia_kg_m2
 
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, released_tire_force
 from . import static
@@ -38,10 +38,12 @@ class MujocoDeckSettings(EngineSettings):
     link_count: int = 20
     output_step_s: float = 1e-3
     solver: str = "PGS"
+    vehicle_roll: str = "rigid"
 
     def __post_init__(self):
         super().__post_init__()
         check_positive("link_count", self.link_count, integer=True)
+        check_choice("vehicle_roll", self.vehicle_roll, VEHICLE_ROLL)
         check_positive("output_step_s", self.output_step_s)
         check_choice("solver", self.solver, SOLVERS)
         ratio = self.output_step_s / self.step
@@ -59,7 +61,13 @@ class MujocoDeckSettings(EngineSettings):
             raise ValueError(f"{ENGINE}_deck: span outputs, acceleration sensors and a two-sided front tire are not "
                              "modelled on the deck")
         check_axles_inside_span(params, ENGINE)
+        roll_inertia_kg_m2(f"{ENGINE}_deck", params, self.vehicle_roll)
         self.check_step(params)
+
+    def model(self, params, layout):
+        """The MjModel of the drop (check_inputs first)."""
+        roll = roll_inertia_kg_m2(f"{ENGINE}_deck", params, self.vehicle_roll)
+        return mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, self.step, self.beam_damping, self.solver, roll))
 
     def check_step(self, params) -> None:
         """The bending hinges are explicit: omega dt of the chain's zig-zag mode, (48 EI / (m dx^4))^0.5 dt, below
@@ -74,7 +82,8 @@ class MujocoDeckSettings(EngineSettings):
 
 
 class DeckTires:
-    """The four tires as applied forces; compression = obstacle - (z_tire - z_deck) [m], down positive."""
+    """The four tires as applied forces; compression = obstacle - (z_tire + y_s phi - z_deck) [m], down positive
+    (phi the vehicle's roll hinge about +x where it has one, y_s the tire's offset from the centre line)."""
 
     def __init__(self, model, data, params, height_m: float):
         self.model, self.data = model, data
@@ -88,6 +97,10 @@ class DeckTires:
             self.tires.append((model.site(f"tire_{name}_{side}").id, model.site(f"deck_{wheel}").id,
                                model.body(WHEEL_AXLE[name]).id, k / 2.0, c / 2.0, name))
         self.deck_bodies = [int(model.site_bodyid[deck]) for _, deck, *_ in self.tires]
+        half = params.deck.track_width_m / 2.0
+        self.offsets_m = np.array([half if wheel.endswith("right") else -half for wheel in DECK_WHEELS])
+        roll = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "vehicle_roll")  # -1: rigid in roll
+        self.roll = None if roll < 0 else (int(model.jnt_qposadr[roll]), int(model.jnt_dofadr[roll]))
         self.obstacle_m = height_m
         self.two_sided = True
         self.damping = None  # the generalised damping matrix of the stepping (damping_matrix), none in the statics
@@ -98,8 +111,9 @@ class DeckTires:
 
     def compressions(self) -> np.ndarray:
         d = self.data
+        roll = 0.0 if self.roll is None else d.qpos[self.roll[0]]
         return np.array([(self.obstacle_m if axle == "rear" else 0.0) - (d.site_xpos[tire][2] - d.site_xpos[deck][2])
-                         for tire, deck, _, _, _, axle in self.tires])
+                         for tire, deck, _, _, _, axle in self.tires]) - self.offsets_m * roll
 
     def rates(self) -> np.ndarray:
         m, d, rates = self.model, self.data, []
@@ -108,7 +122,7 @@ class DeckTires:
             up = self.velocity[5]
             mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, deck, self.velocity, 0)
             rates.append(self.velocity[5] - up)
-        return np.array(rates)
+        return np.array(rates) - self.offsets_m * (0.0 if self.roll is None else self.data.qvel[self.roll[1]])
 
     def forces_N(self) -> np.ndarray:
         """Each tire's force [N], compression positive (the released law, or two-sided before release)."""
@@ -130,6 +144,8 @@ class DeckTires:
                               wheel_body, d.qfrc_applied)
             mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, -force]), np.zeros(3), d.site_xpos[deck].copy(),
                               body, d.qfrc_applied)
+        if self.roll is not None:  # an upward force at y_s turns the vehicle about +x by y_s F
+            d.qfrc_applied[self.roll[1]] += self.offsets_m @ forces
         return forces
 
 
@@ -159,7 +175,7 @@ def simulate_deck_drop(params, height_m: float, settings: MujocoDeckSettings = M
     height_m = params.check_bump_height(height_m)
     settings.check_inputs(params)
     layout = chain_layout(params, settings.link_count)
-    m = mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, settings.step, settings.beam_damping, settings.solver))
+    m = settings.model(params, layout)
     d = mujoco.MjData(m)
     tires = DeckTires(m, d, params, height_m)
     _initial_pose(m, d, params, height_m)
@@ -224,7 +240,7 @@ def line_load_slab_moments_Nm(params, loaded_slab: int, settings: MujocoDeckSett
     Newton on the slabs' coordinates (the vehicle, standing nowhere, left out)."""
     settings.check_inputs(params)
     layout = chain_layout(params, settings.link_count)
-    m = mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, settings.step, settings.beam_damping, settings.solver))
+    m = settings.model(params, layout)
     d = mujoco.MjData(m)
     loads = half_sine_nodal_loads_N(layout.stations_m, amplitude_N_m)
     bodies = [m.body(station_body(loaded_slab, j, layout)).id for j in range(1, len(loads) - 1)]
@@ -252,7 +268,7 @@ def deck_frequencies_Hz(params, settings: MujocoDeckSettings = MujocoDeckSetting
 
     settings.check_inputs(params)
     layout = chain_layout(params, settings.link_count)
-    m = mujoco.MjModel.from_xml_string(deck_mjcf(params, layout, settings.step, settings.beam_damping, settings.solver))
+    m = settings.model(params, layout)
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
     mass = np.zeros((m.nv, m.nv))

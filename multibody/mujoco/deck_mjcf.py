@@ -24,7 +24,8 @@ Frame: x along the span from the pin, y across the deck (the deck's y, from its 
   damping 2 zeta k / omega_r on the hinges.
 - Vehicle: the girder model's half-car (wheels and body on vertical slides, pitch hinge, suspensions as spatial
   tendons), each wheel carrying its two tire points at the wheel lines; the tires are forces applied in Python
-  (deck.py), not contacts.
+  (deck.py), not contacts. Rigid in roll as the paper, or (vehicle_roll = "free") one roll hinge with the vehicle's
+  roll inertia, moved by the tires' forces times their offsets from the centre line.
 """
 
 import math
@@ -122,6 +123,18 @@ def _deck_sites(params, layout) -> dict[str, str]:
     return items
 
 
+def _roll(params, roll_inertia_kg_m2) -> str:
+    """The vehicle's roll (vehicle_roll = "free"): a hinge about x on the centre line carrying the whole vehicle's
+    roll inertia; the tires' forces act on it through their offsets (deck.py), the bodies' own x-inertia is the
+    placeholder's; none when rigid in roll."""
+    if roll_inertia_kg_m2 is None:
+        return ""
+    inertia = _n(roll_inertia_kg_m2)
+    return (f'<body name="vehicle_roll" pos="0 {_n(params.deck.vehicle_centre_y_m)} 0" gravcomp="1">'
+            f'<joint name="vehicle_roll" type="hinge" axis="1 0 0"/>'
+            f'<inertial pos="0 0 0" mass="1" diaginertia="{inertia} {inertia} {inertia}"/></body>')
+
+
 def _vehicle(params) -> str:
     v, deck = params.vehicle, params.deck
     rear, front = params.rear_axle_x_m, params.front_axle_x_m
@@ -210,9 +223,10 @@ def _equalities(params, layout, step_s: float, joints: str) -> str:
     return joints.replace("SOFT", soft)
 
 
-def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "PGS") -> str:
+def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "PGS",
+              roll_inertia_kg_m2: float | None = None) -> str:
     """The whole document (the tires are applied forces: deck.py); solver: MuJoCo's constraint solver of the
-    stepping (the static state takes Newton's)."""
+    stepping (the static state takes Newton's); the vehicle's roll coordinate when roll_inertia_kg_m2 is given."""
     sites = _deck_sites(params, layout)
     chains = [_chain(params, layout, i, beam_damping, sites) for i in range(params.deck.slab_count)]
     v = params.vehicle
@@ -234,7 +248,7 @@ def deck_mjcf(params, layout, step_s: float, beam_damping: str, solver: str = "P
   </option>
   <worldbody>
     {"".join(chains)}
-    {_vehicle(params)}
+    {_vehicle(params)}{_roll(params, roll_inertia_kg_m2)}
   </worldbody>
   <equality>
     {_equalities(params, layout, step_s, joint_equalities)}
