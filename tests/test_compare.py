@@ -19,6 +19,8 @@ from models.contact import contact_events
 from models.response import Response
 from models.errors import EngineError
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 BASELINE_TOLERANCE = 1e-3  # 0.1 percentage point: any real model change moves the error by more
 PARAMS = load_parameters(builtin_parameter_file("tan2017_section41"))
 

@@ -17,6 +17,8 @@ from compare.run import main as run_main
 from models.errors import ParameterError
 from models.scenario import Crossing, Drop, MovingForce, Obstacle, SprungMass
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 FORCE_N = 1e5
 CLOSED_FORM_DAF = 2e-3    # the engines' discretisations (40 elements, 34 links, 10-20 modes) on the amplification
 SLOW_SPEED_M_S = 0.02

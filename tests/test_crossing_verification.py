@@ -9,6 +9,8 @@ import pytest
 from compare.registry import CROSSING_MODELS, model_entry
 from models.scenario import Crossing, Obstacle, SprungMass
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 # VBI-2D's verification case (its published sprung-mass examples, a 1 ms Newmark step): a 25 m undamped girder,
 # E = 3.5e10 Pa, I = 1.3901 m^4, 18358 kg/m; 5750 kg on 1595 kN/m at 25 m/s.
 VBI_PEAK_SMOOTH_M = 4.1855e-4

@@ -17,6 +17,8 @@ from multibody.exudyn.checks import (
 )
 from multibody.exudyn.model import MAX_STEP_S, _solve_dynamic
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 CLOSED_FORM = 5e-3  # the 0.5 % bound against closed forms
 
 

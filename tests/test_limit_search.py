@@ -17,6 +17,8 @@ from models.errors import ParameterError
 from models.height_bound import HeightBound, height_bound
 from models.scenario import Drop
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 CASES = Path(__file__).parent.parent / "models" / "data" / "cases"
 BOUND = HeightBound(1.0, "a test bound")
 DESIGN = 1.0

@@ -15,6 +15,8 @@ from compare.registry import CROSSING_MODELS, ENGINE_NAMES, model_entry
 from models.response import HISTORIES
 from models.scenario import Drop
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 MODELS = (*ENGINE_NAMES, "analytic[paper]", "analytic[consistent]", "analytic[mechanics]")
 SHORT = {"exudyn": {"duration_s": 0.3}, "mujoco": {"duration_s": 0.3}}
 AXLE_LOADS = 1e-3       # the lever rule is exact: 1e-3 covers the engines' contact calibration

@@ -14,6 +14,8 @@ from models.distribution import coefficient, most_unfavourable_coefficient
 from models.slab_bridge import HollowSlab, SectionSearch, influence_matrix, stiffness_parameter
 from models.slab_file import load_slab_bridge
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 SLABS = "models/data/papers/tan2017_section5_slabs.toml"
 
 

@@ -10,6 +10,8 @@ import pypdf
 import pytest
 from conftest import layout_checked, run_in_process
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 USER = "models/data/cases/user_girder_25m.toml"
 PAPER_MARKERS = (r"(?<![\d.])9\.02 ?%", r"(?<![\d.])9\.12 ?%", r"\b0\.0902\b", r"\b0\.0912\b", r"90 %", r"Sec\. 4\.1", r"Section 4\.1", r"\bTan\b", r"Figs?\. \d", r"kept as printed",
                  r"A = 1 m\^2", r"2500 kg/m", r"4\.08 Hz", r"Mulcahy", r"Vibroengineering", r"0\.2 against")

@@ -16,6 +16,8 @@ from models.slab_bridge import (
 )
 from models.slab_file import load_slab_bridge
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 SLABS = run_module.DEFAULT_SLABS
 
 

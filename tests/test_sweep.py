@@ -14,6 +14,8 @@ from compare.sweep.spec import case_specs, load_spec, sample
 from compare.sweep.summary import error_rows, summary
 from models.errors import ParameterError
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 READINGS = '["analytic[paper]", "analytic[mechanics]"]'
 
 

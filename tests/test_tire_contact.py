@@ -22,6 +22,8 @@ from multibody.mujoco import MujocoSettings
 from multibody.mujoco import simulate_drop as mujoco_drop
 from multibody.mujoco.bump import CONTACT_IMPEDANCE
 
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
+
 CROSS_ENGINE_PEAK = 5e-3     # 0.5 % on the peak mid-span deflection
 CONVERGED = 2e-3             # 0.2 %: halved step and doubled elements / links
 LIFTOFF_HEIGHT_M = 0.25      # the shipped case in which the front wheel leaves the deck
