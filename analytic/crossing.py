@@ -31,6 +31,7 @@ import numpy as np
 
 from models.response import Response
 from models.scenario import Crossing, MovingForce, SprungMass
+from models.settings import check_output_step
 
 from .beam import mode_curvature_factors, mode_shapes, static_state
 from .half_car import FRONT_WHEEL, REAR_WHEEL, gravity_N, masses, suspension_matrices
@@ -54,9 +55,7 @@ class CrossingSettings:
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
                 raise ValueError(f"{name} = {value!r}: expected a finite number > 0")
-        ratio = self.output_step_s / self.step_s
-        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
-            raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
+        check_output_step(self.output_step_s, self.step_s)
 
 
 @dataclass

@@ -25,6 +25,13 @@ def check_choice(name: str, value, choices) -> None:
         raise ValueError(f"{name} = {value!r}: expected one of {choices}")
 
 
+def check_output_step(output_step_s: float, step_s: float, step_name: str = "step_s") -> None:
+    """Raise ValueError unless the output step [s] is a whole multiple (at least one) of the time step [s]."""
+    ratio = output_step_s / step_s
+    if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+        raise ValueError(f"output_step_s = {output_step_s} s: expected a multiple of {step_name} = {step_s} s")
+
+
 @dataclass(frozen=True)
 class ModelSettings:
     """duration_s: the simulated time after the release [s]; acceleration_stations_m: x [m] of the vertical

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from models.errors import EngineError
-from models.settings import EngineSettings, check_choice, check_positive
+from models.settings import EngineSettings, check_choice, check_output_step, check_positive
 
 from models.deck import DECK_WHEELS, VEHICLE_ROLL, roll_inertia_kg_m2
 
@@ -46,9 +46,7 @@ class MujocoDeckSettings(EngineSettings):
         check_choice("vehicle_roll", self.vehicle_roll, VEHICLE_ROLL)
         check_positive("output_step_s", self.output_step_s)
         check_choice("solver", self.solver, SOLVERS)
-        ratio = self.output_step_s / self.step
-        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
-            raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of the step {self.step} s")
+        check_output_step(self.output_step_s, self.step, "the step")
 
     @property
     def step(self) -> float:

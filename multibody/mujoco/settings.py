@@ -4,7 +4,7 @@ import math
 from dataclasses import dataclass
 
 from models.sensors import check_stations
-from models.settings import EngineSettings, check_choice, check_positive
+from models.settings import EngineSettings, check_choice, check_output_step, check_positive
 
 from ..common import check_axles_inside_span
 from .mjcf import SOLVERS
@@ -42,9 +42,7 @@ class MujocoSettings(EngineSettings):
         if self.output_step_s > self.duration_s:
             raise ValueError(f"output_step_s = {self.output_step_s} s: expected at most duration_s = {self.duration_s} s")
         if self.step_s is not None:
-            ratio = self.output_step_s / self.step_s
-            if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
-                raise ValueError(f"output_step_s = {self.output_step_s} s: expected a multiple of step_s = {self.step_s} s")
+            check_output_step(self.output_step_s, self.step_s)
         if not (math.isfinite(self.curvature_armature_ratio) and self.curvature_armature_ratio >= 0):
             raise ValueError(f"curvature_armature_ratio = {self.curvature_armature_ratio}: "
                              "expected a finite number >= 0")
