@@ -67,8 +67,66 @@ class _Tire:
     damping_N_s_m: float
 
 
-class ModalCrossing:
-    """The assembled system of one parameter set and one crossing."""
+class NewmarkCrossing:
+    """The stepping of a crossing, whatever the structure (the girder here, the deck in analytic/deck_crossing.py):
+    attributes mass, stiffness, damping, gravity [N] over the coordinates (the structure's first), tires
+    (_Tire), n (the structure's coordinates), force_N (a moving force on the first tire's path, or 0); a
+    coupling(times) of the tires' rows: {"x", "shapes", "g", "h", "r", "r_rate"} per time and tire."""
+
+    def assembled(self, coupling: dict, k: int, active) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(K, C, F) of the linear system at step k with the given tire contact states."""
+        K, C, F = self.stiffness.copy(), self.damping.copy(), self.gravity.copy()
+        if self.force_N:
+            F[:self.n] += self.force_N * coupling["shapes"][k, 0]
+        for j, tire in enumerate(self.tires):
+            if active[j]:
+                g, h = coupling["g"][k, j], coupling["h"][k, j]
+                K += np.outer(g, tire.stiffness_N_m * g + tire.damping_N_s_m * h)
+                C += tire.damping_N_s_m * np.outer(g, g)
+                F -= g * (tire.stiffness_N_m * coupling["r"][k, j] + tire.damping_N_s_m * coupling["r_rate"][k, j])
+        return K, C, F
+
+    def compressions(self, coupling: dict, k: int, state, velocity) -> tuple[np.ndarray, np.ndarray]:
+        """(d, d') of every tire at step k."""
+        g, h = coupling["g"][k], coupling["h"][k]
+        return g @ state + coupling["r"][k], g @ velocity + h @ state + coupling["r_rate"][k]
+
+    def linear_forces(self, coupling, k, state, velocity) -> np.ndarray:
+        """The tires' linear-law forces k d + c d' (meaningful where d > 0)."""
+        d, rate = self.compressions(coupling, k, state, velocity)
+        stiffness = np.array([tire.stiffness_N_m for tire in self.tires])
+        damping = np.array([tire.damping_N_s_m for tire in self.tires])
+        return np.where(d > 0, stiffness * d + damping * rate, -1.0), d
+
+    def static_start(self, coupling) -> np.ndarray:
+        """The static state at t = 0 with every tire on the road (an error if one would lift)."""
+        K, _, F = self.assembled(coupling, 0, [True] * len(self.tires))
+        state = np.linalg.solve(K, F)
+        forces, _ = self.linear_forces(coupling, 0, state, np.zeros_like(state))
+        if np.any(forces <= 0):
+            raise ValueError("crossing: a tire carries no load in the static start; expected every tire on the road")
+        return state
+
+    def integrate(self, duration_s: float, step_s: float, output_step_s: float):
+        """(coupling, [(state, velocity) every output step], steps per output) by Newmark's average acceleration."""
+        per_output = int(round(output_step_s / step_s))
+        steps = int(round(duration_s / step_s))
+        coupling = self.coupling(np.arange(steps + 1) * step_s)
+        x = self.static_start(coupling)
+        v = np.zeros_like(x)
+        active = [True] * len(self.tires)
+        K, C, F = self.assembled(coupling, 0, active)
+        a = np.linalg.solve(self.mass, F - K @ x - C @ v)
+        states = [(x, v)]
+        for k in range(1, steps + 1):
+            x, v, a, active = _step(self, coupling, k, step_s, x, v, a, active)
+            if k % per_output == 0:
+                states.append((x, v))
+        return coupling, states, per_output
+
+
+class ModalCrossing(NewmarkCrossing):
+    """The assembled system of one parameter set and one crossing on the equivalent girder."""
 
     def __init__(self, params, crossing: Crossing, settings: CrossingSettings):
         crossing.check_start(params)
@@ -129,58 +187,11 @@ class ModalCrossing:
         return {"x": x, "shapes": shapes, "g": g, "h": h, "r": self.crossing.profile_at(x),
                 "r_rate": self.crossing.profile_slope_at(x) * self.crossing.speed_m_s}
 
-    def assembled(self, coupling: dict, k: int, active) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(K, C, F) of the linear system at step k with the given tire contact states."""
-        K, C, F = self.stiffness.copy(), self.damping.copy(), self.gravity.copy()
-        if self.force_N:
-            F[:self.n] += self.force_N * coupling["shapes"][k, 0]
-        for j, tire in enumerate(self.tires):
-            if active[j]:
-                g, h = coupling["g"][k, j], coupling["h"][k, j]
-                K += np.outer(g, tire.stiffness_N_m * g + tire.damping_N_s_m * h)
-                C += tire.damping_N_s_m * np.outer(g, g)
-                F -= g * (tire.stiffness_N_m * coupling["r"][k, j] + tire.damping_N_s_m * coupling["r_rate"][k, j])
-        return K, C, F
-
-    def compressions(self, coupling: dict, k: int, state, velocity) -> tuple[np.ndarray, np.ndarray]:
-        """(d, d') of every tire at step k."""
-        g, h = coupling["g"][k], coupling["h"][k]
-        return g @ state + coupling["r"][k], g @ velocity + h @ state + coupling["r_rate"][k]
-
-    def linear_forces(self, coupling, k, state, velocity) -> np.ndarray:
-        """The tires' linear-law forces k d + c d' (meaningful where d > 0)."""
-        d, rate = self.compressions(coupling, k, state, velocity)
-        stiffness = np.array([tire.stiffness_N_m for tire in self.tires])
-        damping = np.array([tire.damping_N_s_m for tire in self.tires])
-        return np.where(d > 0, stiffness * d + damping * rate, -1.0), d
-
-    def static_start(self, coupling) -> np.ndarray:
-        """The static state at t = 0 with every tire on the road (an error if one would lift)."""
-        K, _, F = self.assembled(coupling, 0, [True] * len(self.tires))
-        state = np.linalg.solve(K, F)
-        forces, _ = self.linear_forces(coupling, 0, state, np.zeros_like(state))
-        if np.any(forces <= 0):
-            raise ValueError("crossing: a tire carries no load in the static start; expected every tire on the road")
-        return state
-
 
 def simulate_crossing(params, crossing: Crossing, settings: CrossingSettings = CrossingSettings()) -> Response:
     """The crossing by Newmark's average acceleration; the shared Response (front tire zero for a one-point load)."""
     system = ModalCrossing(params, crossing, settings)
-    dt = settings.step_s
-    per_output = int(round(settings.output_step_s / dt))
-    steps = int(round(crossing.duration_s / dt))
-    coupling = system.coupling(np.arange(steps + 1) * dt)
-    x = system.static_start(coupling)
-    v = np.zeros_like(x)
-    active = [True] * len(system.tires)
-    K, C, F = system.assembled(coupling, 0, active)
-    a = np.linalg.solve(system.mass, F - K @ x - C @ v)
-    states = [(x, v)]
-    for k in range(1, steps + 1):
-        x, v, a, active = _step(system, coupling, k, dt, x, v, a, active)
-        if k % per_output == 0:
-            states.append((x, v))
+    coupling, states, per_output = system.integrate(crossing.duration_s, settings.step_s, settings.output_step_s)
     return _response(system, coupling, states, per_output, settings)
 
 
