@@ -59,7 +59,7 @@ class CrossingSettings:
 
 
 @dataclass
-class _Tire:
+class CrossingTire:
     name: str
     offset_m: float
     dof: int            # the vehicle coordinate the tire pushes (the wheel, or the sprung mass)
@@ -70,7 +70,7 @@ class _Tire:
 class NewmarkCrossing:
     """The stepping of a crossing, whatever the structure (the girder here, the deck in analytic/deck_crossing.py):
     attributes mass, stiffness, damping, gravity [N] over the coordinates (the structure's first), tires
-    (_Tire), n (the structure's coordinates), force_N (a moving force on the first tire's path, or 0); a
+    (CrossingTire), n (the structure's coordinates), force_N (a moving force on the first tire's path, or 0); a
     coupling(times) of the tires' rows: {"x", "shapes", "g", "h", "r", "r_rate"} per time and tire."""
 
     def assembled(self, coupling: dict, k: int, active) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -158,13 +158,13 @@ class ModalCrossing(NewmarkCrossing):
         if isinstance(load, MovingForce):
             return np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), []
         if isinstance(load, SprungMass):
-            tire = _Tire("rear", 0.0, self.n, load.stiffness_N_m, load.damping_N_s_m)
+            tire = CrossingTire("rear", 0.0, self.n, load.stiffness_N_m, load.damping_N_s_m)
             return (np.array([load.mass_kg]), np.zeros((1, 1)), np.zeros((1, 1)), np.array([load.mass_kg * g]), [tire])
         v = params.vehicle  # the half-car's coordinates (analytic/half_car.py) after the n modes
         stiffness, damping = suspension_matrices(v)
-        tires = [_Tire("front", v.axle_spacing_m, self.n + FRONT_WHEEL, v.front_tire_stiffness_N_m,
+        tires = [CrossingTire("front", v.axle_spacing_m, self.n + FRONT_WHEEL, v.front_tire_stiffness_N_m,
                        v.front_tire_damping_N_s_m),
-                 _Tire("rear", 0.0, self.n + REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)]
+                 CrossingTire("rear", 0.0, self.n + REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)]
         return masses(v), stiffness, damping, gravity_N(v, g), tires
 
     def coupling(self, times_s: np.ndarray) -> dict[str, np.ndarray]:

@@ -52,11 +52,13 @@ class DeckSettings(ModelSettings):
     output_step_s: float = 5e-4
     beam_damping: str = "mass_proportional"
     vehicle_roll: str = "rigid"
+    crossing_step_s: float = 5e-4  # a crossing's Newmark step (analytic/deck_crossing.py; the drop is exact in time)
 
     def __post_init__(self):
         super().__post_init__()
         check_positive("harmonic_count", self.harmonic_count, integer=True)
         check_positive("output_step_s", self.output_step_s)
+        check_positive("crossing_step_s", self.crossing_step_s)
         if self.output_step_s > self.duration_s:
             raise ValueError(f"output_step_s = {self.output_step_s} exceeds duration_s = {self.duration_s}")
         check_choice("beam_damping", self.beam_damping, BEAM_DAMPING)
@@ -68,6 +70,17 @@ class DeckSettings(ModelSettings):
     @property
     def times_s(self) -> np.ndarray:
         return np.arange(int(round(self.duration_s / self.output_step_s)) + 1) * self.output_step_s
+
+
+def modal_damping_ratios(modes, params, beam_damping: str) -> np.ndarray:
+    """zeta_n of each deck mode: zeta omega_r / omega_n (mass-proportional: c = 2 zeta omega_r on every slab's m
+    and I_p) or zeta omega_n / omega_r (stiffness-proportional: 2 zeta / omega_r on EI and GJ), omega_r the
+    deck's beam frequency (models/deck.py: its first mode for identical slabs)."""
+    omega, zeta = modes.omega_rad_s, params.bridge.damping_ratio
+    reference = params.deck.beam_frequency_rad_s(params.bridge.span_m)
+    if beam_damping == "mass_proportional":
+        return zeta * reference / omega
+    return zeta * omega / reference
 
 
 def check_deck_inputs(params) -> None:
@@ -124,14 +137,7 @@ class DeckModel:
         return CoupledSystem(mass, damping, stiffness, tuple(tires), count, omega**2)
 
     def modal_damping_ratios(self) -> np.ndarray:
-        """zeta_n of each mode: zeta omega_r / omega_n (mass-proportional: c = 2 zeta omega_r on every slab's m
-        and I_p) or zeta omega_n / omega_r (stiffness-proportional: 2 zeta / omega_r on EI and GJ), omega_r the
-        deck's beam frequency (models/deck.py: its first mode for identical slabs)."""
-        omega, zeta = self.modes.omega_rad_s, self.params.bridge.damping_ratio
-        reference = self.deck.beam_frequency_rad_s(self.params.bridge.span_m)
-        if self.settings.beam_damping == "mass_proportional":
-            return zeta * reference / omega
-        return zeta * omega / reference
+        return modal_damping_ratios(self.modes, self.params, self.settings.beam_damping)
 
     def _slab_output_terms(self):
         """([(modal rows, static series) of the slabs' deflection, then moment], the modal flexibility at the

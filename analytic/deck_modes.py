@@ -106,19 +106,24 @@ def deck_modes(deck, span_m: float, harmonic_count: int) -> DeckModes:
                      np.vstack(shapes)[order])
 
 
+def static_influence(deck, span_m: float, x_m: float, y_values, harmonics: int = STATIC_HARMONICS):
+    """(deflection, moment) coefficients of each slab's axis at x per unit point load on the lines y_values,
+    arrays (harmonic k, slab, line): a load P at (x_p, y_j) gives slab i P sum_k sin(k pi x_p / l) c[k, i, j]
+    (the harmonic series up to `harmonics`; deflection [m/N] down, sagging moment [N m/N])."""
+    basis, _, bending, torsion = _reduced_terms(deck)
+    wavenumber = np.arange(1, harmonics + 1) * np.pi / span_m
+    stiffness = (span_m / 2.0) * (wavenumber[:, None, None] ** 4 * bending + wavenumber[:, None, None] ** 2 * torsion)
+    forces = np.array([basis.T @ load_vector(deck, y) for y in y_values]).T               # (r, lines)
+    reduced = np.linalg.solve(stiffness, np.broadcast_to(forces, (harmonics,) + forces.shape))  # (k, r, lines)
+    amplitudes = np.einsum("ar,krl->kal", basis, reduced)[:, 0::2, :]                     # (k, slabs, lines)
+    deflection = amplitudes * np.sin(wavenumber * x_m)[:, None, None]
+    moment = np.asarray(deck.slab_bending_stiffnesses_Nm2)[None, :, None] * deflection * wavenumber[:, None, None] ** 2
+    return deflection, moment
+
+
 def static_slab_response(deck, span_m: float, x_m: float, loads, harmonics: int = STATIC_HARMONICS):
     """(deflection [m], sagging moment [N m]) of each slab's axis at x under unit point loads at
     loads = [(x_p, y_p), ...], shape (slabs, loads), from the harmonic series up to `harmonics`."""
-    basis, _, bending, torsion = _reduced_terms(deck)
-    k = np.arange(1, harmonics + 1)
-    wavenumber = k * np.pi / span_m
-    stiffness = (span_m / 2.0) * (wavenumber[:, None, None] ** 4 * bending + wavenumber[:, None, None] ** 2 * torsion)
-    forces = np.array([basis.T @ load_vector(deck, y) for _, y in loads]).T              # (r, loads)
-    along = np.sin(np.multiply.outer(wavenumber, [x for x, _ in loads]))                 # (k, loads)
-    reduced = np.linalg.solve(stiffness, forces[None, :, :] * along[:, None, :])         # (k, r, loads)
-    amplitudes = np.einsum("ar,krl->kal", basis, reduced)[:, 0::2, :]                    # (k, slabs, loads)
-    section = np.sin(wavenumber * x_m)[:, None, None]
-    deflection = (amplitudes * section).sum(axis=0)
-    stiffness_i = np.asarray(deck.slab_bending_stiffnesses_Nm2)[:, None]
-    moment = stiffness_i * (amplitudes * section * wavenumber[:, None, None] ** 2).sum(axis=0)
-    return deflection, moment
+    deflection, moment = static_influence(deck, span_m, x_m, [y for _, y in loads], harmonics)
+    along = np.sin(np.multiply.outer(np.arange(1, harmonics + 1) * np.pi / span_m, [x for x, _ in loads]))  # (k, loads)
+    return np.einsum("kil,kl->il", deflection, along), np.einsum("kil,kl->il", moment, along)

@@ -161,6 +161,7 @@ def _analytic(reading: str) -> ModelEntry:
 
 def _modal_deck() -> ModelEntry:
     from analytic.deck import DeckModel, DeckSettings, check_deck_inputs, simulate_drop
+    from analytic.deck_crossing import simulate_deck_crossing
     from analytic.limit import limit_height
 
     def check(params, settings):
@@ -170,7 +171,8 @@ def _modal_deck() -> ModelEntry:
     def limit(params, design_Nm, settings, bound):
         return limit_height(DeckModel(params, settings).peak_midspan_moment_Nm, design_Nm, bound)
 
-    return ModelEntry("modal_deck", DeckSettings, {"harmonic_count": 6}, simulate_drop, check, limit)
+    return ModelEntry("modal_deck", DeckSettings, {"harmonic_count": 6}, simulate_drop, check, limit,
+                      cross=simulate_deck_crossing)
 
 
 def _exudyn_deck() -> ModelEntry:

@@ -1,0 +1,63 @@
+"""modal_deck's crossing (analytic/deck_crossing.py): the truck or a moving force over the deck of slabs at speed,
+checked against the girder's modal crossing (an independent assembly of the same stepping) and the drop."""
+
+import dataclasses
+
+import pytest
+
+from compare.deck3d.runs import deck_as_beam
+from compare.registry import model_entry
+from models.scenario import Crossing, Drop, MovingForce, Obstacle
+
+SLOW_SPEED_M_S = 0.02
+SLOW_LIMIT = 3e-3  # the creep (0.02 m/s over the 1 s to the peak), as on the girder (tests/test_crossing.py)
+QUICK_DECK = dict(harmonic_count=6)  # 36 modes: the slow crossing's peaks move 0.1 % from 12 harmonics
+AFTER_S = 0.6      # simulated after the edge (the drop's peaks come by 0.39 s)
+
+
+def test_a_moving_force_on_a_rigid_deck_is_the_beams_crossing(decks):
+    """Rigid joints, no damping, 100 kN on the centre line at 20 m/s: the slabs' summed mid-span moment is the
+    girder crossing's on the deck as one beam within 1e-4 (measured 1.4e-5: 4001 static harmonics against the
+    closed form) and every slab's deflection the beam's within 1e-5 (both: the modes of one beam)."""
+    params = decks["case 3"].with_values({"bridge.damping_ratio": 0.0}, "the test")
+    rigid = params.with_deck(dataclasses.replace(params.deck, joint="rigid"), "the test")
+    crossing = Crossing(20.0, 0.0, 1.3, load=MovingForce(1e5))
+    deck, girder = model_entry("modal_deck"), model_entry("modal")
+    slabs = deck.run(rigid, crossing, deck.settings(output_step_s=1e-3)).slabs
+    beam = girder.run(deck_as_beam(rigid), crossing, girder.settings())
+    assert slabs.moment_Nm.sum(axis=1).max() == pytest.approx(beam.midspan_moment_Nm.max(), rel=1e-4)
+    assert max(slabs.peak_deflections_m) == pytest.approx(beam.peak_midspan_deflection_m, rel=1e-5)
+    assert min(slabs.peak_deflections_m) == pytest.approx(beam.peak_midspan_deflection_m, rel=1e-5)
+
+
+@pytest.mark.parametrize("vehicle_roll", ["rigid", "free"])
+def test_a_slow_crossing_of_a_drop_edge_is_the_deck_drop(decks, vehicle_roll):
+    """The rear axle 2 mm before a vertical drop edge at c, creeping at 0.02 m/s: every slab's peak moment and
+    deflection within 0.3 % of modal_deck's drop (measured: 0.06 % and 0.02 % at most, rigid in roll); standing on
+    the block, the deck's deflections and the front tires' force are the drop's static state on the obstacle (the
+    drop's first sample is the instant after the release: the moment under the rear wheels already gone)."""
+    from test_deck import with_roll_inertia
+
+    params = with_roll_inertia(decks["case 3"])
+    h = 0.2
+    block = Obstacle(h, params.rear_axle_x_m - 2.0, 1.0, 1.0)
+    crossing = Crossing(SLOW_SPEED_M_S, params.rear_axle_x_m - 0.002, AFTER_S + 0.002 / SLOW_SPEED_M_S, block)
+    entry = model_entry("modal_deck")
+    settings = entry.settings(vehicle_roll=vehicle_roll, duration_s=AFTER_S, **QUICK_DECK)
+    crossing_run, drop_run = entry.run(params, crossing, settings), entry.run(params, Drop(h), settings)
+    crossed, dropped = crossing_run.slabs, drop_run.slabs
+    assert crossed.peak_moments_Nm == pytest.approx(dropped.peak_moments_Nm, rel=SLOW_LIMIT)
+    assert crossed.peak_deflections_m == pytest.approx(dropped.peak_deflections_m, rel=SLOW_LIMIT)
+    assert crossed.deflection_m[0] == pytest.approx(dropped.deflection_m[0], rel=1e-3)  # 2 mm apart: 2.4e-4
+    assert crossing_run.front_tire_force_N[0] == pytest.approx(drop_run.front_tire_force_N[0], rel=1e-6)
+
+
+def test_the_deck_crossing_refuses_what_it_does_not_carry(decks):
+    from models.scenario import SprungMass
+
+    entry = model_entry("modal_deck")
+    crossing = Crossing(5.0, 0.5, 1.0, load=SprungMass(1e4, 4e6, 2e4))
+    with pytest.raises(ValueError, match="the deck carries the vehicle or a MovingForce"):
+        entry.run(decks["case 3"], crossing, entry.settings())
+    with pytest.raises(ValueError, match="output_step_s = 0.00075 s: expected a multiple of crossing_step_s"):
+        entry.run(decks["case 3"], Crossing(5.0, 0.5, 1.0), entry.settings(output_step_s=7.5e-4))
