@@ -29,6 +29,7 @@ from .deck_modes import STATIC_HARMONICS, deck_modes, load_vector, static_influe
 from .half_car import FRONT_WHEEL, REAR_WHEEL, VEHICLE_DOFS, gravity_N, masses, suspension_matrices
 
 MODEL = "modal_deck"
+OUTPUT_BLOCK = 128  # samples per block of the static series' evaluation (128 x 4001 harmonics x 4 paths)
 
 
 class DeckCrossing(NewmarkCrossing):
@@ -111,21 +112,28 @@ class DeckCrossing(NewmarkCrossing):
         return {"x": x, "shapes": shapes, "g": g, "h": h, "r": self.crossing.profile_at(x),
                 "r_rate": self.crossing.profile_slope_at(x) * self.crossing.speed_m_s}
 
-    def slab_outputs(self, coupling, k: int, state, velocity):
-        """(slab deflections [m], slab moments [N m], the paths' forces [N], the tires' compressions [m]) at
-        step k, by mode acceleration."""
-        x = coupling["x"][k]
-        if self.tires:
-            linear, compressions = self.linear_forces(coupling, k, state, velocity)
-            forces = np.maximum(linear, 0.0)
-        else:
-            forces, compressions = np.array([self.force_N]), np.zeros(0)
+    def tire_outputs(self, coupling, k: int, state, velocity):
+        """(the paths' forces [N], the tires' compressions [m]) at step k."""
+        if not self.tires:
+            return np.array([self.force_N]), np.zeros(0)
+        linear, compressions = self.linear_forces(coupling, k, state, velocity)
+        return np.maximum(linear, 0.0), compressions
+
+    def slab_outputs(self, coupling, steps, states, forces) -> tuple[np.ndarray, np.ndarray]:
+        """(deflections [m], moments [N m]) of every slab's mid-span, (sample, slab), at the given steps by mode
+        acceleration: the static series under the paths' forces (sample, path) at their positions, plus the
+        modes' remainder beyond their static response. In blocks of samples (the series has 4001 harmonics)."""
+        x = coupling["x"][steps]
         loads = np.where((x > 0.0) & (x < self.span), forces, 0.0)
-        weights = np.sin(np.multiply.outer(self.static_wavenumbers, x)) * loads          # (k, path)
-        static_deflection, static_moment = np.split(self.static_rows @ weights.ravel(), 2)
-        dynamic = state[:self.n] - loads @ coupling["shapes"][k] / self.modes.omega_rad_s**2
-        return (static_deflection + self.slab_deflection @ dynamic, static_moment + self.slab_moment @ dynamic,
-                forces, compressions)
+        static = np.empty((len(steps), 2 * self.deck.slab_count))
+        for block in range(0, len(steps), OUTPUT_BLOCK):
+            part = slice(block, block + OUTPUT_BLOCK)
+            weights = np.sin(x[part, None, :] * self.static_wavenumbers[None, :, None]) * loads[part, None, :]
+            static[part] = weights.reshape(len(weights), -1) @ self.static_rows.T
+        modal = np.einsum("sl,slm->sm", loads, coupling["shapes"][steps]) / self.modes.omega_rad_s**2
+        dynamic = np.array([q[:self.n] for q, _ in states]) - modal
+        deflection, moment = np.split(static, 2, axis=1)
+        return deflection + dynamic @ self.slab_deflection.T, moment + dynamic @ self.slab_moment.T
 
 
 def simulate_deck_crossing(params, crossing: Crossing, settings: DeckSettings = DeckSettings()) -> Response:
@@ -133,11 +141,13 @@ def simulate_deck_crossing(params, crossing: Crossing, settings: DeckSettings = 
     system = DeckCrossing(params, crossing, settings)
     coupling, states, per_output = system.integrate(crossing.duration_s, settings.crossing_step_s,
                                                     settings.output_step_s)
-    rows = [system.slab_outputs(coupling, j * per_output, x, v) for j, (x, v) in enumerate(states)]
-    times = np.arange(len(rows)) * settings.output_step_s
-    deflections, moments = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+    steps = np.arange(len(states)) * per_output
+    tires = [system.tire_outputs(coupling, k, x, v) for k, (x, v) in zip(steps, states)]
+    forces_N = np.array([f for f, _ in tires])
+    deflections, moments = system.slab_outputs(coupling, steps, states, forces_N)
+    times = steps * settings.crossing_step_s
     if system.tires:
-        wheel_forces, wheel_compressions = np.array([r[2] for r in rows]).T, np.array([r[3] for r in rows]).T
+        wheel_forces, wheel_compressions = forces_N.T, np.array([c for _, c in tires]).T
     else:  # a moving force: no tire (an open gap, as the girder's crossing)
         wheel_forces, wheel_compressions = np.zeros((len(DECK_WHEELS), len(times))), -np.ones((len(DECK_WHEELS), len(times)))
     slabs = SlabHistories.of(deflections, moments, wheel_forces)

@@ -18,11 +18,12 @@ from analytic.readings import DEFAULT_READING, PRESETS, reading as check_reading
 from models.height_bound import height_bound
 from models.scenario import Crossing, Drop
 
-__all__ = ["CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
+__all__ = ["CROSSING_MODELS", "DECK_CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
            "check_reading", "checked_model_name", "method_guide", "method_model", "method_name", "reading_of", "model_entry", "model_runner", "model_settings"]
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
+DECK_CROSSING_MODELS = ("modal_deck",)  # the 3D deck models that cross (a parameter set's [deck])
 DECK_MODELS = ("modal_deck", "exudyn_deck", "mujoco_deck")  # the 3D models of a parameter set's [deck] (models/deck.py)
 
 
@@ -171,7 +172,8 @@ def _modal_deck() -> ModelEntry:
     def limit(params, design_Nm, settings, bound):
         return limit_height(DeckModel(params, settings).peak_midspan_moment_Nm, design_Nm, bound)
 
-    return ModelEntry("modal_deck", DeckSettings, {"harmonic_count": 6}, simulate_drop, check, limit,
+    return ModelEntry("modal_deck", DeckSettings, {"harmonic_count": 6, "output_step_s": 1e-3, "crossing_step_s": 1e-3},
+                      simulate_drop, check, limit,
                       cross=simulate_deck_crossing)
 
 

@@ -61,3 +61,24 @@ def test_the_deck_crossing_refuses_what_it_does_not_carry(decks):
         entry.run(decks["case 3"], crossing, entry.settings())
     with pytest.raises(ValueError, match="output_step_s = 0.00075 s: expected a multiple of crossing_step_s"):
         entry.run(decks["case 3"], Crossing(5.0, 0.5, 1.0), entry.settings(output_step_s=7.5e-4))
+
+
+def test_the_crossing_study_crosses_the_deck_where_the_file_has_one(girder):
+    """--study crossing on a parameter set with a [deck]: modal_deck crosses beside the girder models and is judged
+    against its own drop (the governing slab's), and it is kept out of the girder models' disagreement flag (it
+    differs from them by phi, the assumption the deck study tests)."""
+    from compare.crossing.study import CrossingInputs, run_crossing_study
+    from conftest import own_deck
+
+    params = own_deck(girder).with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
+                                           "test.obstacle_down_ramp_m": 0.0, "test.crossing_speeds_m_s": (2.78,),
+                                           "test.bump_heights_m": (0.1,)}, "the test")
+    inputs = CrossingInputs(params, ("modal", "modal_deck"), quick=True).check()
+    results, histories = run_crossing_study(inputs, lambda text: None)
+    row = results["cases"][0]
+    assert set(row["models"]) == {"modal", "modal_deck"}
+    deck = histories[(0.1, 2.78, "modal_deck")]
+    assert row["models"]["modal_deck"]["peak_moment_Nm"] == max(deck.slabs.peak_moments_Nm)
+    assert "modal_deck" in results["drops"]["0.1"]
+    assert any(line.startswith("h = 0.1 m, modal_deck") for line in results["verdict"]["lines"])
+    assert not any("modal_deck" in flag["model"] for flag in results["flags"] if flag["kind"] == "models disagree")

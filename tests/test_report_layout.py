@@ -88,3 +88,24 @@ def test_a_table_too_wide_cuts_only_the_columns_it_may_with_dots():
     assert "vehicle.front_suspension_stiffness_N_m" in texts and "2.47e+06" in texts
     cut = [t for t in texts if t.startswith("a source text")]
     assert len(cut) == 1 and cut[0].endswith("...") and len(cut[0]) < len(long_source)
+
+
+def test_every_parameter_key_has_the_unit_of_the_parameter_format():
+    """The parameters page's unit column (from each key's suffix) is models/README.md's unit of every key (the
+    deck's were '-' and 'm' for N m^2 and kg/m before this test)."""
+    import re
+    from pathlib import Path
+
+    from compare.report.parameters import unit_of
+    from models.schema import KEYS
+
+    table = Path(__file__).parents[1] / "models" / "README.md"
+    documented = {}
+    for line in table.read_text().splitlines():
+        cells = [c.strip() for c in line.split("|")]
+        if len(cells) > 3 and cells[1].startswith("`"):
+            keys, units = re.findall(r"`([a-z_0-9]+\.[A-Za-z_0-9]+)`", cells[1]), [u.strip() for u in cells[2].split(",")]
+            for key, unit in zip(keys, units * len(keys) if len(units) == 1 else units):
+                documented[key] = unit
+    assert {key.path for key in KEYS} <= set(documented)
+    assert {key.path: unit_of(key.path) for key in KEYS} == {key.path: documented[key.path] for key in KEYS}

@@ -5,7 +5,7 @@ from models.cli import DEFAULT_PARAMETER_SET, given, parameters_from_args
 from compare.crossing.pages import crossing_pages
 from compare.crossing.study import CrossingInputs, run_crossing_study
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
-from compare.registry import CROSSING_MODELS, ENGINE_NAMES
+from compare.registry import CROSSING_MODELS, DECK_CROSSING_MODELS, ENGINE_NAMES
 from compare.report.output import write_csv
 from compare.report.parameters import parameter_rows
 
@@ -22,6 +22,7 @@ def prepare(args) -> Job:
     params = parameters_from_args(args, exit_on_error=False)
     design, source = design_moment(args, params)
     models = tuple(name for name in CROSSING_MODELS if name not in ENGINE_NAMES or name in args.engines)
+    models += DECK_CROSSING_MODELS if params.deck is not None else ()  # the deck in 3D, where the file has one
     inputs = CrossingInputs(params, models, args.quick, design, source).check()
     return Job(NAME, params, inputs, args.out, f"{REPORT_NAME}_crossing", params.files)
 

@@ -19,7 +19,7 @@ from models.scenario import Crossing, Drop, Obstacle
 from models.errors import EngineError
 
 from compare.flags import contact_flags, disagreement_flags, failure_flags, flag_lines
-from compare.registry import ENGINE_NAMES, GUIDE_MODEL, model_entry, model_runner
+from compare.registry import DECK_CROSSING_MODELS, ENGINE_NAMES, GUIDE_MODEL, model_entry, model_runner
 
 START_CLEARANCE_M = 1.0
 RING_DOWN_S = 2.0
@@ -144,7 +144,8 @@ def crossing_flags(histories: dict, failures: list) -> list[dict]:
     for (h, speed, name), response in histories.items():
         by_speed.setdefault(speed, {}).setdefault(name, {})[h] = response
     for speed, responses in by_speed.items():
-        for flag in contact_flags(responses) + disagreement_flags(responses, tuple(responses)):
+        girders = tuple(name for name in responses if name not in DECK_CROSSING_MODELS)  # the deck's differ by phi
+        for flag in contact_flags(responses) + disagreement_flags(responses, girders):
             flags.append(flag | {"speed_m_s": speed})
     return flags + failure_flags(failures)
 
@@ -160,11 +161,13 @@ def _run(name, params, scenario, quick, failures, where):
 
 
 def _drops(inputs, progress, failures) -> dict:
-    """The stationary drop's peaks at each h: both engines and the corrected method."""
+    """The stationary drop's peaks at each h: both engines and the corrected method (and the deck crossing models'
+    own drops, the governing slab's, where the parameter set has a [deck])."""
     result = {}
+    deck = tuple(name for name in inputs.models if name in DECK_CROSSING_MODELS)
     for h in inputs.params.test.bump_heights_m:
         result[str(h)] = {}
-        for name in (*ENGINE_NAMES, "analytic[mechanics]"):
+        for name in (*ENGINE_NAMES, "analytic[mechanics]", *deck):
             progress(f"stationary drop h = {h} m: {name}")
             response = _run(name, inputs.params, Drop(h), inputs.quick, failures, {"height_m": h, "speed_m_s": 0.0})
             if response is not None:

@@ -4,7 +4,8 @@ from compare.report.layout import FOOTER_BAND, ROW_HEIGHT, table
 
 PARAMETERS_TOP = 0.94
 
-UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"),
+UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg m^2"), ("_Nm2", "N m^2"), ("polar_inertias_kg_m", "kg m^2/m"),
+                 ("_kg_m", "kg/m"), ("_N_s_m", "N s/m"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"),
                  ("_N_m", "N/m"), ("_Nm", "N m"), ("_Pa", "Pa"), ("_kg", "kg"), ("_m4", "m^4"), ("_m2", "m^2"), ("_m", "m"),
                  ("_s", "s"), ("_Hz", "Hz"))
 
