@@ -269,9 +269,17 @@ def crossing_verdict(results: dict, params) -> list[str]:
 
 
 def models_compared_line(params) -> str:
-    """What the three crossing models share and what they do not (each tested on its own: tests/)."""
+    """What the girder crossing models share and what they do not (each tested on its own: tests/); where the
+    parameter set has a [deck], what its 3D crossing model is."""
     pitch = max(params.test.bump_heights_m) / params.vehicle.axle_spacing_m
-    return ("Shared by the three models: a massless, compression-only tire whose road is deck + profile (the "
-            "profile a function in every model, not geometry), the half-car, the beam damping law. Not shared: the "
-            "modal model's body pitch is linear (sin theta = theta), the engines' finite; for this block's largest "
-            f"pitch h / a = {pitch:.3f} rad the difference is of order theta^2 / 2 = {pitch ** 2 / 2:.1e}.")
+    line = ("Shared by the girder models (exudyn, mujoco, modal): a massless, compression-only tire whose road is "
+            "deck + profile (the profile a function in every model, not geometry), the half-car, the beam damping "
+            "law, phi. Not shared: the modal model's body pitch is linear (sin theta = theta), the engines' finite; "
+            f"for this block's largest pitch h / a = {pitch:.3f} rad the difference is of order theta^2 / 2 = "
+            f"{pitch ** 2 / 2:.1e}.")
+    if params.deck is not None:
+        line += (f" The deck in 3D ({', '.join(DECK_CROSSING_MODELS)}): each wheel on its wheel line, no phi, the "
+                 "governing slab's moment; linear pitch as the modal model; no engine crosses the deck yet, so it "
+                 "has no second model here (tested on its own: a moving force on rigid joints is the girder's "
+                 "crossing, a slow crossing of the edge its drop).")
+    return line
