@@ -23,7 +23,7 @@ __all__ = ["CROSSING_MODELS", "DECK_CROSSING_MODELS", "DECK_MODELS", "DEFAULT_RE
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
-DECK_CROSSING_MODELS = ("modal_deck",)  # the 3D deck models that cross (a parameter set's [deck])
+DECK_CROSSING_MODELS = ("modal_deck", "mujoco_deck")  # the 3D deck models that cross (a parameter set's [deck])
 DECK_MODELS = ("modal_deck", "exudyn_deck", "mujoco_deck")  # the 3D models of a parameter set's [deck] (models/deck.py)
 
 
@@ -185,10 +185,10 @@ def _exudyn_deck() -> ModelEntry:
 
 
 def _mujoco_deck() -> ModelEntry:
-    from multibody.mujoco.deck import MujocoDeckSettings, simulate_deck_drop
+    from multibody.mujoco.deck import MujocoDeckSettings, simulate_deck_crossing, simulate_deck_drop
 
     return ModelEntry("mujoco_deck", MujocoDeckSettings, {"link_count": 16}, simulate_deck_drop,
-                      lambda params, settings: settings.check_inputs(params))
+                      lambda params, settings: settings.check_inputs(params), cross=simulate_deck_crossing)
 
 
 BUILDERS = {"exudyn": _exudyn, "mujoco": _mujoco, "modal": _modal, "modal_deck": _modal_deck,

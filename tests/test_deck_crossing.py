@@ -82,3 +82,25 @@ def test_the_crossing_study_crosses_the_deck_where_the_file_has_one(girder):
     assert "modal_deck" in results["drops"]["0.1"]
     assert any(line.startswith("h = 0.1 m, modal_deck") for line in results["verdict"]["lines"])
     assert not any("modal_deck" in flag["model"] for flag in results["flags"] if flag["kind"] == "models disagree")
+
+
+def test_mujoco_crosses_the_deck_as_modal_deck(girder):
+    """The truck at 20 km/h over a 0.1 m block (0.6 m up, 0.3 m top, a vertical edge) on the 7-slab deck, until
+    0.5 s after the rear drops off the edge: MuJoCo's chains (quick: 16 links, its moving tire points on the
+    slabs' bodies) and modal_deck give every slab's peak moment within 2 % and deflection within 1 %, the front
+    tires' lift-offs within 5 ms (measured: the governing slab +1.0 % / +0.15 %, lift-offs within 0.1 ms; the
+    girder crossing's own check, tests/test_crossing.py, at the same bounds)."""
+    from compare.crossing.study import obstacle_for
+    from conftest import own_deck
+
+    params = own_deck(girder).with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
+                                           "test.obstacle_down_ramp_m": 0.0}, "the test")
+    speed, block = 20 / 3.6, obstacle_for(params, 0.1)
+    start = block.start_x_m - params.vehicle.axle_spacing_m - 0.3
+    crossing = Crossing(speed, start, (block.edge_x_m - start) / speed + 0.5, block)
+    runs = {name: model_entry(name).run(params, crossing, model_entry(name).settings(quick=True))
+            for name in ("mujoco_deck", "modal_deck")}
+    engine, reference = runs["mujoco_deck"], runs["modal_deck"]
+    assert engine.slabs.peak_moments_Nm == pytest.approx(reference.slabs.peak_moments_Nm, rel=2e-2)
+    assert engine.slabs.peak_deflections_m == pytest.approx(reference.slabs.peak_deflections_m, rel=1e-2)
+    assert engine.contact.front.liftoffs_s == pytest.approx(reference.contact.front.liftoffs_s, abs=5e-3)

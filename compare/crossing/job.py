@@ -1,6 +1,7 @@
 """--study crossing: the truck driving over the block at the speeds of test.crossing_speeds_m_s."""
 
 from models.cli import DEFAULT_PARAMETER_SET, given, parameters_from_args
+from models.errors import ParameterError
 
 from compare.crossing.pages import crossing_pages
 from compare.crossing.study import CrossingInputs, run_crossing_study
@@ -10,11 +11,27 @@ from compare.report.output import write_csv
 from compare.report.parameters import parameter_rows
 
 NAME = "crossing"
-OPTIONS: set = set()
+OPTIONS = {"deck_models"}  # --deck-model: added by the slab-bridge study, shared
 
 
 def add_arguments(parser) -> None:
-    """No options of its own: the block's shape and the speeds are parameters (test.obstacle_*, test.crossing_*)."""
+    """No options of its own: the block's shape and the speeds are parameters (test.obstacle_*, test.crossing_*);
+    --deck-model is the slab-bridge study's."""
+
+
+def deck_crossing_models(params, asked) -> tuple[str, ...]:
+    """The 3D deck models that cross beside the girder models: none without a [deck]; else modal_deck and those
+    --deck-model asks for (a ParameterError for one that does not cross, or for a deck model without a deck)."""
+    asked = tuple(given(asked, ()))
+    if params.deck is None:
+        if asked:
+            raise ParameterError(f"--deck-model {asked[0]}: {params.name} has no [deck] (models/README.md)")
+        return ()
+    unable = [name for name in asked if name not in DECK_CROSSING_MODELS]
+    if unable:
+        raise ParameterError(f"--deck-model {unable[0]}: does not cross the deck (those that do: "
+                             f"{', '.join(DECK_CROSSING_MODELS)})")
+    return tuple(name for name in DECK_CROSSING_MODELS if name == DECK_CROSSING_MODELS[0] or name in asked)
 
 
 def prepare(args) -> Job:
@@ -22,7 +39,7 @@ def prepare(args) -> Job:
     params = parameters_from_args(args, exit_on_error=False)
     design, source = design_moment(args, params)
     models = tuple(name for name in CROSSING_MODELS if name not in ENGINE_NAMES or name in args.engines)
-    models += DECK_CROSSING_MODELS if params.deck is not None else ()  # the deck in 3D, where the file has one
+    models += deck_crossing_models(params, args.deck_models)
     inputs = CrossingInputs(params, models, args.quick, design, source).check()
     return Job(NAME, params, inputs, args.out, f"{REPORT_NAME}_crossing", params.files)
 

@@ -278,8 +278,7 @@ def models_compared_line(params) -> str:
             f"for this block's largest pitch h / a = {pitch:.3f} rad the difference is of order theta^2 / 2 = "
             f"{pitch ** 2 / 2:.1e}.")
     if params.deck is not None:
-        line += (f" The deck in 3D ({', '.join(DECK_CROSSING_MODELS)}): each wheel on its wheel line, no phi, the "
-                 "governing slab's moment; linear pitch as the modal model; no engine crosses the deck yet, so it "
-                 "has no second model here (tested on its own: a moving force on rigid joints is the girder's "
-                 "crossing, a slow crossing of the edge its drop).")
+        line += (" The deck in 3D (modal_deck; mujoco_deck with --deck-model): each wheel on its wheel line, no phi, "
+                 "the governing slab's moment (tested: on rigid joints a moving force is the girder's crossing, a slow "
+                 "crossing of the edge is the deck's drop, and MuJoCo's chains cross within 2 % of modal_deck).")
     return line

@@ -26,8 +26,9 @@ def add_arguments(parser) -> None:
                         choices=tuple(PHI_DEFINITIONS), help="a phi definition for --study slab-bridge, repeatable "
                         "(default: the slab file's slabs.phi_definition, else every one; models/distribution.py)")
     parser.add_argument("--deck-model", action="append", dest="deck_models", default=None, choices=DECK_MODELS,
-                        help="a 3D deck model for --study slab-bridge and --study deck, repeatable (default: "
-                        "modal_deck, which is always run; mujoco_deck: about 9 s, exudyn_deck: about 80 s per 2 s drop)")
+                        help="a 3D deck model for --study slab-bridge, --study deck and (on a parameter file with a "
+                        "[deck]) --study crossing, repeatable (default: modal_deck, which is always run; mujoco_deck: "
+                        "about 7 s, exudyn_deck: about 9 s per 2 s drop; exudyn_deck does not cross)")
 
 
 def prepare(args) -> Job:
