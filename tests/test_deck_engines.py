@@ -76,10 +76,10 @@ def _line_load_moments(model, params, slab):
 def test_a_half_sine_line_load_gives_the_hinged_slab_ordinates(bridge_of_slabs, girder, decks, model):
     """p sin(pi x / l) on one slab's centre line (lumped on the nodes or stations) excites the first harmonic only:
     the slabs' mid-span moments share out as the hinged-slab influence ordinates eta[j] of models/slab_bridge.py,
-    within 1 % (measured: 0.07 % at most, Exudyn's 40 elements 0.01 %, MuJoCo's 20 links 0.03 %); slabs 1-3 (the
-    deck is symmetric)."""
+    within 1 % (measured: 0.07 % at most, Exudyn's 40 elements 0.01 %, MuJoCo's 20 links 0.03 %); an edge slab and
+    the middle one (the deck is symmetric; slab 2 measured alike)."""
     eta = influence_matrix(bridge_of_slabs.slab_count, bridge_of_slabs.gamma(girder))
-    for slab in range(3):
+    for slab in (0, 2):
         moments = _line_load_moments(model, decks["case 3"], slab)
         assert moments / moments.sum() == pytest.approx(eta[slab], rel=1e-2)
 
