@@ -12,7 +12,7 @@ import os
 import signal
 import sys
 
-_state = {"requested": None, "deferring": 0}
+_state = {"requested": None, "deferring": 0, "running": False}
 COMMANDS = ("bump-audit", "bump-limit", "bump-analytic", "bump-exudyn", "bump-mujoco", "bump-sweep")
 INTERRUPTED = 130
 PACKAGES = ("models", "analytic", "multibody", "compare")  # a command is `python -m` one of these (is_command)
@@ -55,8 +55,10 @@ def is_command() -> bool:
 def install():
     """Handle SIGINT and SIGTERM with the recording handler; returns a function that restores the previous ones."""
     previous = {number: signal.signal(number, _handler) for number in (signal.SIGINT, signal.SIGTERM)}
+    _state["running"] = True  # the command has begun: a package imported from here on leaves the handler alone
 
     def restore():
+        _state["running"] = False
         for number, handler in previous.items():
             signal.signal(number, handler)
 
@@ -73,12 +75,23 @@ def guard_start() -> None:
     """While one of the suite's commands is starting (`python -m ...` is locating its module, or a console
     script runs), a signal ends it like any later one: one line, exit 130, never a KeyboardInterrupt traceback
     or the ImportError of an extension interrupted in its own start-up. Called first by each package's
-    __init__; does nothing when the suite is imported as a library."""
-    if not is_command():
+    __init__; does nothing when the suite is imported as a library, or once the command has begun (install).
+
+    Until then nothing is begun, so a signal ends the process in the handler itself (_exit_at_start): raised as
+    an exception it could land in a destructor, which Python prints as "Exception ignored ... Traceback" and
+    carries on (a suspected cause, not a seen one: the start-up signal test failed once under load, its message
+    lost; with no exception at start there is no such path)."""
+    if not is_command() or _state["running"]:
         return
     sys.excepthook = _uncaught_at_start
     for number in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(number, _handler)
+        signal.signal(number, _exit_at_start)
+
+
+def _exit_at_start(signum, _frame):
+    _state["requested"] = f"signal {signum}"
+    print("interrupted: nothing written", file=sys.stderr)
+    os._exit(INTERRUPTED)
 
 
 def _uncaught_at_start(kind, error, trace):
