@@ -90,9 +90,9 @@ def test_mujoco_crosses_the_deck_as_modal_deck(girder):
     slabs' bodies) and modal_deck give every slab's peak moment within 2 % and deflection within 1 %, the front
     tires' lift-offs within 5 ms (measured: the governing slab +1.0 % / +0.15 %, lift-offs within 0.1 ms; the
     girder crossing's own check, tests/test_crossing.py, at the same bounds). At 30 km/h the two slabs farthest
-    from the truck differ by 3-5 % at these settings: their peaks follow the rear landing's high-frequency content,
-    which neither model has converged there (modal_deck's far-slab peak 333 -> 342 kN m from a 1 ms to a 0.25 ms
-    step and 6 to 24 harmonics; MuJoCo's 346-352 kN m at 16-26 links): left open."""
+    from the truck part by 3-5 % at these settings, both models' discretisation: modal_deck converges to 342.3 kN m
+    (48 harmonics at 0.1 ms; 338 at its default, 333 quick), MuJoCo from above like 1 / n (351.6 / 348.7 / 347.0 /
+    345.9 kN m at 16 / 20 / 26 / 34 links: extrapolated 342.3), the governing slab within 0.1 % at 34 links."""
     from compare.crossing.study import obstacle_for
     from conftest import own_deck
 
