@@ -1,14 +1,9 @@
-"""MuJoCo model of the drop on a deck of slabs (models/deck.py; the document: deck_mjcf.py).
-
-The tires are computed here, one per wheel line under each axle, by the engines' one compression-only law
-(common.released_tire_force, on arrays: f = k c + d c' while compressed and compressive, else 0; half the axle's
-k and d each), from the tire point's and the deck point's heights and vertical velocities, and
-applied each step as equal and opposite vertical forces (mj_applyFT). The static state on the obstacle: Newton
+"""MuJoCo model of the drop on a deck of slabs, and of a crossing of it (models/deck.py; the document:
+deck_mjcf.py; the tires, forces applied each step: deck_tires.py). The static state on the obstacle: Newton
 on qacc(q) = 0 (finite-difference Jacobian, static.py's) with both tires two-sided and the rear ones h higher;
 then the obstacle is removed and the system is stepped (semi-implicit Euler) at step_s.
 """
 
-import bisect
 import dataclasses
 import math
 from dataclasses import asdict, dataclass
@@ -19,11 +14,12 @@ import numpy as np
 from models.errors import EngineError
 from models.settings import EngineSettings, check_choice, check_output_step, check_positive
 
-from models.deck import DECK_WHEELS, VEHICLE_ROLL, roll_inertia_kg_m2, wheel_points
+from models.deck import VEHICLE_ROLL, roll_inertia_kg_m2
 
-from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, released_tire_force
+from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M
 from . import static
-from .deck_mjcf import WHEEL_AXLE, damper_sites, deck_mjcf, link_name, station_body
+from .deck_mjcf import damper_sites, deck_mjcf, station_body
+from .deck_tires import CrossingDeckTires, DeckTires
 from .mjcf import SOLVERS, chain_layout
 from .settings import ENGINE
 
@@ -79,140 +75,6 @@ class MujocoDeckSettings(EngineSettings):
         if omega * self.step > MAX_ZIGZAG_OMEGA_DT:
             raise ValueError(f"{ENGINE}_deck: step {self.step} s with {self.link_count} links: the chain's zig-zag "
                              f"mode ({omega:.4g} rad/s) needs a step <= {MAX_ZIGZAG_OMEGA_DT / omega:.3g} s")
-
-
-class DeckTires:
-    """The four tires of the drop as applied forces: compression = r - (z_tire + y_s phi - z_deck) [m], down
-    positive, r the obstacle under the rear tires until the release (phi the vehicle's roll hinge about +x where it
-    has one, y_s the tire's offset from the centre line); each deck point a site on the body at its station."""
-
-    def __init__(self, model, data, params, height_m: float):
-        self.model, self.data = model, data
-        v = params.vehicle
-        axle = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
-        self.tires = []  # (tire site, wheel body, k, c, axle)
-        for wheel in DECK_WHEELS:
-            name, side = wheel.split("_")
-            k, c = axle[name]
-            self.tires.append((model.site(f"tire_{name}_{side}").id, model.body(WHEEL_AXLE[name]).id, k / 2.0, c / 2.0,
-                               name))
-        self.stiffness = np.array([t[2] for t in self.tires])
-        self.damping_N_s_m = np.array([t[3] for t in self.tires])
-        half = params.deck.track_width_m / 2.0
-        self.offsets_m = np.array([half if wheel.endswith("right") else -half for wheel in DECK_WHEELS])
-        roll = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "vehicle_roll")  # -1: rigid in roll
-        self.roll = None if roll < 0 else (int(model.jnt_qposadr[roll]), int(model.jnt_dofadr[roll]))
-        self.obstacle_m = height_m
-        self.two_sided = True
-        self.damping = None  # the generalised damping matrix of the stepping (damping_matrix), none in the statics
-        self.velocity = np.zeros(6)
-        self._sites = [model.site(f"deck_{wheel}").id for wheel in DECK_WHEELS] if height_m is not None else []
-
-    def release(self) -> None:
-        self.obstacle_m, self.two_sided = 0.0, False
-
-    def deck_points(self) -> list[tuple[float, float, int | None, np.ndarray | None]]:
-        """Per tire (z [m], vertical velocity [m/s], body or None, world point) of the deck point under it."""
-        m, d, points = self.model, self.data, []
-        for site in self._sites:
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, self.velocity, 0)
-            points.append((d.site_xpos[site][2], self.velocity[5], int(m.site_bodyid[site]), d.site_xpos[site].copy()))
-        return points
-
-    def road(self) -> tuple[np.ndarray, np.ndarray]:
-        """(r, its rate) under each tire [m, m/s]: the obstacle under the rear tires (none after the release)."""
-        return np.array([self.obstacle_m if t[4] == "rear" else 0.0 for t in self.tires]), np.zeros(len(self.tires))
-
-    def state(self) -> tuple[np.ndarray, np.ndarray, list]:
-        """(compressions [m], their rates [m/s], the deck points) of the tires at the current kinematics."""
-        m, d = self.model, self.data
-        points = self.deck_points()
-        road, road_rate = self.road()
-        heights, rates = [], []
-        for (site, *_), (z_deck, v_deck, _, _) in zip(self.tires, points):
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, self.velocity, 0)
-            heights.append(d.site_xpos[site][2] - z_deck)
-            rates.append(v_deck - self.velocity[5])
-        roll, roll_rate = (0.0, 0.0) if self.roll is None else (d.qpos[self.roll[0]], d.qvel[self.roll[1]])
-        return (road - np.array(heights) - self.offsets_m * roll, road_rate + np.array(rates) - self.offsets_m * roll_rate,
-                points)
-
-    def compressions(self) -> np.ndarray:
-        return self.state()[0]
-
-    def forces_N(self, state=None) -> np.ndarray:
-        """Each tire's force [N], compression positive (the released law, or two-sided before release)."""
-        compression, rate, _ = self.state() if state is None else state
-        if self.two_sided:
-            return self.stiffness * compression + self.damping_N_s_m * rate
-        return released_tire_force(compression, rate, self.stiffness, self.damping_N_s_m, np.sign)
-
-    def apply(self) -> np.ndarray:
-        """The tire forces and the beam's mass-proportional damping (`damping`, generalised) into qfrc_applied (the
-        state's kinematics computed); returns the tire forces."""
-        d = self.data
-        d.qfrc_applied[:] = 0.0 if self.damping is None else -(self.damping @ d.qvel)
-        state = self.state()
-        forces = self.forces_N(state)
-        for (tire, wheel_body, *_), (_, _, body, point), force in zip(self.tires, state[2], forces):
-            mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, force]), np.zeros(3), d.site_xpos[tire].copy(),
-                              wheel_body, d.qfrc_applied)
-            if body is not None and force:
-                mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, -force]), np.zeros(3), point, body,
-                                  d.qfrc_applied)
-        if self.roll is not None:  # an upward force at y_s turns the vehicle about +x by y_s F
-            d.qfrc_applied[self.roll[1]] += self.offsets_m @ forces
-        return forces
-
-
-class CrossingDeckTires(DeckTires):
-    """The four tires of a crossing: each deck point moves with the truck, x_j(t) = x_rear(t) + its axle's offset,
-    on its wheel line: on the span, the point of the slab's body that contains it (rigid between its hinges; its
-    vertical velocity the material point's, as the girder crossing's road); off it, the rigid approach (0). The
-    road r(x) is the block's profile, its rate r'(x) v."""
-
-    def __init__(self, model, data, params, crossing, layout):
-        super().__init__(model, data, params, None)
-        self.crossing, self.span_m = crossing, params.bridge.span_m
-        self.stations_m = [float(x) for x in layout.stations_m]  # plain floats: looked up at every step
-        deck = params.deck
-        self.offsets_x_m = [crossing.axle_offsets_m(params)[t[4]] for t in self.tires]
-        self.lines = [(deck.slab_at(y), y - deck.centres_y_m[deck.slab_at(y)]) for _, _, y in
-                      wheel_points(params).values()]
-        mujoco.mj_kinematics(model, data)  # the bodies' frames at rest (the chains straight at qpos = 0)
-        self.frames_x_m = {}
-        for slab in range(deck.slab_count):
-            for link in range(len(layout.lengths_m)):
-                for half in ("lower", "upper"):
-                    body = model.body(link_name(slab, link, half)).id
-                    self.frames_x_m[(slab, link, half)] = (body, float(data.xpos[body][0]))
-        self.jacobian = np.zeros((3, model.nv))
-        self.obstacle_m = 0.0
-
-    def positions_m(self) -> list[float]:
-        x_rear = float(self.crossing.rear_axle_x_m(self.data.time))
-        return [x_rear + offset for offset in self.offsets_x_m]
-
-    def deck_points(self):
-        m, d, points = self.model, self.data, []
-        for x, (slab, offset_y) in zip(self.positions_m(), self.lines):
-            if not 0.0 < x < self.span_m:
-                points.append((0.0, 0.0, None, None))
-                continue
-            link = min(bisect.bisect_right(self.stations_m, x) - 1, len(self.stations_m) - 2)  # the link over x
-            middle = 0.5 * (self.stations_m[link] + self.stations_m[link + 1])
-            body, frame_x = self.frames_x_m[(slab, link, "lower" if x < middle else "upper")]
-            point = d.xpos[body] + d.xmat[body].reshape(3, 3) @ np.array([x - frame_x, offset_y, 0.0])
-            mujoco.mj_jac(m, d, self.jacobian, None, point, body)
-            points.append((point[2], self.jacobian[2] @ d.qvel, body, point))
-        return points
-
-    def road(self):
-        if self.crossing.obstacle is None:
-            return np.zeros(len(self.tires)), np.zeros(len(self.tires))
-        pairs = [self.crossing.obstacle.height_slope(x) for x in self.positions_m()]
-        return np.array([r for r, _ in pairs]), np.array([slope for _, slope in pairs]) * self.crossing.speed_m_s
 
 
 def simulate_deck_crossing(params, crossing, settings: MujocoDeckSettings = MujocoDeckSettings()):
