@@ -107,3 +107,20 @@ def test_mujoco_crosses_the_deck_as_modal_deck(girder):
     assert engine.slabs.peak_moments_Nm == pytest.approx(reference.slabs.peak_moments_Nm, rel=2e-2)
     assert engine.slabs.peak_deflections_m == pytest.approx(reference.slabs.peak_deflections_m, rel=1e-2)
     assert engine.contact.front.liftoffs_s == pytest.approx(reference.contact.front.liftoffs_s, abs=5e-3)
+
+
+def test_the_crossing_study_takes_the_deck_models_that_cross(girder, section41):
+    """--deck-model for --study crossing: modal_deck always where the file has a [deck], mujoco_deck on request;
+    exudyn_deck (no crossing) and any deck model without a [deck] refused by name, before any computation."""
+    from compare.crossing.job import deck_crossing_models
+    from conftest import own_deck
+    from models.errors import ParameterError
+
+    deck = own_deck(girder)
+    assert deck_crossing_models(deck, None) == ("modal_deck",)
+    assert deck_crossing_models(deck, ["mujoco_deck"]) == ("modal_deck", "mujoco_deck")
+    assert deck_crossing_models(section41, None) == ()
+    with pytest.raises(ParameterError, match="--deck-model exudyn_deck: does not cross the deck"):
+        deck_crossing_models(deck, ["exudyn_deck"])
+    with pytest.raises(ParameterError, match=r"--deck-model mujoco_deck: .* has no \[deck\]"):
+        deck_crossing_models(section41, ["mujoco_deck"])
