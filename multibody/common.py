@@ -77,8 +77,8 @@ def stations_with_nodes_at(span_m: float, element_count: int, required_x_m) -> n
     return np.concatenate(pieces + [[span_m]])
 
 
-LINE_LOAD_N_M = 1e5  # the static test's half-sine amplitude: a truck's order (Exudyn's static Newton has a noise
-                     # floor of mN from its stiff axial and shear terms: at 1e4 N/m it stalls above its tolerance)
+LINE_LOAD_N_M = 1e5  # the static test's half-sine amplitude: a truck's order (Exudyn's static Newton stalls at a
+                     # residual of a few mN: at 1e4 N/m that is above its tolerance)
 
 
 def half_sine_nodal_loads_N(stations_m, amplitude_N_m: float) -> np.ndarray:

@@ -89,8 +89,8 @@ def test_undamped_drop_conserves_energy(decks, vehicle_roll):
 
 def test_the_vehicle_rigid_in_roll_is_tested_on_its_own(decks):
     """Every deck model keeps the paper's vehicle rigid in roll (a shared assumption): with the roll free, a huge
-    roll inertia (1e8 kg m^2) gives the rigid vehicle back (1e-6; measured 1.3e-7, falling as 1 / I: from 1e9 on the
-    nearly free roll mode costs the exact solver its precision, 1e-3), and the tests' truck (4e4 kg m^2; 1e3 and 1e5 too) moves the
+    roll inertia (1e8 kg m^2) gives the rigid vehicle back (1e-6; measured 1.3e-7, falling as 1 / I; from 1e9 on the
+    exact solver loses precision, 1e-3, the roll mode's frequency then near zero), and the tests' truck (4e4 kg m^2; 1e3 and 1e5 too) moves the
     loaded slab's peak moment by under 0.1 % on the Section 5 cases (measured: 0.05 % at most) while it shifts the
     front wheels' peak forces between the wheel lines (by about 1 %: the roll takes part in the drop)."""
     for case, loaded in (("case 1", 0), ("case 2", 1)):
