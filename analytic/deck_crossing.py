@@ -62,7 +62,6 @@ class DeckCrossing(NewmarkCrossing):
         midspan = self.span / 2.0
         deflection, moment = static_influence(self.deck, self.span, midspan, self.lines_y_m)  # (k, slab, path)
         self.static_rows = np.vstack([c.transpose(1, 0, 2).reshape(self.deck.slab_count, -1) for c in (deflection, moment)])
-        self.static_wavenumbers = np.arange(1, STATIC_HARMONICS + 1) * np.pi / self.span
         self.slab_deflection, self.slab_moment = self.modes.slab_rows(self.deck, midspan)
 
     def _vehicle(self, settings):
@@ -128,12 +127,19 @@ class DeckCrossing(NewmarkCrossing):
         static = np.empty((len(steps), 2 * self.deck.slab_count))
         for block in range(0, len(steps), OUTPUT_BLOCK):
             part = slice(block, block + OUTPUT_BLOCK)
-            weights = np.sin(x[part, None, :] * self.static_wavenumbers[None, :, None]) * loads[part, None, :]
+            weights = harmonic_sines(np.pi * x[part] / self.span, STATIC_HARMONICS) * loads[part, None, :]
             static[part] = weights.reshape(len(weights), -1) @ self.static_rows.T
         modal = np.einsum("sl,slm->sm", loads, coupling["shapes"][steps]) / self.modes.omega_rad_s**2
         dynamic = np.array([q[:self.n] for q, _ in states]) - modal
         deflection, moment = np.split(static, 2, axis=1)
         return deflection + dynamic @ self.slab_deflection.T, moment + dynamic @ self.slab_moment.T
+
+
+def harmonic_sines(theta: np.ndarray, count: int) -> np.ndarray:
+    """sin(k theta) for k = 1..count, shape (sample, k, path) from theta (sample, path): the imaginary parts of the
+    powers of e^(i theta), a cumulative product (a third of sin's time; round-off about count x 1e-16)."""
+    unit = np.exp(1j * theta)[:, None, :]
+    return np.cumprod(np.broadcast_to(unit, (theta.shape[0], count, theta.shape[1])), axis=1).imag
 
 
 def simulate_deck_crossing(params, crossing: Crossing, settings: DeckSettings = DeckSettings()) -> Response:
