@@ -124,7 +124,8 @@ def roll_check(cases: dict) -> dict:
     inertias = {p.deck.vehicle_roll_inertia_kg_m2 for _, p in cases.values()}
     if None in inertias:
         return {"tested": False, "height_m": height,
-                "why": "the deck gives no deck.vehicle_roll_inertia_kg_m2 (the vehicle's roll inertia): not tested"}
+                "why": "no vehicle roll inertia is given (deck.vehicle_roll_inertia_kg_m2, a key of a parameter "
+                       "file's [deck]): not tested"}
     rows = {}
     for name, (_, params) in cases.items():
         rigid = DeckModel(params).run(height).peak_midspan_moment_Nm
