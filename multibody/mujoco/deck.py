@@ -19,7 +19,7 @@ from models.deck import VEHICLE_ROLL, roll_inertia_kg_m2
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M
 from . import static
 from .deck_mjcf import damper_sites, deck_mjcf, station_body
-from .deck_tires import CrossingDeckTires, DeckTires
+from .deck_tires import CrossingDeckTires, DeckTires, DropDeckTires
 from .mjcf import SOLVERS, chain_layout
 from .settings import ENGINE
 
@@ -84,18 +84,34 @@ def simulate_deck_crossing(params, crossing, settings: MujocoDeckSettings = Mujo
     crossing.check_start(params)
     if crossing.load is not None:
         raise ValueError(f"{ENGINE}_deck: a crossing's load {type(crossing.load).__name__}: the deck carries the vehicle")
-    layout = chain_layout(params, settings.link_count)
-    m = settings.model(params, layout)
-    d = mujoco.MjData(m)
+    layout, m, d = built(params, settings)
     tires = CrossingDeckTires(m, d, params, crossing, layout)
     solve_static(m, d, tires)
     if np.any(tires.forces_N() <= 0.0):
         raise ValueError(f"{ENGINE}_deck: a tire carries no load at the crossing's start; expected every tire on the road")
-    tires.two_sided = False
-    if settings.beam_damping == "mass_proportional" and params.bridge.damping_ratio > 0:
-        tires.damping = damping_matrix(m, d, damper_sites(params, layout))
+    release(m, d, params, settings, layout, tires)
     height = crossing.obstacle.height_m if crossing.obstacle else 0.0
     return _record(m, d, params, height, dataclasses.replace(settings, duration_s=crossing.duration_s), layout, tires)
+
+
+def built(params, settings: MujocoDeckSettings):
+    """(chain layout, MjModel, MjData) of the deck (check_inputs first)."""
+    layout = chain_layout(params, settings.link_count)
+    m = settings.model(params, layout)
+    return layout, m, mujoco.MjData(m)
+
+
+def release(m, d, params, settings: MujocoDeckSettings, layout, tires: DeckTires) -> None:
+    """From the static state to the stepping: the tires' released law, and the mass-proportional dampers as one
+    generalised matrix at that state (damping_matrix)."""
+    tires.release()
+    if settings.beam_damping == "mass_proportional" and params.bridge.damping_ratio > 0:
+        tires.damping = damping_matrix(m, d, damper_sites(params, layout))
+
+
+def slab_dofs(m) -> list[int]:
+    """The slabs' degrees of freedom (joints s<i>_...), not the vehicle's."""
+    return [int(m.jnt_dofadr[j]) for j in range(m.njnt) if m.joint(j).name[0] == "s"]
 
 
 def solve_static(m, d, tires: DeckTires) -> None:
@@ -123,15 +139,11 @@ def simulate_deck_drop(params, height_m: float, settings: MujocoDeckSettings = M
     slab's in `slabs`)."""
     height_m = params.check_bump_height(height_m)
     settings.check_inputs(params)
-    layout = chain_layout(params, settings.link_count)
-    m = settings.model(params, layout)
-    d = mujoco.MjData(m)
-    tires = DeckTires(m, d, params, height_m)
+    layout, m, d = built(params, settings)
+    tires = DropDeckTires(m, d, params, height_m)
     _initial_pose(m, d, params, height_m)
     solve_static(m, d, tires)
-    tires.release()
-    if settings.beam_damping == "mass_proportional" and params.bridge.damping_ratio > 0:
-        tires.damping = damping_matrix(m, d, damper_sites(params, layout))
+    release(m, d, params, settings, layout, tires)
     return _record(m, d, params, height_m, settings, layout, tires)
 
 
@@ -152,6 +164,7 @@ def _record(m, d, params, height_m, settings, layout, tires):
     deck = params.deck
     midspan = layout.station(params.bridge.span_m / 2.0)
     bodies = [m.body(station_body(i, midspan, layout)).id for i in range(deck.slab_count)]
+    hinges, per_radian = midspan_hinges(m, params, layout)
     count = int(round(settings.duration_s / settings.output_step_s)) + 1
     steps = int(round(settings.output_step_s / settings.step))
     deflections, moments = np.empty((count, deck.slab_count)), np.empty((count, deck.slab_count))
@@ -166,7 +179,7 @@ def _record(m, d, params, height_m, settings, layout, tires):
             if not np.all(np.isfinite(d.qpos)) or d.warning.number.any():
                 raise EngineError(ENGINE, d.time, "the deck's state became non-finite or MuJoCo warned (step?)")
         deflections[k] = -d.xpos[bodies, 2]
-        moments[k] = midspan_moments_Nm(m, d, params, layout)
+        moments[k] = per_radian * d.qpos[hinges]
         state = tires.state()
         forces[:, k], compressions[:, k] = tires.forces_N(state), state[0]
     return deck_response(ENGINE + "_deck", params, height_m, np.arange(count) * settings.output_step_s, deflections,
@@ -174,13 +187,19 @@ def _record(m, d, params, height_m, settings, layout, tires):
                                                                   **asdict(settings), "step_used_s": settings.step})
 
 
-def midspan_moments_Nm(m, d, params, layout) -> np.ndarray:
-    """Each slab's mid-span moment [N m, sagging positive]: its bending hinge's spring, EI / dx times the angle."""
+def midspan_hinges(m, params, layout) -> tuple[list[int], np.ndarray]:
+    """(qpos address, N m per radian) of each slab's bending hinge at mid-span: its moment [N m, sagging positive]
+    is the spring's, EI / dx times the angle."""
     deck = params.deck
     midspan = layout.station(params.bridge.span_m / 2.0)
-    hinges = [m.joint(f"s{i}_bend{midspan}").qposadr[0] for i in range(deck.slab_count)]
+    hinges = [int(m.joint(f"s{i}_bend{midspan}").qposadr[0]) for i in range(deck.slab_count)]
     lengths = layout.lengths_m
-    per_radian = np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))
+    return hinges, np.array(deck.slab_bending_stiffnesses_Nm2) / (0.5 * (lengths[midspan - 1] + lengths[midspan]))
+
+
+def midspan_moments_Nm(m, d, params, layout) -> np.ndarray:
+    """Each slab's mid-span moment [N m, sagging positive] (midspan_hinges)."""
+    hinges, per_radian = midspan_hinges(m, params, layout)
     return per_radian * d.qpos[hinges]
 
 
@@ -190,9 +209,7 @@ def line_load_slab_moments_Nm(params, loaded_slab: int, settings: MujocoDeckSett
     `loaded_slab`'s centre line (lumped on its stations: common.half_sine_nodal_loads_N), by the drop's static
     Newton on the slabs' coordinates (the vehicle, standing nowhere, left out)."""
     settings.check_inputs(params)
-    layout = chain_layout(params, settings.link_count)
-    m = settings.model(params, layout)
-    d = mujoco.MjData(m)
+    layout, m, d = built(params, settings)
     loads = half_sine_nodal_loads_N(layout.stations_m, amplitude_N_m)
     bodies = [m.body(station_body(loaded_slab, j, layout)).id for j in range(1, len(loads) - 1)]
 
@@ -205,8 +222,7 @@ def line_load_slab_moments_Nm(params, loaded_slab: int, settings: MujocoDeckSett
                               data.qfrc_applied)
         mujoco.mj_forward(model, data)
 
-    slabs = [m.jnt_dofadr[j] for j in range(m.njnt) if m.joint(j).name[0] == "s"]  # s<i>_...: not the vehicle's
-    static.solve_static(m, d, dofs=slabs, tolerance_m=STATIC_TOLERANCE_M, forward=forward)
+    static.solve_static(m, d, dofs=slab_dofs(m), tolerance_m=STATIC_TOLERANCE_M, forward=forward)
     return midspan_moments_Nm(m, d, params, layout)
 
 
@@ -218,9 +234,7 @@ def deck_frequencies_Hz(params, settings: MujocoDeckSettings = MujocoDeckSetting
     from scipy.linalg import eigh, null_space
 
     settings.check_inputs(params)
-    layout = chain_layout(params, settings.link_count)
-    m = settings.model(params, layout)
-    d = mujoco.MjData(m)
+    _, m, d = built(params, settings)
     mujoco.mj_forward(m, d)
     mass = np.zeros((m.nv, m.nv))
     mujoco.mj_fullM(m, d, mass)
@@ -230,7 +244,7 @@ def deck_frequencies_Hz(params, settings: MujocoDeckSettings = MujocoDeckSetting
     for row, tendon in enumerate(m.eq_obj1id[m.eq_type == mujoco.mjtEq.mjEQ_TENDON]):
         for wrap in range(m.tendon_adr[tendon], m.tendon_adr[tendon] + m.tendon_num[tendon]):
             rows[row, m.jnt_dofadr[m.wrap_objid[wrap]]] += m.wrap_prm[wrap]
-    dofs = [m.jnt_dofadr[j] for j in range(m.njnt) if m.joint(j).name[0] == "s"]  # s<i>_...: not the vehicle's
+    dofs = slab_dofs(m)
     basis = null_space(rows[:, dofs])
     squares = eigh(basis.T @ np.diag(stiffness[dofs]) @ basis, basis.T @ mass[np.ix_(dofs, dofs)] @ basis,
                    eigvals_only=True)

@@ -18,47 +18,40 @@ from .deck_mjcf import WHEEL_AXLE, link_name
 
 
 class DeckTires:
-    """The four tires of the drop as applied forces: compression = r - (z_tire + y_s phi - z_deck) [m], down
-    positive, r the obstacle under the rear tires until the release (phi the vehicle's roll hinge about +x where it
-    has one, y_s the tire's offset from the centre line); each deck point a site on the body at its station."""
+    """The four tires as applied forces: compression = r - (z_tire + y_s phi - z_deck) [m], down positive (phi the
+    vehicle's roll hinge about +x where it has one, y_s the tire's offset from the centre line). Where the deck
+    point under each tire is (deck_points) and what road is on it (road) are the drop's and the crossing's own."""
 
-    def __init__(self, model, data, params, height_m: float):
+    def __init__(self, model, data, params):
         self.model, self.data = model, data
         v = params.vehicle
         axle = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
                 "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
-        self.tires = []  # (tire site, wheel body, k, c, axle)
+        self.tires = []  # (tire site, wheel body, axle)
         for wheel in DECK_WHEELS:
             name, side = wheel.split("_")
-            k, c = axle[name]
-            self.tires.append((model.site(f"tire_{name}_{side}").id, model.body(WHEEL_AXLE[name]).id, k / 2.0, c / 2.0,
-                               name))
-        self.stiffness = np.array([t[2] for t in self.tires])
-        self.damping_N_s_m = np.array([t[3] for t in self.tires])
+            self.tires.append((model.site(f"tire_{name}_{side}").id, model.body(WHEEL_AXLE[name]).id, name))
+        self.stiffness = np.array([axle[name][0] / 2.0 for *_, name in self.tires])
+        self.damping_N_s_m = np.array([axle[name][1] / 2.0 for *_, name in self.tires])
         half = params.deck.track_width_m / 2.0
         self.offsets_m = np.array([half if wheel.endswith("right") else -half for wheel in DECK_WHEELS])
         roll = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "vehicle_roll")  # -1: rigid in roll
         self.roll = None if roll < 0 else (int(model.jnt_qposadr[roll]), int(model.jnt_dofadr[roll]))
-        self.obstacle_m = height_m
         self.two_sided = True
         self.damping = None  # the generalised damping matrix of the stepping (damping_matrix), none in the statics
         self.velocity = np.zeros(6)
-        self._sites = [model.site(f"deck_{wheel}").id for wheel in DECK_WHEELS] if height_m is not None else []
 
     def release(self) -> None:
-        self.obstacle_m, self.two_sided = 0.0, False
+        """From the static state to the stepping: the released law."""
+        self.two_sided = False
 
     def deck_points(self) -> list[tuple[float, float, int | None, np.ndarray | None]]:
         """Per tire (z [m], vertical velocity [m/s], body or None, world point) of the deck point under it."""
-        m, d, points = self.model, self.data, []
-        for site in self._sites:
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, self.velocity, 0)
-            points.append((d.site_xpos[site][2], self.velocity[5], int(m.site_bodyid[site]), d.site_xpos[site].copy()))
-        return points
+        raise NotImplementedError
 
     def road(self) -> tuple[np.ndarray, np.ndarray]:
-        """(r, its rate) under each tire [m, m/s]: the obstacle under the rear tires (none after the release)."""
-        return np.array([self.obstacle_m if t[4] == "rear" else 0.0 for t in self.tires]), np.zeros(len(self.tires))
+        """(r, its rate) under each tire [m, m/s]."""
+        raise NotImplementedError
 
     def state(self) -> tuple[np.ndarray, np.ndarray, list]:
         """(compressions [m], their rates [m/s], the deck points) of the tires at the current kinematics."""
@@ -66,16 +59,13 @@ class DeckTires:
         points = self.deck_points()
         road, road_rate = self.road()
         heights, rates = [], []
-        for (site, *_), (z_deck, v_deck, _, _) in zip(self.tires, points):
+        for (site, _, _), (z_deck, v_deck, _, _) in zip(self.tires, points):
             mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, self.velocity, 0)
             heights.append(d.site_xpos[site][2] - z_deck)
             rates.append(v_deck - self.velocity[5])
         roll, roll_rate = (0.0, 0.0) if self.roll is None else (d.qpos[self.roll[0]], d.qvel[self.roll[1]])
         return (road - np.array(heights) - self.offsets_m * roll, road_rate + np.array(rates) - self.offsets_m * roll_rate,
                 points)
-
-    def compressions(self) -> np.ndarray:
-        return self.state()[0]
 
     def forces_N(self, state=None) -> np.ndarray:
         """Each tire's force [N], compression positive (the released law, or two-sided before release)."""
@@ -91,7 +81,7 @@ class DeckTires:
         d.qfrc_applied[:] = 0.0 if self.damping is None else -(self.damping @ d.qvel)
         state = self.state()
         forces = self.forces_N(state)
-        for (tire, wheel_body, *_), (_, _, body, point), force in zip(self.tires, state[2], forces):
+        for (tire, wheel_body, _), (_, _, body, point), force in zip(self.tires, state[2], forces):
             mujoco.mj_applyFT(self.model, d, np.array([0.0, 0.0, force]), np.zeros(3), d.site_xpos[tire].copy(),
                               wheel_body, d.qfrc_applied)
             if body is not None and force:
@@ -102,6 +92,30 @@ class DeckTires:
         return forces
 
 
+class DropDeckTires(DeckTires):
+    """The drop's tires: each deck point a site on the body at its station (deck_mjcf._deck_sites); the obstacle of
+    height h under the rear tires until the release."""
+
+    def __init__(self, model, data, params, height_m: float):
+        super().__init__(model, data, params)
+        self.obstacle_m = height_m
+        self.sites = [model.site(f"deck_{wheel}").id for wheel in DECK_WHEELS]
+
+    def release(self) -> None:
+        super().release()
+        self.obstacle_m = 0.0
+
+    def deck_points(self):
+        m, d, points = self.model, self.data, []
+        for site in self.sites:
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, self.velocity, 0)
+            points.append((d.site_xpos[site][2], self.velocity[5], int(m.site_bodyid[site]), d.site_xpos[site].copy()))
+        return points
+
+    def road(self):
+        return np.array([self.obstacle_m if axle == "rear" else 0.0 for *_, axle in self.tires]), np.zeros(len(self.tires))
+
+
 class CrossingDeckTires(DeckTires):
     """The four tires of a crossing: each deck point moves with the truck, x_j(t) = x_rear(t) + its axle's offset,
     on its wheel line: on the span, the point of the slab's body that contains it (rigid between its hinges; its
@@ -109,13 +123,15 @@ class CrossingDeckTires(DeckTires):
     road r(x) is the block's profile, its rate r'(x) v."""
 
     def __init__(self, model, data, params, crossing, layout):
-        super().__init__(model, data, params, None)
+        super().__init__(model, data, params)
         self.crossing, self.span_m = crossing, params.bridge.span_m
         self.stations_m = [float(x) for x in layout.stations_m]  # plain floats: looked up at every step
         deck = params.deck
-        self.offsets_x_m = [crossing.axle_offsets_m(params)[t[4]] for t in self.tires]
-        self.lines = [(deck.slab_at(y), y - deck.centres_y_m[deck.slab_at(y)]) for _, _, y in
-                      wheel_points(params).values()]
+        self.offsets_x_m = [crossing.axle_offsets_m(params)[axle] for *_, axle in self.tires]
+        self.lines = []  # (slab, offset from its axis [m]) of each tire's wheel line
+        for _, _, y in wheel_points(params).values():
+            slab = deck.slab_at(y)
+            self.lines.append((slab, y - deck.centres_y_m[slab]))
         mujoco.mj_kinematics(model, data)  # the bodies' frames at rest (the chains straight at qpos = 0)
         self.frames_x_m = {}
         for slab in range(deck.slab_count):
@@ -124,7 +140,6 @@ class CrossingDeckTires(DeckTires):
                     body = model.body(link_name(slab, link, half)).id
                     self.frames_x_m[(slab, link, half)] = (body, float(data.xpos[body][0]))
         self.jacobian = np.zeros((3, model.nv))
-        self.obstacle_m = 0.0
 
     def positions_m(self) -> list[float]:
         x_rear = float(self.crossing.rear_axle_x_m(self.data.time))
