@@ -13,8 +13,8 @@ from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBo
 from ..common import WHEEL_HEIGHT_M, engine_response
 from .beam import build_beam
 from .model import (
-    ENGINE, UnilateralTire, _connector_sensor, _simulation_settings, _solve_dynamic,
-    _solve_static, _vertical_spring, _wheel, stored_data,
+    ENGINE, UnilateralTire, _connector_sensor, _simulation_settings, _solve_dynamic, _vertical_spring, _wheel,
+    assembled_static_state, stored_data,
 )
 
 COORDINATES_PER_NODE = 4  # x, y, slope x, slope y
@@ -42,8 +42,7 @@ def beam_point_load_deflection_m(params, settings, load_x_m: float, load_N: floa
     mbs = exu.SystemContainer().AddSystem()
     beam = build_beam(mbs, params, settings, required_x_m=[load_x_m, at_x_m])
     mbs.AddLoad(LoadForceVector(markerNumber=beam.position_marker(load_x_m), loadVector=[0.0, -load_N, 0.0]))
-    mbs.Assemble()
-    _solve_static(mbs, _simulation_settings(settings, settings.step_for(params)))
+    assembled_static_state(mbs, settings, settings.step_for(params))
     node = mbs.GetNodeOutput(beam.nodes[beam.node_at(at_x_m)], exu.OutputVariableType.Displacement)
     return -float(node[1])
 
@@ -89,9 +88,7 @@ def beam_free_decay(params, settings, load_N: float = 1e5):
     beam = build_beam(mbs, params, settings, required_x_m=[midspan])
     load = mbs.AddLoad(LoadForceVector(markerNumber=beam.position_marker(midspan), loadVector=[0.0, -load_N, 0.0]))
     sensors = beam.add_midspan_sensors(midspan)
-    mbs.Assemble()
-    simulation = _simulation_settings(settings, settings.step_for(params))
-    _solve_static(mbs, simulation)
+    simulation = assembled_static_state(mbs, settings, settings.step_for(params))
     mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, 0.0])
     _solve_dynamic(mbs, simulation, settings)
     data = mbs.GetSensorStoredData(sensors["deflection"])

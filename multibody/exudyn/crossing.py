@@ -29,8 +29,8 @@ from models.scenario import Crossing, MovingForce, SprungMass
 from ..common import WHEEL_HEIGHT_M, engine_response
 from .beam import build_beam
 from .model import (
-    CROSSING_MAX_STEP_S, ENGINE, ExudynSettings, _add_vehicle, _connector_sensor, _simulation_settings, _solve_dynamic,
-    _solve_static, _vertical_spring, released_tire_force, stored_data,
+    CROSSING_MAX_STEP_S, ENGINE, ExudynSettings, _add_vehicle, _connector_sensor, _solve_dynamic, _vertical_spring,
+    assembled_static_state, released_tire_force, stored_data,
 )
 
 FOLLOWER_MASS_KG = 1.0   # the contact point's own mass (it moves with the deck: negligible against m l)
@@ -118,9 +118,7 @@ def simulate_crossing(params, crossing: Crossing, settings: ExudynSettings = Exu
     for tire, connector in connectors.items():
         sensors[f"{tire}_force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
         sensors[f"{tire}_displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
-    mbs.Assemble()
-    simulation = _simulation_settings(settings, step)
-    _solve_static(mbs, simulation)
+    simulation = assembled_static_state(mbs, settings, step)
     for item in (*tires.values(), *(path for _, path in followers.values())):
         item.release()
     _solve_dynamic(mbs, simulation, settings)

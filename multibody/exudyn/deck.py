@@ -41,8 +41,8 @@ from models.settings import check_choice
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, stations_with_nodes_at
 from .beam import add_grounded_dashpots
 from .model import (
-    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, _simulation_settings, _solve_static,
-    static_then_drop, stored_data,
+    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, assembled_static_state, static_then_drop,
+    stored_data,
 )
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
@@ -160,8 +160,6 @@ def _add_joints(mbs, deck, slabs, node_count: int) -> None:
                                                      offset=[0.0] * rows))
 
 
-
-
 def _add_supports(mbs, ground, nodes, stations, centre_z_m: float) -> None:
     """Fork bearings: the pin holds x, y, z and the twist; the roller y, z and the twist."""
     for node, x, axes in ((nodes[0], stations[0], [1, 1, 1, 1, 0, 0]), (nodes[-1], stations[-1], [0, 1, 1, 1, 0, 0])):
@@ -183,10 +181,11 @@ def _midspan_sensors(mbs, slab: ExudynSlab, stations, midspan_m: float) -> dict:
     return sensors
 
 
-def midspan_moment_Nm(data: dict, bending_stiffness_Nm2: float) -> np.ndarray:
-    """EI times the node's curvature: each side's two element-centre curvatures extrapolated to the node (uniform
-    elements: kappa_near + (kappa_near - kappa_far) / 2), averaged over both sides (sagging positive)."""
-    sides = [1.5 * data[f"{side}_near"][:, 3] - 0.5 * data[f"{side}_far"][:, 3] for side in ("left", "right")]
+def midspan_moment_Nm(curvatures: dict, bending_stiffness_Nm2: float):
+    """EI times the node's curvature: each side's two element-centre curvatures (vertical bending, local z; a
+    sample or a history) extrapolated to the node (uniform elements: kappa_near + (kappa_near - kappa_far) / 2),
+    averaged over both sides (sagging positive)."""
+    sides = [1.5 * curvatures[f"{side}_near"] - 0.5 * curvatures[f"{side}_far"] for side in ("left", "right")]
     return bending_stiffness_Nm2 * 0.5 * (sides[0] + sides[1])
 
 
@@ -205,11 +204,10 @@ def line_load_slab_moments_Nm(params, loaded_slab: int, settings: ExudynDeckSett
         mbs.AddLoad(LoadForceVector(markerNumber=mbs.AddMarker(MarkerNodePosition(nodeNumber=node)),
                                     loadVector=[0.0, -load, 0.0]))
     sensors = [_midspan_sensors(mbs, slab, stations, midspan) for slab in slabs]
-    mbs.Assemble()
-    _solve_static(mbs, _simulation_settings(settings, settings.step_for(params)))
+    assembled_static_state(mbs, settings, settings.step_for(params))
     bending = params.deck.slab_bending_stiffnesses_Nm2
-    return np.array([midspan_moment_Nm({name: np.array([[0.0, *mbs.GetSensorValues(sensor)]])
-                                        for name, sensor in slab.items()}, ei)[0] for slab, ei in zip(sensors, bending)])
+    return np.array([midspan_moment_Nm({name: mbs.GetSensorValues(sensor)[2] for name, sensor in slab.items()
+                                        if name != "deflection"}, ei) for slab, ei in zip(sensors, bending)])
 
 
 def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = ExudynDeckSettings()):
@@ -271,9 +269,9 @@ def _deck_response(mbs, sensors, params, height_m, settings, step_s, node_count,
     deck = params.deck
     slabs = range(deck.slab_count)
     deflections = np.column_stack([-data[f"slab{i} deflection"][:, 2] for i in slabs])
-    moments = np.column_stack([midspan_moment_Nm({k.split(" ", 1)[1]: v for k, v in data.items()
-                                                  if k.startswith(f"slab{i} ")}, deck.slab_bending_stiffnesses_Nm2[i])
-                               for i in slabs])
+    moments = np.column_stack([midspan_moment_Nm({k.split(" ", 1)[1]: v[:, 3] for k, v in data.items()
+                                                  if k.startswith(f"slab{i} ") and not k.endswith("deflection")},
+                                                 deck.slab_bending_stiffnesses_Nm2[i]) for i in slabs])
     forces = np.array([-data[f"{w} force"][:, 2] for w in wheels])
     compressions = np.array([-data[f"{w} displacement"][:, 2] for w in wheels])
     return deck_response(ENGINE + "_deck", params, height_m, data["slab0 deflection"][:, 0], deflections, moments,

@@ -188,9 +188,7 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
 def static_then_drop(mbs, settings, step_s: float, tires: dict, connectors: dict, around=contextlib.nullcontext):
     """Assemble; the static state with the tires two-sided (the rear on its obstacle); release them; the drop
     (inside `around()`), each released tire's law symbolic where the settings say."""
-    mbs.Assemble()
-    simulation = _simulation_settings(settings, step_s)
-    _solve_static(mbs, simulation)
+    simulation = assembled_static_state(mbs, settings, step_s)
     for tire in tires.values():
         tire.release()
     compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
@@ -198,6 +196,15 @@ def static_then_drop(mbs, settings, step_s: float, tires: dict, connectors: dict
     with around():
         _solve_dynamic(mbs, simulation, settings)
     del compiled  # the symbolic functions live until the solve is done
+
+
+def assembled_static_state(mbs, settings, step_s: float):
+    """Assemble the system and solve its static state (an EngineError if it fails); returns the simulation
+    settings of the solve that follows."""
+    mbs.Assemble()
+    simulation = _simulation_settings(settings, step_s)
+    _solve_static(mbs, simulation)
+    return simulation
 
 
 def _unilateral_law(mbs, t, item, displacement, velocity, stiffness, damping, offset):
