@@ -72,12 +72,13 @@ class DeckCrossing(NewmarkCrossing):
         v, g = self.params.vehicle, self.params.test.gravity_m_s2
         roll = roll_inertia_kg_m2(MODEL, self.params, settings.vehicle_roll)
         self.roll_dof = None if roll is None else self.n + VEHICLE_DOFS
-        axle = {"front": (v.axle_spacing_m, FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                "rear": (0.0, REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+        axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+                "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+        offsets = self.crossing.axle_offsets_m(self.params)
         self.tires = []
         for wheel, (name, _, _) in wheel_points(self.params).items():
-            offset, dof, k, c = axle[name]
-            self.tires.append(CrossingTire(wheel, offset, self.n + dof, k / 2.0, c / 2.0))
+            dof, k, c = axle[name]
+            self.tires.append(CrossingTire(wheel, offsets[name], self.n + dof, k / 2.0, c / 2.0))
         count = VEHICLE_DOFS + (roll is not None)
         stiffness, damping = np.zeros((count, count)), np.zeros((count, count))
         stiffness[:VEHICLE_DOFS, :VEHICLE_DOFS], damping[:VEHICLE_DOFS, :VEHICLE_DOFS] = suspension_matrices(v)
