@@ -114,22 +114,25 @@ def static_shares(params) -> list[float]:
     return list(moments / moments.sum())
 
 
-def roll_check(cases: dict) -> dict:
+def roll_check(cases: dict, reference: dict, quick: bool) -> dict:
     """The vehicle rigid in roll (every 3D model's assumption) tested on its own: modal_deck with the roll free
-    (the deck's vehicle_roll_inertia_kg_m2) against rigid at the middle height, the governing slab's peak moment
-    per case; where the deck gives no roll inertia, said so (never a guessed one)."""
-    from analytic.deck import DeckModel, DeckSettings
-
+    (the deck's vehicle_roll_inertia_kg_m2) against its rigid run of the study (`reference`: deck_case's results
+    per case) at the middle height, the governing slab's peak moment per case; where the deck gives no roll
+    inertia, said so (never a guessed one)."""
     height = PHI_DYN_HEIGHTS_M[len(PHI_DYN_HEIGHTS_M) // 2]
     inertias = {p.deck.vehicle_roll_inertia_kg_m2 for _, p in cases.values()}
     if None in inertias:
         return {"tested": False, "height_m": height,
                 "why": "no vehicle roll inertia is given (deck.vehicle_roll_inertia_kg_m2, a key of a parameter "
                        "file's [deck]): not tested"}
+    free_roll = model_runner(REFERENCE_DECK_MODEL, quick, vehicle_roll="free")
     rows = {}
     for name, (_, params) in cases.items():
-        rigid = DeckModel(params).run(height).peak_midspan_moment_Nm
-        free = DeckModel(params, DeckSettings(vehicle_roll="free")).run(height).peak_midspan_moment_Nm
+        if "error" in reference[name]:
+            rows[name] = {"error": reference[name]["error"]}
+            continue
+        rigid = max(reference[name]["heights"][height]["peak_moments_Nm"])
+        free = free_roll(params, height).peak_midspan_moment_Nm
         rows[name] = {"rigid_Nm": rigid, "free_Nm": free, "change": free / rigid - 1.0}
     return {"tested": True, "height_m": height, "inertia_kg_m2": sorted(inertias), "cases": rows}
 
@@ -139,7 +142,9 @@ def roll_line(check: dict) -> str:
     h = check["height_m"]
     if not check["tested"]:
         return f"Vehicle rigid in roll: {check['why']}."
-    changes = [100 * row["change"] for row in check["cases"].values()]
+    changes = [100 * row["change"] for row in check["cases"].values() if "change" in row]
+    if not changes:
+        return "Vehicle rigid in roll: not tested (modal_deck failed on every case)."
     inertia = ", ".join(f"{i:g}" for i in check["inertia_kg_m2"])
     spread = f"{changes[0]:+.2f} %" if len(changes) == 1 else f"{min(changes):+.2f} .. {max(changes):+.2f} %"
     return (f"Vehicle rigid in roll, tested on its own (modal_deck, h = {h:g} m, roll inertia {inertia} kg m^2): "
@@ -223,7 +228,7 @@ def run_deck_cases(models, cases: dict, phis: dict, design_Nm: float | None, qui
     case_rows = [{"name": name, "slab": slab} for name, (slab, _) in cases.items()]
     summary = deck_summary(case_rows, results, references, shares, phis)
     summary |= {"results": results, "beam_references_Nm": references, "models": list(models),
-                "shared_assumptions": list(SHARED_ASSUMPTIONS), "roll_check": roll_check(cases),
+                "shared_assumptions": list(SHARED_ASSUMPTIONS), "roll_check": roll_check(cases, results[REFERENCE_DECK_MODEL], quick),
                 "heights_m": list(PHI_DYN_HEIGHTS_M), "cases": case_rows,
                 "engine_limits": "searched" if not quick else "not searched in a --quick run (minutes each)",
                 "how_to_add": "--deck-model NAME (mujoco_deck: about 7 s, exudyn_deck: about 9 s per drop)",
