@@ -162,9 +162,11 @@ class ModalCrossing(NewmarkCrossing):
             return (np.array([load.mass_kg]), np.zeros((1, 1)), np.zeros((1, 1)), np.array([load.mass_kg * g]), [tire])
         v = params.vehicle  # the half-car's coordinates (analytic/half_car.py) after the n modes
         stiffness, damping = suspension_matrices(v)
-        tires = [CrossingTire("front", v.axle_spacing_m, self.n + FRONT_WHEEL, v.front_tire_stiffness_N_m,
-                       v.front_tire_damping_N_s_m),
-                 CrossingTire("rear", 0.0, self.n + REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)]
+        offsets = crossing.axle_offsets_m(params)
+        tires = [CrossingTire("front", offsets["front"], self.n + FRONT_WHEEL, v.front_tire_stiffness_N_m,
+                              v.front_tire_damping_N_s_m),
+                 CrossingTire("rear", offsets["rear"], self.n + REAR_WHEEL, v.rear_tire_stiffness_N_m,
+                              v.rear_tire_damping_N_s_m)]
         return masses(v), stiffness, damping, gravity_N(v, g), tires
 
     def coupling(self, times_s: np.ndarray) -> dict[str, np.ndarray]:
