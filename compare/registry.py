@@ -18,13 +18,12 @@ from analytic.readings import DEFAULT_READING, PRESETS, reading as check_reading
 from models.height_bound import height_bound
 from models.scenario import Crossing, Drop
 
-__all__ = ["CROSSING_MODELS", "DECK_CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
+__all__ = ["CROSSING_MODELS", "DECK_MODELS", "DEFAULT_READING", "ENGINE_NAMES", "GUIDE_MODEL", "PRESETS", "ModelEntry", "check_model_inputs",
            "check_reading", "checked_model_name", "method_guide", "method_model", "method_name", "reading_of", "model_entry", "model_runner", "model_settings"]
 
 ENGINE_NAMES = ("exudyn", "mujoco")
 CROSSING_MODELS = ("exudyn", "mujoco", "modal")
-DECK_CROSSING_MODELS = ("modal_deck", "mujoco_deck")  # the 3D deck models that cross (a parameter set's [deck])
-DECK_MODELS = ("modal_deck", "exudyn_deck", "mujoco_deck")  # the 3D models of a parameter set's [deck] (models/deck.py)
+DECK_MODELS = ("modal_deck", "exudyn_deck", "mujoco_deck")  # the 3D models of a parameter set's [deck] (models/deck.py): each drops and crosses
 
 
 @dataclass(frozen=True)
@@ -179,9 +178,10 @@ def _modal_deck() -> ModelEntry:
 
 def _exudyn_deck() -> ModelEntry:
     from multibody.exudyn.deck import ExudynDeckSettings, simulate_deck_drop
+    from multibody.exudyn.deck_crossing import simulate_deck_crossing
 
     return ModelEntry("exudyn_deck", ExudynDeckSettings, {"element_count": 20},
-                      simulate_deck_drop, lambda params, settings: settings.check_inputs(params))
+                      simulate_deck_drop, lambda params, settings: settings.check_inputs(params), cross=simulate_deck_crossing)
 
 
 def _mujoco_deck() -> ModelEntry:

@@ -1,5 +1,6 @@
-"""modal_deck's crossing (analytic/deck_crossing.py): the truck or a moving force over the deck of slabs at speed,
-checked against the girder's modal crossing (an independent assembly of the same stepping) and the drop."""
+"""The deck's crossings: modal_deck's (analytic/deck_crossing.py), the truck or a moving force over the deck of
+slabs at speed, checked against the girder's modal crossing (an independent assembly of the same stepping) and the
+drop; the engines' decks (multibody/mujoco/deck.py, multibody/exudyn/deck_crossing.py) against modal_deck."""
 
 import dataclasses
 
@@ -8,6 +9,8 @@ import pytest
 from compare.deck3d.runs import deck_as_beam
 from compare.registry import model_entry
 from models.scenario import Crossing, Drop, MovingForce, Obstacle
+
+pytestmark = pytest.mark.xdist_group(__name__)  # its module fixture made once: one test worker runs it
 
 SLOW_SPEED_M_S = 0.02
 SLOW_LIMIT = 3e-3  # the creep (0.02 m/s over the 1 s to the peak), as on the girder (tests/test_crossing.py)
@@ -84,15 +87,10 @@ def test_the_crossing_study_crosses_the_deck_where_the_file_has_one(girder):
     assert not any("modal_deck" in flag["model"] for flag in results["flags"] if flag["kind"] == "models disagree")
 
 
-def test_mujoco_crosses_the_deck_as_modal_deck(girder):
+@pytest.fixture(scope="module")
+def block_crossing(girder):
     """The truck at 20 km/h over a 0.1 m block (0.6 m up, 0.3 m top, a vertical edge) on the 7-slab deck, until
-    0.5 s after the rear drops off the edge: MuJoCo's chains (quick: 16 links, its moving tire points on the
-    slabs' bodies) and modal_deck give every slab's peak moment within 2 % and deflection within 1 %, the front
-    tires' lift-offs within 5 ms (measured: the governing slab +1.0 % / +0.15 %, lift-offs within 0.1 ms; the
-    girder crossing's own check, tests/test_crossing.py, at the same bounds). At 30 km/h the two slabs farthest
-    from the truck part by 3-5 % at these settings, both models' discretisation: modal_deck converges to 342.3 kN m
-    (48 harmonics at 0.1 ms; 338 at its default, 333 quick), MuJoCo from above like 1 / n (351.6 / 348.7 / 347.0 /
-    345.9 kN m at 16 / 20 / 26 / 34 links: extrapolated 342.3), the governing slab within 0.1 % at 34 links."""
+    0.5 s after the rear drops off the edge; (the parameters, the crossing, modal_deck's quick run)."""
     from compare.crossing.study import obstacle_for
     from conftest import own_deck
 
@@ -101,18 +99,34 @@ def test_mujoco_crosses_the_deck_as_modal_deck(girder):
     speed, block = 20 / 3.6, obstacle_for(params, 0.1)
     start = block.start_x_m - params.vehicle.axle_spacing_m - 0.3
     crossing = Crossing(speed, start, (block.edge_x_m - start) / speed + 0.5, block)
-    runs = {name: model_entry(name).run(params, crossing, model_entry(name).settings(quick=True))
-            for name in ("mujoco_deck", "modal_deck")}
-    engine, reference = runs["mujoco_deck"], runs["modal_deck"]
-    assert engine.slabs.peak_moments_Nm == pytest.approx(reference.slabs.peak_moments_Nm, rel=2e-2)
-    assert engine.slabs.peak_deflections_m == pytest.approx(reference.slabs.peak_deflections_m, rel=1e-2)
-    assert engine.contact.front.liftoffs_s == pytest.approx(reference.contact.front.liftoffs_s, abs=5e-3)
+    return params, crossing, model_entry("modal_deck").run(params, crossing, model_entry("modal_deck").settings(quick=True))
+
+
+@pytest.mark.parametrize("engine", ["mujoco_deck", "exudyn_deck"])
+def test_the_engines_cross_the_deck_as_modal_deck(block_crossing, engine):
+    """The block crossing (block_crossing) at the engines' quick settings (MuJoCo: 16 links, its moving tire points
+    on the slabs' bodies; Exudyn: 20 elements per slab, its tires force elements over the slab's nodes) and
+    modal_deck's: every slab's peak moment within 2 % and deflection within 1 %, the front tires' lift-offs within
+    5 ms (the girder crossing's own check, tests/test_crossing.py, at the same bounds), the static start's front
+    tire force within 1e-6. Measured: MuJoCo the governing slab +1.0 % / +0.15 %, lift-offs within 0.1 ms; Exudyn
+    moments +0.4..+0.95 %, deflections -0.3..-0.5 %, lift-offs within 1.2 ms (40 elements: within 0.4 % / 0.09 %).
+    At 30 km/h MuJoCo's two slabs farthest from the truck part by 3-5 % at these settings, both models'
+    discretisation: modal_deck converges to 342.3 kN m (48 harmonics at 0.1 ms; 338 at its default, 333 quick),
+    MuJoCo from above like 1 / n (351.6 / 348.7 / 347.0 / 345.9 kN m at 16 / 20 / 26 / 34 links: extrapolated
+    342.3), the governing slab within 0.1 % at 34 links."""
+    params, crossing, reference = block_crossing
+    run = model_entry(engine).run(params, crossing, model_entry(engine).settings(quick=True))
+    assert run.slabs.peak_moments_Nm == pytest.approx(reference.slabs.peak_moments_Nm, rel=2e-2)
+    assert run.slabs.peak_deflections_m == pytest.approx(reference.slabs.peak_deflections_m, rel=1e-2)
+    assert run.contact.front.liftoffs_s == pytest.approx(reference.contact.front.liftoffs_s, abs=5e-3)
+    assert run.front_tire_force_N[0] == pytest.approx(reference.front_tire_force_N[0], rel=1e-6)
 
 
 def test_the_crossing_study_takes_the_deck_models_that_cross(girder, section41):
-    """--deck-model for --study crossing: modal_deck always where the file has a [deck], mujoco_deck on request;
-    exudyn_deck (no crossing) and any deck model without a [deck] refused by name, before any computation."""
+    """--deck-model for --study crossing: modal_deck always where the file has a [deck], the engines' decks on
+    request; a deck model without a [deck] refused by name, before any computation."""
     from compare.crossing.job import deck_crossing_models
+    from compare.registry import DECK_MODELS
     from conftest import own_deck
     from models.errors import ParameterError
 
@@ -120,7 +134,6 @@ def test_the_crossing_study_takes_the_deck_models_that_cross(girder, section41):
     assert deck_crossing_models(deck, None) == ("modal_deck",)
     assert deck_crossing_models(deck, ["mujoco_deck"]) == ("modal_deck", "mujoco_deck")
     assert deck_crossing_models(section41, None) == ()
-    with pytest.raises(ParameterError, match="--deck-model exudyn_deck: does not cross the deck"):
-        deck_crossing_models(deck, ["exudyn_deck"])
+    assert deck_crossing_models(deck, ["mujoco_deck", "exudyn_deck"]) == DECK_MODELS
     with pytest.raises(ParameterError, match=r"--deck-model mujoco_deck: .* has no \[deck\]"):
         deck_crossing_models(section41, ["mujoco_deck"])

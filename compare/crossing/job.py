@@ -6,7 +6,7 @@ from models.errors import ParameterError
 from compare.crossing.pages import crossing_pages
 from compare.crossing.study import CrossingInputs, run_crossing_study
 from compare.jobs import REPORT_NAME, Job, design_moment, meta, write_pdf_and_json
-from compare.registry import CROSSING_MODELS, DECK_CROSSING_MODELS, ENGINE_NAMES
+from compare.registry import CROSSING_MODELS, DECK_MODELS, ENGINE_NAMES
 from compare.report.output import write_csv
 from compare.report.parameters import parameter_rows
 
@@ -21,17 +21,13 @@ def add_arguments(parser) -> None:
 
 def deck_crossing_models(params, asked) -> tuple[str, ...]:
     """The 3D deck models that cross beside the girder models: none without a [deck]; else modal_deck and those
-    --deck-model asks for (a ParameterError for one that does not cross, or for a deck model without a deck)."""
+    --deck-model asks for (a ParameterError for a deck model without a deck)."""
     asked = tuple(given(asked, ()))
     if params.deck is None:
         if asked:
             raise ParameterError(f"--deck-model {asked[0]}: {params.name} has no [deck] (models/README.md)")
         return ()
-    unable = [name for name in asked if name not in DECK_CROSSING_MODELS]
-    if unable:
-        raise ParameterError(f"--deck-model {unable[0]}: does not cross the deck (those that do: "
-                             f"{', '.join(DECK_CROSSING_MODELS)})")
-    return tuple(name for name in DECK_CROSSING_MODELS if name == DECK_CROSSING_MODELS[0] or name in asked)
+    return tuple(name for name in DECK_MODELS if name == DECK_MODELS[0] or name in asked)
 
 
 def prepare(args) -> Job:

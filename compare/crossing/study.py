@@ -19,7 +19,7 @@ from models.scenario import Crossing, Drop, Obstacle
 from models.errors import EngineError
 
 from compare.flags import contact_flags, disagreement_flags, failure_flags, flag_lines
-from compare.registry import DECK_CROSSING_MODELS, ENGINE_NAMES, GUIDE_MODEL, model_entry, model_runner
+from compare.registry import DECK_MODELS, ENGINE_NAMES, GUIDE_MODEL, model_entry, model_runner
 
 START_CLEARANCE_M = 1.0
 RING_DOWN_S = 2.0
@@ -144,7 +144,7 @@ def crossing_flags(histories: dict, failures: list) -> list[dict]:
     for (h, speed, name), response in histories.items():
         by_speed.setdefault(speed, {}).setdefault(name, {})[h] = response
     for speed, responses in by_speed.items():
-        girders = tuple(name for name in responses if name not in DECK_CROSSING_MODELS)  # the deck's differ by phi
+        girders = tuple(name for name in responses if name not in DECK_MODELS)  # the deck's differ by phi
         for flag in contact_flags(responses) + disagreement_flags(responses, girders):
             flags.append(flag | {"speed_m_s": speed})
     return flags + failure_flags(failures)
@@ -164,7 +164,7 @@ def _drops(inputs, progress, failures) -> dict:
     """The stationary drop's peaks at each h: both engines and the corrected method (and the deck crossing models'
     own drops, the governing slab's, where the parameter set has a [deck])."""
     result = {}
-    deck = tuple(name for name in inputs.models if name in DECK_CROSSING_MODELS)
+    deck = tuple(name for name in inputs.models if name in DECK_MODELS)
     for h in inputs.params.test.bump_heights_m:
         result[str(h)] = {}
         for name in (*ENGINE_NAMES, "analytic[mechanics]", *deck):
@@ -278,7 +278,8 @@ def models_compared_line(params) -> str:
             f"for this block's largest pitch h / a = {pitch:.3f} rad the difference is of order theta^2 / 2 = "
             f"{pitch ** 2 / 2:.1e}.")
     if params.deck is not None:
-        line += (" The deck in 3D (modal_deck; mujoco_deck with --deck-model): each wheel on its wheel line, no phi, "
-                 "the governing slab's moment (tested: on rigid joints a moving force is the girder's crossing, a slow "
-                 "crossing of the edge is the deck's drop, and MuJoCo's chains cross within 2 % of modal_deck).")
+        line += (" The deck in 3D (modal_deck; exudyn_deck and mujoco_deck with --deck-model): each wheel on its wheel "
+                 "line, no phi, the governing slab's moment (tested: on rigid joints a moving force is the girder's "
+                 "crossing, a slow crossing of the edge is the deck's drop, and both engines' decks cross within 2 % "
+                 "of modal_deck).")
     return line

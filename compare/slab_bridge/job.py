@@ -28,7 +28,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--deck-model", action="append", dest="deck_models", default=None, choices=DECK_MODELS,
                         help="a 3D deck model for --study slab-bridge, --study deck and (on a parameter file with a "
                         "[deck]) --study crossing, repeatable (default: modal_deck, which is always run; mujoco_deck: "
-                        "about 7 s, exudyn_deck: about 9 s per 2 s drop; exudyn_deck does not cross)")
+                        "about 7 s, exudyn_deck: about 9 s per 2 s drop)")
 
 
 def prepare(args) -> Job:

@@ -52,6 +52,10 @@ ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's f
 NEWTON_RELATIVE_TOLERANCE = 1e-3  # the residual stalls near 1e-4..1e-3 (the stiffness contrast); finer costs steps
 NEWTON_MAX_ITERATIONS = 10        # a step that stalls is halved sooner (the same peaks as with 25, 10-25 % less time)
 DECK_MAX_STEP_S = 1e-3            # the girder's drop takes 0.25 ms (its moment's convergence); the deck's moves 0.3 %
+# The static state's Newton: at 40 elements a slab's residual has a floor of 1.1-1.3e-7 of the load (roundoff, the
+# stiffness contrast), which the girder's 1e-7 met only by chance (17 iterations on the 7-slab deck); 1e-6 is 0.1 N
+# on the 1e5 N wheel loads.
+DECK_STATIC_RELATIVE_TOLERANCE = 1e-6
 STORE = dict(storeInternal=True, writeToFile=False)
 
 
@@ -63,6 +67,7 @@ class ExudynDeckSettings(ExudynSettings):
     max_step_s: float | None = DECK_MAX_STEP_S
     newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
     newton_max_iterations: int = NEWTON_MAX_ITERATIONS
+    static_relative_tolerance: float = DECK_STATIC_RELATIVE_TOLERANCE
     vehicle_roll: str = "rigid"
 
     def __post_init__(self):

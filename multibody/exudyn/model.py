@@ -79,6 +79,7 @@ class ExudynSettings(EngineSettings):
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
     newton_max_iterations: int = 25  # Exudyn's own; past it a step is halved
+    static_relative_tolerance: float = STATIC_RELATIVE_TOLERANCE  # the static state's Newton (its residual / load)
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
     tire_function: str = "symbolic"  # the released tire law as an exudyn.symbolic function, or "python"
 
@@ -101,6 +102,7 @@ class ExudynSettings(EngineSettings):
             raise ValueError(f"spectral_radius = {self.spectral_radius!r}: expected a number in [0, 1]")
         check_positive("newton_relative_tolerance", self.newton_relative_tolerance)
         check_positive("newton_max_iterations", self.newton_max_iterations, integer=True)
+        check_positive("static_relative_tolerance", self.static_relative_tolerance)
         check_choice("tire_function", self.tire_function, TIRE_FUNCTIONS)
         check_choice("linear_solver", self.linear_solver, tuple(LINEAR_SOLVERS))
 
@@ -287,7 +289,7 @@ def _connector_sensor(mbs, connector, variable):
 
 def _simulation_settings(settings: ExudynSettings, step_s: float):
     simulation = exu.SimulationSettings()
-    simulation.staticSolver.newton.relativeTolerance = STATIC_RELATIVE_TOLERANCE
+    simulation.staticSolver.newton.relativeTolerance = settings.static_relative_tolerance
     simulation.staticSolver.newton.absoluteTolerance = STATIC_ABSOLUTE_TOLERANCE
     simulation.staticSolver.verboseMode = 0
     integration = simulation.timeIntegration
