@@ -105,16 +105,13 @@ def test_the_vehicle_rigid_in_roll_is_tested_on_its_own(decks):
 
 
 def test_a_free_roll_needs_the_roll_inertia(decks):
-    from compare.registry import check_model_inputs, model_entry
+    from compare.registry import DECK_MODELS, check_model_inputs, model_entry
 
-    for model in ("modal_deck", "mujoco_deck"):
+    for model in DECK_MODELS:
         entry = model_entry(model)
-        with pytest.raises(ValueError, match=r"vehicle_roll = 'free' needs deck.vehicle_roll_inertia_kg_m2"):
+        with pytest.raises(ValueError, match=rf"{model}: vehicle_roll = 'free' needs deck.vehicle_roll_inertia_kg_m2"):
             entry.check_inputs(decks["case 1"], entry.settings(vehicle_roll="free"))
         check_model_inputs(model, with_roll_inertia(decks["case 1"]))
-    entry = model_entry("exudyn_deck")
-    with pytest.raises(ValueError, match=r"exudyn_deck: vehicle_roll = 'free' is not modelled in Exudyn's deck"):
-        entry.check_inputs(with_roll_inertia(decks["case 1"]), entry.settings(vehicle_roll="free"))
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(ParameterError, match=r"deck.vehicle_roll_inertia_kg_m2 = .*expected a finite number > 0"):
             with_roll_inertia(decks["case 1"], bad)

@@ -63,6 +63,31 @@ def test_exudyn_deck_on_a_deck_of_our_own(girder):
 
 
 ENGINE_DECKS = ("exudyn_deck", "mujoco_deck")
+COARSE = {"exudyn_deck": COARSE_EXUDYN, "mujoco_deck": dict(duration_s=0.45)}  # MuJoCo: its default 20 links
+
+
+@pytest.mark.parametrize("model", ENGINE_DECKS)
+def test_the_engines_free_roll_is_modal_decks(decks, model):
+    """vehicle_roll = "free" (MuJoCo: the roll hinge; Exudyn: a roll coordinate in the tire elements; both moved by
+    the tires' forces times their offsets): case 1 at 0.2 m, the four wheels' peak forces within 1 % of
+    modal_deck's, the loaded slab's moment within 2 %, and the roll moves the front wheels' peaks the same way in
+    both (left up, right down against rigid). Measured: the wheels within 0.15 % (both engines), the moment -0.4 %
+    (MuJoCo) / -0.7 % (Exudyn); the front wheels' shift +0.93 / -0.93 % in both engines, +0.61 / -0.61 % in
+    modal_deck (not explained; within the 1 % on the forces)."""
+    from compare.registry import model_runner
+    from test_deck import with_roll_inertia
+
+    params = with_roll_inertia(decks["case 1"])
+    peaks = {}
+    for name, settings in ((model, COARSE[model]), ("modal_deck", {"duration_s": 0.45})):
+        for roll in ("rigid", "free"):
+            peaks[name, roll] = model_runner(name, vehicle_roll=roll, **settings)(params, 0.2).slabs
+    engine, reference = peaks[model, "free"], peaks["modal_deck", "free"]
+    assert engine.peak_wheel_forces_N == pytest.approx(reference.peak_wheel_forces_N, rel=1e-2)
+    assert engine.peak_moments_Nm[0] == pytest.approx(reference.peak_moments_Nm[0], rel=2e-2)
+    for name in (model, "modal_deck"):
+        shift = np.subtract(peaks[name, "free"].peak_wheel_forces_N[:2], peaks[name, "rigid"].peak_wheel_forces_N[:2])
+        assert shift[0] > 0 > shift[1], (name, shift)
 
 
 def _line_load_moments(model, params, slab):

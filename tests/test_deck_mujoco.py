@@ -50,27 +50,6 @@ def test_mujoco_deck_twist_is_the_hinged_slabs_at_low_torsional_stiffness(decks)
     assert response.slabs.moment_Nm[0] / exact.sum() == pytest.approx(exact / exact.sum(), abs=1e-2)
 
 
-def test_mujoco_deck_free_roll_is_modal_decks(decks):
-    """vehicle_roll = "free" (the roll hinge, the tires' offsets): case 1 at 0.2 m, the four wheels' peak forces
-    within 1 % of modal_deck's, the loaded slab's moment within 2 %, and the roll moves the front wheels' peaks the
-    same way in both (left up, right down against rigid; measured: +0.9 / -0.9 % in MuJoCo, +0.6 / -0.6 % in
-    modal_deck)."""
-    from compare.registry import model_runner
-    from test_deck import with_roll_inertia
-
-    params = with_roll_inertia(decks["case 1"])
-    peaks = {}
-    for model in ("mujoco_deck", "modal_deck"):
-        for roll in ("rigid", "free"):
-            peaks[model, roll] = model_runner(model, vehicle_roll=roll, **COARSE_MUJOCO)(params, 0.2).slabs
-    engine, reference = peaks["mujoco_deck", "free"], peaks["modal_deck", "free"]
-    assert engine.peak_wheel_forces_N == pytest.approx(reference.peak_wheel_forces_N, rel=1e-2)
-    assert engine.peak_moments_Nm[0] == pytest.approx(reference.peak_moments_Nm[0], rel=2e-2)
-    for model in ("mujoco_deck", "modal_deck"):
-        shift = np.subtract(peaks[model, "free"].peak_wheel_forces_N[:2], peaks[model, "rigid"].peak_wheel_forces_N[:2])
-        assert shift[0] > 0 > shift[1], (model, shift)
-
-
 def test_mujoco_deck_frequencies_are_modal_decks(decks):
     """The deck's first ten frequencies: MuJoCo's chains (20 links per slab, each link's twist hinge at its
     middle so that deflection and twist meet at the stations) within 0.5 % of the harmonic-exact ones, hinged

@@ -21,7 +21,9 @@ ObjectJointGeneric between MarkerBodyRigid edges, geometrically exact, gives the
 modal_deck's: mass-proportional dashpots on every node's vertical and twist coordinates (2 zeta omega_r m and
 I_p per tributary length) or stiffness-proportional section damping (2 zeta / omega_r on EI and GJ), omega_r the
 deck's beam frequency. The vehicle: the girder model's half-car (model.py), each axle on two tires, one per wheel
-line, half its tire stiffness and damping each, each compression-only.
+line, half its tire stiffness and damping each, each compression-only, the tires force elements of our own over the
+slab's nodes (deck_tires.py: the drop's and the crossing's, deck_crossing.py); rigid in roll, or (vehicle_roll =
+"free") one roll coordinate with deck.vehicle_roll_inertia_kg_m2 moved by the tires alone (models/deck.py).
 """
 
 from contextlib import contextmanager
@@ -30,20 +32,18 @@ from dataclasses import asdict, dataclass
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
-    CoordinateConstraint, CoordinateVectorConstraint, LoadForceVector, MarkerBodyPosition, MarkerBodyRigid,
-    MarkerNodeCoordinate, MarkerNodeCoordinates, MarkerNodePosition, MarkerNodeRigid, NodePointGround, NodeRigidBodyRotVecLG, ObjectBeamGeometricallyExact,
-    ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
+    CoordinateConstraint, CoordinateVectorConstraint, LoadForceVector, MarkerBodyRigid, MarkerNodeCoordinate,
+    MarkerNodeCoordinates, MarkerNodePosition, MarkerNodeRigid, NodePointGround, NodeRigidBodyRotVecLG,
+    ObjectBeamGeometricallyExact, ObjectGround, ObjectJointGeneric, SensorBody, SensorNode,
 )
 
-from models.deck import VEHICLE_ROLL, wheel_points
+from models.deck import VEHICLE_ROLL, roll_inertia_kg_m2, wheel_points
 from models.settings import check_choice
 
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, stations_with_nodes_at
 from .beam import add_grounded_dashpots
-from .model import (
-    ENGINE, ExudynSettings, UnilateralTire, _add_vehicle, _connector_sensor, assembled_static_state, static_then_drop,
-    stored_data,
-)
+from .deck_tires import add_deck_tires, add_roll_node, tire_histories
+from .model import ENGINE, ExudynSettings, _add_vehicle, _solve_dynamic, assembled_static_state, stored_data
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
@@ -62,24 +62,27 @@ STORE = dict(storeInternal=True, writeToFile=False)
 @dataclass(frozen=True)
 class ExudynDeckSettings(ExudynSettings):
     """The girder model's settings (element_count per slab), with the deck's step limit and Newton; no span outputs
-    or acceleration sensors on the deck."""
+    or acceleration sensors on the deck; its tires are Python force elements (deck_tires.py), not the girder's
+    connectors, so tire_function is "python"."""
 
     max_step_s: float | None = DECK_MAX_STEP_S
     newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
     newton_max_iterations: int = NEWTON_MAX_ITERATIONS
     static_relative_tolerance: float = DECK_STATIC_RELATIVE_TOLERANCE
     vehicle_roll: str = "rigid"
+    tire_function: str = "python"
 
     def __post_init__(self):
         super().__post_init__()
         check_choice("vehicle_roll", self.vehicle_roll, VEHICLE_ROLL)
+        if self.tire_function != "python":
+            raise ValueError(f"tire_function = {self.tire_function!r}: the deck's tires are Python force elements "
+                             "(multibody/exudyn/deck_tires.py); expected 'python'")
 
     def check_inputs(self, params) -> None:
         if params.deck is None:
             raise ValueError(f"{ENGINE}_deck: {params.name} has no [deck] (models/README.md)")
-        if self.vehicle_roll != "rigid":
-            raise ValueError(f"{ENGINE}_deck: vehicle_roll = {self.vehicle_roll!r} is not modelled in Exudyn's deck (its "
-                             "vehicle is the girder model's planar half-car): modal_deck and mujoco_deck model it")
+        roll_inertia_kg_m2(f"{ENGINE}_deck", params, self.vehicle_roll)
         if self.span_outputs or self.acceleration_stations_m:
             raise ValueError(f"{ENGINE}_deck: span outputs and acceleration sensors are not modelled on the deck")
         check_axles_inside_span(params, ENGINE)
@@ -93,13 +96,6 @@ class ExudynSlab:
     nodes: list
     elements: list
     centre_z_m: float
-
-    def element_end(self, stations_m, x_m: float) -> tuple[int, float]:
-        """(element, local x) of the node at x: the end of the element left of it (the first element's start)."""
-        index = int(np.argmin(np.abs(stations_m - x_m)))
-        if index == 0:
-            return self.elements[0], -(stations_m[1] - stations_m[0]) / 2.0
-        return self.elements[index - 1], (stations_m[index] - stations_m[index - 1]) / 2.0
 
 
 def _section(deck, slab: int, span_m: float, damping: str, zeta: float, reference_rad_s: float):
@@ -222,26 +218,42 @@ def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = E
     settings.check_inputs(params)
     step = settings.step_for(params)
     mbs = exu.SystemContainer().AddSystem()
+    stations, slabs = build_deck(mbs, params, settings,
+                                 [params.rear_axle_x_m, params.front_axle_x_m, params.bridge.span_m / 2.0])
+    paths = {name: _standing_at(x) for name, (_, x, _) in wheel_points(params).items()}
+
+    def road(axle: str):
+        obstacle = height_m if axle == "rear" else 0.0
+        return lambda x_m, released: (0.0 if released else obstacle, 0.0)
+
+    return vehicle_on_deck(mbs, params, settings, step, stations, slabs, height_m, paths, road, height_m, "drop")
+
+
+def _standing_at(x_m: float):
+    return lambda t, released: x_m
+
+
+def vehicle_on_deck(mbs, params, settings, step_s: float, stations, slabs, lift_m: float, paths: dict, road,
+                    height_m: float, scenario: str):
+    """The half-car (its rear wheel lifted by lift_m; its roll where vehicle_roll is "free") on the deck's tires
+    (deck_tires.py: paths and road the drop's or the crossing's), the mid-span sensors, the static state with the
+    tires two-sided, their release and the dynamic solve; the shared Response."""
     midspan = params.bridge.span_m / 2.0
-    stations, slabs = build_deck(mbs, params, settings, [params.rear_axle_x_m, params.front_axle_x_m, midspan])
     _check_midspan_stencil(stations, midspan)
-    deck_markers = {"front": {}, "rear": {}}
-    for name, (axle, x, y) in wheel_points(params).items():
-        slab = slabs[params.deck.slab_at(y)]
-        element, local = slab.element_end(stations, x)
-        deck_markers[axle][name] = mbs.AddMarker(MarkerBodyPosition(bodyNumber=element,
-                                                                    localPosition=[local, 0.0, y - slab.centre_z_m]))
-    tires = {name: UnilateralTire(height_m if axle == "rear" else 0.0)
-             for axle, points in deck_markers.items() for name in points}
     ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
-    connectors, _ = _add_vehicle(mbs, ground_x, params, height_m, tires, deck_markers)
-    sensors = {f"slab{i} {name}": sensor for i, slab in enumerate(slabs)
-               for name, sensor in _midspan_sensors(mbs, slab, stations, midspan).items()}
-    for name, connector in connectors.items():
-        sensors[f"{name} force"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Force)
-        sensors[f"{name} displacement"] = _connector_sensor(mbs, connector, exu.OutputVariableType.Displacement)
-    static_then_drop(mbs, settings, step, tires, connectors, around=_quiet_allocation_check)
-    return _deck_response(mbs, sensors, params, height_m, settings, step, len(stations), tuple(connectors))
+    _, points = _add_vehicle(mbs, ground_x, params, lift_m, {}, {"front": {}, "rear": {}})
+    wheel_nodes = {axle: mbs.GetMarker(points[f"{axle}_wheel"][0])["nodeNumber"] for axle in ("front", "rear")}
+    roll = add_roll_node(mbs, roll_inertia_kg_m2(f"{ENGINE}_deck", params, settings.vehicle_roll))
+    tires, sensors = add_deck_tires(mbs, params, stations, slabs, wheel_nodes, paths, road, roll)
+    for i, slab in enumerate(slabs):
+        for name, sensor in _midspan_sensors(mbs, slab, stations, midspan).items():
+            sensors[f"slab{i} {name}"] = sensor
+    simulation = assembled_static_state(mbs, settings, step_s)
+    for tire in tires.values():
+        tire.release()
+    with _quiet_allocation_check():
+        _solve_dynamic(mbs, simulation, settings)
+    return _deck_response(mbs, sensors, tires, params, height_m, settings, step_s, len(stations), scenario)
 
 
 @contextmanager
@@ -268,21 +280,22 @@ def _check_midspan_stencil(stations, midspan_m: float) -> None:
                          "choose an element_count that gives two equal elements on each side")
 
 
-def _deck_response(mbs, sensors, params, height_m, settings, step_s, node_count, wheels):
-    """Histories in the shared convention (Exudyn's y up: deflection and compression down)."""
+def _deck_response(mbs, sensors, tires, params, height_m, settings, step_s, node_count, scenario: str):
+    """Histories in the shared convention (Exudyn's y up: deflection down); each tire's force and compression from
+    its stored coordinates by its own law (deck_tires.tire_histories)."""
     data = stored_data(mbs, sensors)
     deck = params.deck
     slabs = range(deck.slab_count)
+    time = data["slab0 deflection"][:, 0]
     deflections = np.column_stack([-data[f"slab{i} deflection"][:, 2] for i in slabs])
     moments = np.column_stack([midspan_moment_Nm({k.split(" ", 1)[1]: v[:, 3] for k, v in data.items()
                                                   if k.startswith(f"slab{i} ") and not k.endswith("deflection")},
                                                  deck.slab_bending_stiffnesses_Nm2[i]) for i in slabs])
-    forces = np.array([-data[f"{w} force"][:, 2] for w in wheels])
-    compressions = np.array([-data[f"{w} displacement"][:, 2] for w in wheels])
-    return deck_response(ENGINE + "_deck", params, height_m, data["slab0 deflection"][:, 0], deflections, moments,
-                         forces, compressions, settings={"engine": ENGINE, "exudyn_version": exu.__version__,
-                                                         **asdict(settings), "step_used_s": step_s,
-                                                         "nodes_per_slab": node_count, "joint": deck.joint})
+    forces, compressions = tire_histories(data, tires, time)
+    return deck_response(ENGINE + "_deck", params, height_m, time, deflections, moments, forces, compressions,
+                         settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
+                                   "step_used_s": step_s, "nodes_per_slab": node_count, "joint": deck.joint,
+                                   "scenario": scenario})
 
 
 def deck_frequencies_Hz(params, settings: ExudynDeckSettings = ExudynDeckSettings(), count: int = 10) -> np.ndarray:

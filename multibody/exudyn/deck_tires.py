@@ -1,0 +1,160 @@
+"""The deck's tires (deck.py: the drop, deck_crossing.py: the crossing) as force elements of our own.
+
+Each of the four tires is an ObjectGenericODE2 over its wheel's node, the vehicle's roll node where it rolls
+(vehicle_roll = "free") and every node of the slab under its wheel line: Exudyn 1.13 has no sliding joint for its
+3D beams (ObjectJointSliding2D is the planar cable's), and a marker's point is fixed, so the deck point and the
+roll enter through this element's force and Jacobian. At time t the tire's deck point is at x_j(t) on its wheel
+line z_j (the drop: the wheel's station, fixed; the crossing: x_rear(t) + its axle's offset); on the span, in
+element e (nodes a, b) at xi = (x_j - x_a) / (x_b - x_a), its rise over its rest height is the element's linear
+interpolation (the geometrically exact beam's own, two-node) of the nodes' rise less the twist's lever:
+
+    w_j = sum_(n = a, b) N_n (u_y,n - e_j rot_x,n),   N_a = 1 - xi, N_b = xi,   e_j = z_j - z_slab [m]
+
+(small rotations; Exudyn's rotation about x takes a point at +z down, as in the joints), and off the span 0 (the
+rigid approach). The compression c = r(x_j) - (y_wheel + s_j phi - w_j) [m] (positive pressed; r the road: the
+drop's obstacle under the rear tires until the release, or the crossing's block profile; s_j the tire's offset from
+the vehicle's centre line, +t/2 on the right wheel line, as MuJoCo's deck; phi the roll, none when rigid in roll),
+its rate c' = r' - (y_wheel' + s_j phi' - w_j') (the deck point's material velocity, as MuJoCo's deck tires). The
+force is the drop's law: two-sided k c + d c' in the static state, then compression-only (common.
+released_tire_force) with half the axle's k and d per tire. The generalised forces are -F dc/dq: +F on y_wheel,
++s_j F on phi, -N_n F on u_y,n and +N_n e_j F on rot_x,n; the Jacobian (k, d) g g^T with g = dc/dq while the tire
+carries load (the modified Newton's tangent, not the exact one at the switch).
+"""
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2, SensorBody
+
+from models.deck import DECK_WHEELS, wheel_points
+
+from ..common import float_sign, released_tire_force
+
+WHEEL_COORDINATES = 2   # the wheel's NodePoint2D: x (held), y
+NODE_COORDINATES = 6    # a slab node: u_x, u_y, u_z, rot_x, rot_y, rot_z
+UY, ROTX = 1, 3
+
+
+class DeckTire:
+    """One tire as an ObjectGenericODE2's user functions (module docstring); its coordinates [x_wheel, y_wheel,
+    (phi), then each slab node's six]. path(t, released) -> x_j [m] and road(x, released) -> (r [m], r' [m/s])
+    are the drop's or the crossing's; before release() the static state's two-sided law."""
+
+    def __init__(self, path, road, lever_m: float, roll_offset_m: float | None, stations_m, stiffness_N_m: float,
+                 damping_N_s_m: float):
+        self.path, self.road, self.lever_m, self.roll_offset_m = path, road, lever_m, roll_offset_m
+        self.stations_m = np.asarray(stations_m, float)
+        self.span_m = float(self.stations_m[-1])
+        self.stiffness, self.damping = stiffness_N_m, damping_N_s_m
+        self.first_node = WHEEL_COORDINATES + (roll_offset_m is not None)
+        self.size = self.first_node + NODE_COORDINATES * len(self.stations_m)
+        self.released = False
+
+    def release(self) -> None:
+        self.released = True
+
+    def gradient(self, x_m: float) -> dict[int, float]:
+        """dc/dq: {coordinate index: coefficient} of the compression with the deck point at x."""
+        gradient = {1: -1.0}
+        if self.roll_offset_m is not None:
+            gradient[WHEEL_COORDINATES] = -self.roll_offset_m
+        if 0.0 < x_m < self.span_m:
+            e = min(int(np.searchsorted(self.stations_m, x_m, side="right")) - 1, len(self.stations_m) - 2)
+            xi = (x_m - self.stations_m[e]) / (self.stations_m[e + 1] - self.stations_m[e])
+            for node, weight in ((e, 1.0 - xi), (e + 1, xi)):
+                if weight:
+                    base = self.first_node + NODE_COORDINATES * node
+                    gradient[base + UY] = weight
+                    if self.lever_m:
+                        gradient[base + ROTX] = -self.lever_m * weight
+        return gradient
+
+    def state(self, t: float, q, q_t) -> tuple[float, float, dict[int, float]]:
+        """(compression [m], its rate [m/s], dc/dq) at time t and the element's coordinates."""
+        x = self.path(t, self.released)
+        gradient = self.gradient(x)
+        road, road_rate = self.road(x, self.released)
+        compression = road + sum(c * float(q[i]) for i, c in gradient.items())
+        rate = road_rate + sum(c * float(q_t[i]) for i, c in gradient.items())
+        return float(compression), float(rate), gradient
+
+    def force_N(self, compression: float, rate: float) -> float:
+        if not self.released:
+            return self.stiffness * compression + self.damping * rate
+        return released_tire_force(compression, rate, self.stiffness, self.damping, float_sign)
+
+    def forces(self, mbs, t, item, q, q_t):
+        """The generalised forces -F dc/dq (ObjectGenericODE2's forceUserFunction, on its right-hand side)."""
+        compression, rate, gradient = self.state(t, q, q_t)
+        force = self.force_N(compression, rate)
+        out = np.zeros(self.size)
+        for i, c in gradient.items():
+            out[i] = -force * c
+        return out
+
+    def jacobian(self, mbs, t, item, q, q_t, factor, factor_t):
+        """The left-hand side's derivative (f_ODE2 k + f_ODE2_t d) g g^T while the tire carries load (before the
+        release always), as sparse triplets (an exudyn MatrixContainer: no zero entries)."""
+        compression, rate, gradient = self.state(t, q, q_t)
+        if self.force_N(compression, rate) > 0.0 or not self.released:
+            scale = factor * self.stiffness + factor_t * self.damping
+            rows = [[i, j, scale * gi * gj] for i, gi in gradient.items() for j, gj in gradient.items()]
+        else:
+            rows = [[1, 1, 1e-300]]  # not in contact: no stiffness (one negligible entry: the container's shape)
+        return _sparse(rows, self.size)
+
+    def histories(self, time_s, q, q_t) -> tuple[np.ndarray, np.ndarray]:
+        """(force [N], compression [m]) at each stored sample (rows of the element's coordinates)."""
+        forces, compressions = np.empty(len(time_s)), np.empty(len(time_s))
+        for k, t in enumerate(time_s):
+            compression, rate, _ = self.state(t, q[k], q_t[k])
+            forces[k], compressions[k] = self.force_N(compression, rate), compression
+        return forces, compressions
+
+
+def _sparse(rows, size: int):
+    matrix = exu.MatrixContainer()
+    matrix.SetWithSparseMatrix(np.array(rows, float), size, size)
+    return matrix
+
+
+def add_roll_node(mbs, roll_inertia_kg_m2: float | None):
+    """The vehicle's roll phi [rad] (vehicle_roll = "free"): one coordinate with the roll inertia [kg m^2], moved by
+    the tires alone; None when rigid in roll (roll_inertia None)."""
+    if roll_inertia_kg_m2 is None:
+        return None
+    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                       initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
+    mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=[[roll_inertia_kg_m2]]))
+    return node
+
+
+def add_deck_tires(mbs, params, stations_m, slabs, wheel_nodes: dict, paths: dict, road, roll_node=None) -> tuple[dict, dict]:
+    """Each wheel line's tire (DeckTire) on the slab under it: paths {wheel of DECK_WHEELS: path(t, released)},
+    road(axle)(x, released) its road; wheel_nodes {axle: the wheel's node}; (the tires, their coordinate sensors)."""
+    v, deck = params.vehicle, params.deck
+    axle_law = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+                "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+    half_track = deck.track_width_m / 2.0
+    tires, sensors = {}, {}
+    for name, (axle, _, y) in wheel_points(params).items():
+        slab = slabs[deck.slab_at(y)]
+        stiffness, damping = axle_law[axle]
+        roll_offset = None if roll_node is None else (half_track if name.endswith("right") else -half_track)
+        tire = DeckTire(paths[name], road(axle), y - slab.centre_z_m, roll_offset, stations_m, stiffness / 2.0,
+                        damping / 2.0)
+        nodes = [wheel_nodes[axle], *([] if roll_node is None else [roll_node]), *slab.nodes]
+        item = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=_sparse([[1, 1, 1e-300]], tire.size),
+                                               forceUserFunction=tire.forces, jacobianUserFunction=tire.jacobian))
+        for kind, variable in (("q", exu.OutputVariableType.Coordinates), ("q_t", exu.OutputVariableType.Coordinates_t)):
+            sensors[f"{name} {kind}"] = mbs.AddSensor(SensorBody(bodyNumber=item, outputVariableType=variable,
+                                                                 storeInternal=True, writeToFile=False))
+        tires[name] = tire
+    return tires, sensors
+
+
+def tire_histories(data: dict, tires: dict, time_s) -> tuple[np.ndarray, np.ndarray]:
+    """(forces, compressions) (wheel of DECK_WHEELS, time) from the tires' stored coordinates by their own law."""
+    forces, compressions = np.empty((len(DECK_WHEELS), len(time_s))), np.empty((len(DECK_WHEELS), len(time_s)))
+    for j, name in enumerate(DECK_WHEELS):
+        forces[j], compressions[j] = tires[name].histories(time_s, data[f"{name} q"][:, 1:], data[f"{name} q_t"][:, 1:])
+    return forces, compressions
