@@ -84,10 +84,11 @@ def test_method_limit_height_reaches_design_and_falls_with_phi(slab_params):
     assert heights[0] > heights[1] > heights[2]
 
 
-@pytest.mark.parametrize("engine", ["exudyn", "mujoco"])
-def test_engine_limit_height_reaches_design_and_falls_with_phi(slab_params, engine):
+def test_engine_limit_height_reaches_design_and_falls_with_phi(slab_params):
+    """The slab study's engine search (engine_case) on Exudyn, the cheaper engine: the search itself is each
+    engine's in tests/test_limit_search.py (MuJoCo's here cost 10 s of the suite for the same code path)."""
     design = 1.2e6  # below the file's 1580.8 kN m: limits of 0.2-0.4 m, a shorter search
-    results = [engine_case(engine, True, with_phi(slab_params, phi), design) for phi in (0.22, 0.30)]
+    results = [engine_case("exudyn", True, with_phi(slab_params, phi), design) for phi in (0.22, 0.30)]
     for result in results:
         assert "error" not in result, result
         assert result["moment_at_limit_Nm"] == pytest.approx(design, rel=5e-3)

@@ -226,7 +226,8 @@ def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = E
         obstacle = height_m if axle == "rear" else 0.0
         return lambda x_m, released: (0.0 if released else obstacle, 0.0)
 
-    return vehicle_on_deck(mbs, params, settings, step, stations, slabs, height_m, paths, road, height_m, "drop")
+    return vehicle_on_deck(mbs, params, settings, step, stations, slabs, height_m, paths, road, height_m, "drop",
+                           standing=True)
 
 
 def _standing_at(x_m: float):
@@ -234,17 +235,17 @@ def _standing_at(x_m: float):
 
 
 def vehicle_on_deck(mbs, params, settings, step_s: float, stations, slabs, lift_m: float, paths: dict, road,
-                    height_m: float, scenario: str):
+                    height_m: float, scenario: str, standing: bool = False):
     """The half-car (its rear wheel lifted by lift_m; its roll where vehicle_roll is "free") on the deck's tires
-    (deck_tires.py: paths and road the drop's or the crossing's), the mid-span sensors, the static state with the
-    tires two-sided, their release and the dynamic solve; the shared Response."""
+    (deck_tires.py: paths and road the drop's or the crossing's, standing the drop's), the mid-span sensors, the
+    static state with the tires two-sided, their release and the dynamic solve; the shared Response."""
     midspan = params.bridge.span_m / 2.0
     _check_midspan_stencil(stations, midspan)
     ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
     _, points = _add_vehicle(mbs, ground_x, params, lift_m, {}, {"front": {}, "rear": {}})
     wheel_nodes = {axle: mbs.GetMarker(points[f"{axle}_wheel"][0])["nodeNumber"] for axle in ("front", "rear")}
     roll = add_roll_node(mbs, roll_inertia_kg_m2(f"{ENGINE}_deck", params, settings.vehicle_roll))
-    tires, sensors = add_deck_tires(mbs, params, stations, slabs, wheel_nodes, paths, road, roll)
+    tires, sensors = add_deck_tires(mbs, params, stations, slabs, wheel_nodes, paths, road, roll, standing)
     for i, slab in enumerate(slabs):
         for name, sensor in _midspan_sensors(mbs, slab, stations, midspan).items():
             sensors[f"slab{i} {name}"] = sensor

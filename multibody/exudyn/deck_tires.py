@@ -21,6 +21,8 @@ released_tire_force) with half the axle's k and d per tire. The generalised forc
 carries load (the modified Newton's tangent, not the exact one at the switch).
 """
 
+import bisect
+
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2, SensorBody
@@ -34,44 +36,56 @@ NODE_COORDINATES = 6    # a slab node: u_x, u_y, u_z, rot_x, rot_y, rot_z
 UY, ROTX = 1, 3
 
 
+NODE_WEIGHT_FLOOR = 1e-12  # a node's interpolation weight below this is the point standing on its neighbour
+
+
 class DeckTire:
     """One tire as an ObjectGenericODE2's user functions (module docstring); its coordinates [x_wheel, y_wheel,
-    (phi), then each slab node's six]. path(t, released) -> x_j [m] and road(x, released) -> (r [m], r' [m/s])
-    are the drop's or the crossing's; before release() the static state's two-sided law."""
+    (phi), then the six of each slab node in `nodes`] (indices into stations_m: every node for a crossing, the
+    wheel's station's for a drop). path(t, released) -> x_j [m] and road(x, released) -> (r [m], r' [m/s]) are the
+    drop's or the crossing's; before release() the static state's two-sided law."""
 
-    def __init__(self, path, road, lever_m: float, roll_offset_m: float | None, stations_m, stiffness_N_m: float,
+    def __init__(self, path, road, lever_m: float, roll_offset_m: float | None, stations_m, nodes, stiffness_N_m: float,
                  damping_N_s_m: float):
         self.path, self.road, self.lever_m, self.roll_offset_m = path, road, lever_m, roll_offset_m
-        self.stations_m = np.asarray(stations_m, float)
-        self.span_m = float(self.stations_m[-1])
-        self.stiffness, self.damping = stiffness_N_m, damping_N_s_m
+        self.stations_m = [float(x) for x in stations_m]  # plain floats: looked up at every call
+        self.span_m = self.stations_m[-1]
         self.first_node = WHEEL_COORDINATES + (roll_offset_m is not None)
-        self.size = self.first_node + NODE_COORDINATES * len(self.stations_m)
+        self.bases = {node: self.first_node + NODE_COORDINATES * k for k, node in enumerate(nodes)}
+        self.stiffness, self.damping = stiffness_N_m, damping_N_s_m
+        self.size = self.first_node + NODE_COORDINATES * len(nodes)
         self.released = False
+        self.cached = (None, None, None)  # (t, released, (x, gradient)): Newton's iterations share a time
 
     def release(self) -> None:
         self.released = True
 
     def gradient(self, x_m: float) -> dict[int, float]:
-        """dc/dq: {coordinate index: coefficient} of the compression with the deck point at x."""
+        """dc/dq: {coordinate index: coefficient} of the compression with the deck point at x (a ValueError if x
+        needs a node the element does not hold)."""
         gradient = {1: -1.0}
         if self.roll_offset_m is not None:
             gradient[WHEEL_COORDINATES] = -self.roll_offset_m
         if 0.0 < x_m < self.span_m:
-            e = min(int(np.searchsorted(self.stations_m, x_m, side="right")) - 1, len(self.stations_m) - 2)
+            e = min(bisect.bisect_right(self.stations_m, x_m) - 1, len(self.stations_m) - 2)
             xi = (x_m - self.stations_m[e]) / (self.stations_m[e + 1] - self.stations_m[e])
             for node, weight in ((e, 1.0 - xi), (e + 1, xi)):
-                if weight:
-                    base = self.first_node + NODE_COORDINATES * node
-                    gradient[base + UY] = weight
+                if weight > NODE_WEIGHT_FLOOR:
+                    if node not in self.bases:
+                        raise ValueError(f"deck tire at x = {x_m} m: node {node} is not in its element")
+                    gradient[self.bases[node] + UY] = weight
                     if self.lever_m:
-                        gradient[base + ROTX] = -self.lever_m * weight
+                        gradient[self.bases[node] + ROTX] = -self.lever_m * weight
         return gradient
 
     def state(self, t: float, q, q_t) -> tuple[float, float, dict[int, float]]:
         """(compression [m], its rate [m/s], dc/dq) at time t and the element's coordinates."""
-        x = self.path(t, self.released)
-        gradient = self.gradient(x)
+        cached_t, cached_released, point = self.cached
+        if cached_t != t or cached_released != self.released:
+            x = self.path(t, self.released)
+            point = (x, self.gradient(x))
+            self.cached = (t, self.released, point)
+        x, gradient = point
         road, road_rate = self.road(x, self.released)
         compression = road + sum(c * float(q[i]) for i, c in gradient.items())
         rate = road_rate + sum(c * float(q_t[i]) for i, c in gradient.items())
@@ -128,9 +142,12 @@ def add_roll_node(mbs, roll_inertia_kg_m2: float | None):
     return node
 
 
-def add_deck_tires(mbs, params, stations_m, slabs, wheel_nodes: dict, paths: dict, road, roll_node=None) -> tuple[dict, dict]:
+def add_deck_tires(mbs, params, stations_m, slabs, wheel_nodes: dict, paths: dict, road, roll_node=None,
+                   standing: bool = False) -> tuple[dict, dict]:
     """Each wheel line's tire (DeckTire) on the slab under it: paths {wheel of DECK_WHEELS: path(t, released)},
-    road(axle)(x, released) its road; wheel_nodes {axle: the wheel's node}; (the tires, their coordinate sensors)."""
+    road(axle)(x, released) its road; wheel_nodes {axle: the wheel's node}; standing (the drop): each tire's
+    element holds only the node at its station (eight coordinates instead of the slab's), else every node of the
+    slab (the crossing); (the tires, their coordinate sensors)."""
     v, deck = params.vehicle, params.deck
     axle_law = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
                 "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
@@ -140,9 +157,11 @@ def add_deck_tires(mbs, params, stations_m, slabs, wheel_nodes: dict, paths: dic
         slab = slabs[deck.slab_at(y)]
         stiffness, damping = axle_law[axle]
         roll_offset = None if roll_node is None else (half_track if name.endswith("right") else -half_track)
-        tire = DeckTire(paths[name], road(axle), y - slab.centre_z_m, roll_offset, stations_m, stiffness / 2.0,
+        indices = [int(np.argmin(np.abs(np.asarray(stations_m) - paths[name](0.0, False))))] if standing \
+            else range(len(stations_m))
+        tire = DeckTire(paths[name], road(axle), y - slab.centre_z_m, roll_offset, stations_m, indices, stiffness / 2.0,
                         damping / 2.0)
-        nodes = [wheel_nodes[axle], *([] if roll_node is None else [roll_node]), *slab.nodes]
+        nodes = [wheel_nodes[axle], *([] if roll_node is None else [roll_node]), *(slab.nodes[i] for i in indices)]
         item = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=_sparse([[1, 1, 1e-300]], tire.size),
                                                forceUserFunction=tire.forces, jacobianUserFunction=tire.jacobian))
         for kind, variable in (("q", exu.OutputVariableType.Coordinates), ("q_t", exu.OutputVariableType.Coordinates_t)):
