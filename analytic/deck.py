@@ -3,7 +3,8 @@ piecewise-exact in time (analytic/phases.py), like the corrected method on its s
 
 The vehicle is the half-car of analytic/half_car.py, rigid in roll: each axle's wheel carries both of its
 tires, one on each wheel line of the deck (models/deck.py: y_c -/+ track / 2), each with half the axle's
-tire stiffness, damping and static load, each compression-only on its own (landing and lifting off at its
+tire stiffness and damping and the share of its static load the deck's flexibility gives it (the reference
+state: DeckModel._standing_wheel_loads_N), each compression-only on its own (landing and lifting off at its
 own instants). The deck's modes at unit generalised mass are the coordinates q; the system is the
 coupled one of analytic/system.py with the four tires (front pair, then the rear pair):
 
@@ -32,7 +33,7 @@ from models.deck import DECK_WHEELS, VEHICLE_ROLL, SlabHistories, axle_histories
 from models.response import Response
 from models.settings import BEAM_DAMPING, ModelSettings, check_choice, check_positive
 
-from .deck_modes import deck_modes, static_slab_response
+from .deck_modes import deck_modes, point_flexibility, static_slab_response
 from .half_car import FRONT_WHEEL, REAR_WHEEL, VEHICLE_DOFS, masses, suspension_matrices
 from .outputs import AffineRows, monitor_rows, stack, tire_force
 from .peaks import refined_maximum
@@ -110,18 +111,18 @@ class DeckModel:
     def _system(self) -> CoupledSystem:
         v, count, first = self.params.vehicle, self.modes.count, self.vehicle_dofs
         size = first + count
-        front_load, rear_load = self.params.static_axle_loads_N()
-        axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m, front_load),
-                "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m, rear_load)}
+        axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+                "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+        loads = self._standing_wheel_loads_N()
         tires = []
-        for (x, y), name in zip(self.wheel_points, self.axles):
-            wheel, k, c, load = axle[name]
+        for (x, y), name, load in zip(self.wheel_points, self.axles, loads):
+            wheel, k, c = axle[name]
             b = np.zeros(size)
             b[wheel] = 1.0
             if self.roll_inertia_kg_m2 is not None:
                 b[VEHICLE_DOFS] = y - self.deck.vehicle_centre_y_m
             b[first:] = -self.modes.point_values(self.deck, x, y)
-            tires.append(Spring(k / 2.0, c / 2.0, b, load / 2.0))
+            tires.append(Spring(k / 2.0, c / 2.0, b, load))
         stiffness, damping = np.zeros((size, size)), np.zeros((size, size))
         vehicle = slice(0, VEHICLE_DOFS)
         stiffness[vehicle, vehicle], damping[vehicle, vehicle] = suspension_matrices(v)
@@ -138,6 +139,38 @@ class DeckModel:
 
     def modal_damping_ratios(self) -> np.ndarray:
         return modal_damping_ratios(self.modes, self.params, self.settings.beam_damping)
+
+    def _standing_wheel_loads_N(self) -> np.ndarray:
+        """The standing vehicle's load on each wheel [N] (DECK_WHEELS' order), its reference state: each axle's
+        static load P_a (the half-car's statics) shared by its two tires as the deck's flexibility makes it, the
+        tires of one axle of equal rest geometry on the level deck. With G the exact point flexibility at the
+        wheels (deck_modes.point_flexibility) and k' = k / 2 each tire's stiffness, per axle (tires j, j'):
+
+            F_j + F_j' = P_a,   F_j / k'_j + (G F)_j - s_j phi = F_j' / k'_j' + (G F)_j' - s_j' phi,
+
+        the wheel's height common to both (rigid in roll: phi = 0), or with the roll free one phi for the vehicle
+        and sum_j s_j F_j = 0 (gravity acts on its centre line), s_j = y_j - y_c. Sharing P_a half and half
+        instead (the earlier reference) left the rigid axle's tires at equal compressions over unequal deck
+        deflections: on Section 5's case 1 the front pair's forces 0.7 % apart in both engines, none here."""
+        v = self.params.vehicle
+        axle_loads = dict(zip(("front", "rear"), self.params.static_axle_loads_N()))
+        stiffness = np.array([(v.front_tire_stiffness_N_m if axle == "front" else v.rear_tire_stiffness_N_m) / 2.0
+                              for axle in self.axles])
+        flexibility = point_flexibility(self.deck, self.params.bridge.span_m, self.wheel_points)
+        compliance = flexibility + np.diag(1.0 / stiffness)  # the wheel's height less the tire's rest length, per F
+        levers = np.array([y - self.deck.vehicle_centre_y_m for _, y in self.wheel_points])
+        free = self.roll_inertia_kg_m2 is not None
+        size = 4 + free
+        matrix, right = np.zeros((size, size)), np.zeros(size)
+        for row, (first, second) in enumerate(((0, 1), (2, 3))):
+            matrix[row, [first, second]] = 1.0
+            right[row] = axle_loads[self.axles[first]]
+            matrix[2 + row, :4] = compliance[first] - compliance[second]
+            if free:
+                matrix[2 + row, 4] = -(levers[first] - levers[second])
+        if free:
+            matrix[4, :4] = levers
+        return np.linalg.solve(matrix, right)[:4]
 
     def _slab_output_terms(self):
         """([(modal rows, static series) of the slabs' deflection, then moment], the modal flexibility at the
@@ -186,7 +219,7 @@ class DeckModel:
         return self._solvers[in_contact]
 
     def static_wheel_loads_N(self) -> np.ndarray:
-        """The standing vehicle's point loads [N] on the deck, per wheel (half an axle's each)."""
+        """The standing vehicle's point loads [N] on the deck, per wheel (_standing_wheel_loads_N)."""
         return np.array([t.static_load_N for t in self.system.tires])
 
     def static_slab_moments_Nm(self) -> np.ndarray:

@@ -121,6 +121,20 @@ def static_influence(deck, span_m: float, x_m: float, y_values, harmonics: int =
     return deflection, moment
 
 
+def point_flexibility(deck, span_m: float, points, harmonics: int = STATIC_HARMONICS) -> np.ndarray:
+    """G [m/N]: the static deflection (down) at point j = (x_j, y_j) of the deck (its slab's axis deflection plus
+    the twist's lever y_j - y_c) per unit point load (down) at point i, from the harmonic series:
+    G_ji = sum_k sin(k pi x_j / l) sin(k pi x_i / l) h_j^T S_k^-1 h_i, h = T^T g(y) (load_vector), S_k the
+    harmonic's reduced stiffness (l / 2)(lambda_k^4 B + lambda_k^2 J). Symmetric (Maxwell)."""
+    basis, _, bending, torsion = _reduced_terms(deck)
+    wavenumber = np.arange(1, harmonics + 1) * np.pi / span_m
+    stiffness = (span_m / 2.0) * (wavenumber[:, None, None] ** 4 * bending + wavenumber[:, None, None] ** 2 * torsion)
+    loads = np.array([basis.T @ load_vector(deck, y) for _, y in points]).T                 # (r, points)
+    reduced = np.linalg.solve(stiffness, np.broadcast_to(loads, (harmonics,) + loads.shape))  # (k, r, points)
+    along = np.sin(np.multiply.outer(wavenumber, [x for x, _ in points]))                   # (k, points)
+    return np.einsum("kj,rj,kri,ki->ji", along, loads, reduced, along)
+
+
 def static_slab_response(deck, span_m: float, x_m: float, loads, harmonics: int = STATIC_HARMONICS):
     """(deflection [m], sagging moment [N m]) of each slab's axis at x under unit point loads at
     loads = [(x_p, y_p), ...], shape (slabs, loads), from the harmonic series up to `harmonics`."""

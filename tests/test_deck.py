@@ -88,20 +88,33 @@ def test_undamped_drop_conserves_energy(decks, vehicle_roll):
 
 
 def test_the_vehicle_rigid_in_roll_is_tested_on_its_own(decks):
-    """Every deck model keeps the paper's vehicle rigid in roll (a shared assumption): with the roll free, a huge
-    roll inertia (1e8 kg m^2) gives the rigid vehicle back (1e-6; measured 1.3e-7, falling as 1 / I; from 1e9 on the
-    exact solver loses precision, 1e-3, the roll mode's frequency then near zero), and the tests' truck (4e4 kg m^2; 1e3 and 1e5 too) moves the
-    loaded slab's peak moment by under 0.1 % on the Section 5 cases (measured: 0.05 % at most) while it shifts the
-    front wheels' peak forces between the wheel lines (by about 1 %: the roll takes part in the drop)."""
+    """Every deck model keeps the paper's vehicle rigid in roll (a shared assumption). The standing truck's split:
+    rigid, each axle's pair as the deck's flexibility shares it (the wheel's height common; unequal off the
+    centre), free, the roll's moment balance (sum_j s_j F_j = 0); on the centred, symmetric case 3 the roll is
+    not excited and free is rigid to round-off, whatever the inertia. Off the centre (cases 1 and 2) the tests'
+    truck (4e4 kg m^2; 1e3, 1e5 and 1e8 too) moves the loaded slab's peak moment by under 0.1 % (measured: 0.08 %
+    at most) while it shifts the front wheels' peak forces between the wheel lines (at 4e4: -0.8 / +0.8 % and
+    -0.65 / +0.66 %: the roll takes part in the drop). A huge inertia does not give the rigid vehicle back: it
+    keeps the free static state (the split balanced in roll), 3e-4 off rigid on the moment."""
+    axle_loads = np.repeat(decks["case 1"].static_axle_loads_N(), 2)
     for case, loaded in (("case 1", 0), ("case 2", 1)):
-        rigid = DeckModel(decks[case]).run(0.2)
-        for inertia in (1e3, ROLL_INERTIA_KG_M2, 1e5):
-            free = DeckModel(with_roll_inertia(decks[case], inertia), DeckSettings(vehicle_roll="free")).run(0.2)
+        rigid_model = DeckModel(decks[case])
+        rigid, loads = rigid_model.run(0.2), rigid_model.static_wheel_loads_N()
+        assert loads[[0, 2]] + loads[[1, 3]] == pytest.approx(axle_loads[[0, 2]], rel=1e-12)
+        assert abs(loads[1] - loads[0]) > 3e-3 * loads[0]  # measured 0.67 % (case 1), 0.53 % (case 2)
+        for inertia in (1e3, ROLL_INERTIA_KG_M2, 1e5, 1e8):
+            free_model = DeckModel(with_roll_inertia(decks[case], inertia), DeckSettings(vehicle_roll="free"))
+            free = free_model.run(0.2)
             assert free.slabs.peak_moments_Nm[loaded] == pytest.approx(rigid.slabs.peak_moments_Nm[loaded], rel=1e-3)
-        front = np.array(free.slabs.peak_wheel_forces_N[:2]) - rigid.slabs.peak_wheel_forces_N[:2]
-        assert np.all(np.abs(front) > 1e-3 * rigid.slabs.peak_wheel_forces_N[0]) and front[0] * front[1] < 0
-        heavy = DeckModel(with_roll_inertia(decks[case], 1e8), DeckSettings(vehicle_roll="free")).run(0.2)
-        assert heavy.slabs.peak_moments_Nm == pytest.approx(rigid.slabs.peak_moments_Nm, rel=1e-6)
+            levers = np.array([y - decks[case].deck.vehicle_centre_y_m for _, y in free_model.wheel_points])
+            assert levers @ free_model.static_wheel_loads_N() == pytest.approx(0.0, abs=1e-9 * loads.sum())
+            if inertia == ROLL_INERTIA_KG_M2:
+                front = np.array(free.slabs.peak_wheel_forces_N[:2]) / rigid.slabs.peak_wheel_forces_N[:2] - 1.0
+                assert np.all(np.abs(front) > 3e-3) and front[0] * front[1] < 0
+    rigid = DeckModel(decks["case 3"]).run(0.2)
+    for inertia in (1e3, 1e8):
+        free = DeckModel(with_roll_inertia(decks["case 3"], inertia), DeckSettings(vehicle_roll="free")).run(0.2)
+        assert free.slabs.peak_moments_Nm == pytest.approx(rigid.slabs.peak_moments_Nm, rel=1e-9)
 
 
 def test_a_free_roll_needs_the_roll_inertia(decks):

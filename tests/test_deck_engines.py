@@ -71,9 +71,10 @@ def test_the_engines_free_roll_is_modal_decks(decks, model):
     """vehicle_roll = "free" (MuJoCo: the roll hinge; Exudyn: a roll coordinate in the tire elements; both moved by
     the tires' forces times their offsets): case 1 at 0.2 m, the four wheels' peak forces within 1 % of
     modal_deck's, the loaded slab's moment within 2 %, and the roll moves the front wheels' peaks the same way in
-    both (left up, right down against rigid). Measured: the wheels within 0.15 % (both engines), the moment -0.4 %
-    (MuJoCo) / -0.7 % (Exudyn); the front wheels' shift +0.93 / -0.93 % in both engines, +0.61 / -0.61 % in
-    modal_deck (not explained; within the 1 % on the forces)."""
+    both (left up, right down against rigid). Measured: the wheels within 0.11 % (both engines), the moment -0.4 %
+    (MuJoCo) / -0.7 % (Exudyn); the front wheels' shift +0.93 / -0.92 % in all three (modal_deck's was +0.61 %
+    while its reference state shared each axle's load half and half between the wheel lines: for a rigid axle
+    the deck's flexibility shares it, as the engines' static solves do; DeckModel._standing_wheel_loads_N)."""
     from compare.registry import model_runner
     from test_deck import with_roll_inertia
 
@@ -112,10 +113,10 @@ def test_a_half_sine_line_load_gives_the_hinged_slab_ordinates(bridge_of_slabs, 
 @pytest.mark.parametrize("model", ENGINE_DECKS)
 def test_the_standing_truck_shares_out_as_its_point_loads_not_as_the_ordinates(bridge_of_slabs, girder, decks, model):
     """The truck standing on the deck (h = 0, the first sample): the loaded slab's share of the slabs' moments is
-    modal_deck's point-load series within 3 % (measured: Exudyn -0.54 % at most at 40 elements, MuJoCo -1.23 %
+    modal_deck's point-load series within 3 % (measured: Exudyn -0.55 % at most at 40 elements, MuJoCo -1.24 %
     at 20 links; both converge with the mesh: MuJoCo -0.55 % at 34 links, Exudyn's worst slab 2.2 / 1.0 / 0.6 % at
     20 / 40 / 80 elements), and it is more than 3 % above the hinged-slab method's wheel_lines phi in every case
-    (measured: modal_deck 6.6-7.2 %, Exudyn 6.2-6.6 %, MuJoCo 5.8-5.9 %): the method spreads a half-sine load, and
+    (measured: modal_deck 6.5-7.2 %, Exudyn 6.2-6.6 %, MuJoCo 5.8-5.9 %): the method spreads a half-sine load, and
     a point wheel's higher harmonics (the twist's stiffness grows as k^2, the bending's as k^4) stay on the loaded
     slab. The three models share the point wheel and the slabs' beam theory, not the half-sine: the gap is the
     half-sine's (the test above: given a half-sine, they give the ordinates)."""
