@@ -43,7 +43,7 @@ from models.settings import check_choice
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, stations_with_nodes_at
 from .beam import add_grounded_dashpots
 from .deck_tires import add_deck_tires, add_roll_node, tire_histories
-from .model import ENGINE, ExudynSettings, _add_vehicle, _solve_dynamic, assembled_static_state, stored_data
+from .model import ENGINE, ExudynSettings, _solve_dynamic, add_half_car, assembled_static_state, stored_data
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
@@ -242,7 +242,7 @@ def vehicle_on_deck(mbs, params, settings, step_s: float, stations, slabs, lift_
     midspan = params.bridge.span_m / 2.0
     _check_midspan_stencil(stations, midspan)
     ground_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
-    _, points = _add_vehicle(mbs, ground_x, params, lift_m, {}, {"front": {}, "rear": {}})
+    points = add_half_car(mbs, ground_x, params, lift_m)
     wheel_nodes = {axle: mbs.GetMarker(points[f"{axle}_wheel"][0])["nodeNumber"] for axle in ("front", "rear")}
     roll = add_roll_node(mbs, roll_inertia_kg_m2(f"{ENGINE}_deck", params, settings.vehicle_roll))
     tires, sensors = add_deck_tires(mbs, params, stations, slabs, wheel_nodes, paths, road, roll, standing)

@@ -7,7 +7,6 @@ beam is excluded, gravity acts on the vehicle only (as the paper's FEM output).
     response = simulate_drop(params, height_m=0.25, settings=ExudynSettings())
 """
 
-import contextlib
 import dataclasses
 import math
 from dataclasses import asdict, dataclass
@@ -183,20 +182,19 @@ def simulate_drop(params, height_m: float, settings: ExudynSettings = ExudynSett
                     writeToFile=False, outputVariableType=exu.OutputVariableType.Position))
                     for name, (marker, _) in points.items()}
     references = {name: y for name, (_, y) in points.items()}
-    static_then_drop(mbs, settings, step, tires, connectors)
+    _static_then_drop(mbs, settings, step, tires, connectors)
     return _response(mbs, sensors, params, height_m, settings, step, beam, references)
 
 
-def static_then_drop(mbs, settings, step_s: float, tires: dict, connectors: dict, around=contextlib.nullcontext):
-    """Assemble; the static state with the tires two-sided (the rear on its obstacle); release them; the drop
-    (inside `around()`), each released tire's law symbolic where the settings say."""
+def _static_then_drop(mbs, settings, step_s: float, tires: dict, connectors: dict):
+    """Assemble; the static state with the tires two-sided (the rear on its obstacle); release them; the drop,
+    each released tire's law symbolic where the settings say."""
     simulation = assembled_static_state(mbs, settings, step_s)
     for tire in tires.values():
         tire.release()
     compiled = [symbolic_unilateral_tire(mbs, connectors[name]) for name in tires] \
         if settings.tire_function == "symbolic" else []
-    with around():
-        _solve_dynamic(mbs, simulation, settings)
+    _solve_dynamic(mbs, simulation, settings)
     del compiled  # the symbolic functions live until the solve is done
 
 
@@ -222,17 +220,29 @@ def symbolic_unilateral_tire(mbs, connector):
     return function
 
 
-def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict) -> dict:
-    """Wheels as mass points and the body as a 2D rigid body, on vertical springs.
+def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict) -> tuple[dict, dict]:
+    """The half-car (add_half_car) on one vertical tire per axle: `tires` the user-function law of each
+    unilateral tire (a tire not in it is two-sided), `deck` the marker each axle's tire stands on ({"front": ..,
+    "rear": ..}: a point of the beam, or a follower that moves along it). Returns (the tire connectors, the
+    half-car's points)."""
+    v = params.vehicle
+    points = add_half_car(mbs, ground_x, params, height_m)
+    tire_offset = [0.0, WHEEL_HEIGHT_M, 0.0]
+    connectors = {}
+    for axle, stiffness, damping in (("front", v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+                                     ("rear", v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)):
+        connectors[axle] = _vertical_spring(mbs, deck[axle], points[f"{axle}_wheel"][0], stiffness, damping,
+                                            tire_offset, tires.get(axle, 0))
+    return connectors, points
 
-    The initial state puts the rear wheel on the obstacle: rear wheel up by h, the
-    body pitched rigidly about the front wheel (mass centre up by h r_1 / a). `tires`
-    holds the user-function law of each unilateral tire (a tire not in it is two-sided);
-    `deck` the marker each axle's tire stands on ({"front": .., "rear": ..}: a point of the beam,
-    or a follower that moves along it), or per axle {tire name: marker} of its several tires (a deck's wheel
-    lines: each with the axle's stiffness and damping shared equally). Every spring acts in y only, so the vehicle's own
-    x is a reference, not a position on the span. Returns (the tire connectors, the position
-    markers of the wheel centres and the body points above the axles with their reference y).
+
+def add_half_car(mbs, ground_x, params, height_m: float) -> dict:
+    """Wheels as mass points and the body as a 2D rigid body on the suspensions' vertical springs, without tires.
+
+    The initial state puts the rear wheel on the obstacle: rear wheel up by h, the body pitched rigidly about
+    the front wheel (mass centre up by h r_1 / a). Every spring acts in y only, so the vehicle's own x is a
+    reference, not a position on the span. Returns the position markers of the wheel centres and the body points
+    above the axles with their reference y ({"front_wheel": (marker, y), ...}).
     """
     v = params.vehicle
     g = params.test.gravity_m_s2
@@ -253,18 +263,8 @@ def _add_vehicle(mbs, ground_x, params, height_m: float, tires: dict, deck: dict
     suspension_offset = [0.0, BODY_HEIGHT_M - WHEEL_HEIGHT_M, 0.0]
     _vertical_spring(mbs, front_wheel["marker"], body_front, v.front_suspension_stiffness_N_m, v.front_suspension_damping_N_s_m, suspension_offset)
     _vertical_spring(mbs, rear_wheel["marker"], body_rear, v.rear_suspension_stiffness_N_m, v.rear_suspension_damping_N_s_m, suspension_offset)
-    tire_offset = [0.0, WHEEL_HEIGHT_M, 0.0]
-    connectors = {}
-    for axle, wheel, stiffness, damping in (
-            ("front", front_wheel, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-            ("rear", rear_wheel, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)):
-        points = deck[axle] if isinstance(deck[axle], dict) else {axle: deck[axle]}
-        for name, marker in points.items():  # an axle on a deck: one tire per wheel line, sharing the axle's
-            connectors[name] = _vertical_spring(mbs, marker, wheel["marker"], stiffness / len(points),
-                                                damping / len(points), tire_offset, tires.get(name, 0))
-    points = {"front_wheel": (front_wheel["marker"], WHEEL_HEIGHT_M), "rear_wheel": (rear_wheel["marker"], WHEEL_HEIGHT_M),
-              "body_front": (body_front, BODY_HEIGHT_M), "body_rear": (body_rear, BODY_HEIGHT_M)}
-    return connectors, points
+    return {"front_wheel": (front_wheel["marker"], WHEEL_HEIGHT_M), "rear_wheel": (rear_wheel["marker"], WHEEL_HEIGHT_M),
+            "body_front": (body_front, BODY_HEIGHT_M), "body_rear": (body_rear, BODY_HEIGHT_M)}
 
 
 def _wheel(mbs, ground_x, x_m: float, mass_kg: float, lift_m: float) -> dict:
