@@ -107,8 +107,9 @@ def test_the_engines_cross_the_deck_as_modal_deck(block_crossing, engine):
     """The block crossing (block_crossing) at the engines' quick settings (MuJoCo: 16 links, its moving tire points
     on the slabs' bodies; Exudyn: 20 elements per slab, its tires force elements over the slab's nodes) and
     modal_deck's: every slab's peak moment within 2 % and deflection within 1 %, the front tires' lift-offs within
-    5 ms (the girder crossing's own check, tests/test_crossing.py, at the same bounds), the static start's front
-    tire force within 1e-6. Measured: MuJoCo the governing slab +1.0 % / +0.15 %, lift-offs within 0.1 ms; Exudyn
+    5 ms (the girder crossing's own check, tests/test_crossing.py, at the same bounds), the front tires' force at
+    the start within 2e-5 (the static states equal; the first sample is at speed, its dampers carrying d v w_x with
+    each model's slope under the wheel: measured 8e-6 Exudyn, 5e-6 MuJoCo, against 1e-15 without that term). Measured: MuJoCo the governing slab +1.0 % / +0.15 %, lift-offs within 0.1 ms; Exudyn
     moments +0.4..+0.95 %, deflections -0.3..-0.5 %, lift-offs within 1.2 ms (40 elements: within 0.4 % / 0.09 %).
     At 30 km/h MuJoCo's two slabs farthest from the truck part by 3-5 % at these settings, both models'
     discretisation: modal_deck converges to 342.3 kN m (48 harmonics at 0.1 ms; 338 at its default, 333 quick),
@@ -119,7 +120,7 @@ def test_the_engines_cross_the_deck_as_modal_deck(block_crossing, engine):
     assert run.slabs.peak_moments_Nm == pytest.approx(reference.slabs.peak_moments_Nm, rel=2e-2)
     assert run.slabs.peak_deflections_m == pytest.approx(reference.slabs.peak_deflections_m, rel=1e-2)
     assert run.contact.front.liftoffs_s == pytest.approx(reference.contact.front.liftoffs_s, abs=5e-3)
-    assert run.front_tire_force_N[0] == pytest.approx(reference.front_tire_force_N[0], rel=1e-6)
+    assert run.front_tire_force_N[0] == pytest.approx(reference.front_tire_force_N[0], rel=2e-5)
 
 
 def test_the_crossing_study_takes_the_deck_models_that_cross(girder, section41):

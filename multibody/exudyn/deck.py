@@ -231,7 +231,7 @@ def simulate_deck_drop(params, height_m: float, settings: ExudynDeckSettings = E
 
 
 def _standing_at(x_m: float):
-    return lambda t, released: x_m
+    return lambda t, released: (x_m, 0.0)
 
 
 def vehicle_on_deck(mbs, params, settings, step_s: float, stations, slabs, lift_m: float, paths: dict, road,

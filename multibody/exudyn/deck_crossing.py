@@ -37,8 +37,13 @@ def simulate_deck_crossing(params, crossing: Crossing, settings: ExudynDeckSetti
 
 
 def _moving(crossing: Crossing, offset_m: float):
-    """x_j(t) [m]: at t = 0 until the release (the static state), then x_rear(t) + the axle's offset."""
-    return lambda t, released: float(crossing.rear_axle_x_m(t if released else 0.0)) + offset_m
+    """(x_j(t) [m], x_j' [m/s]): at t = 0 and at rest until the release (the static state), then x_rear(t) + the
+    axle's offset at the crossing's speed."""
+    def path(t: float, released: bool) -> tuple[float, float]:
+        if not released:
+            return float(crossing.rear_axle_x_m(0.0)) + offset_m, 0.0
+        return float(crossing.rear_axle_x_m(t)) + offset_m, crossing.speed_m_s
+    return path
 
 
 def _profile(crossing: Crossing):

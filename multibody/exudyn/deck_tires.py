@@ -14,11 +14,13 @@ interpolation (the geometrically exact beam's own, two-node) of the nodes' rise 
 rigid approach). The compression c = r(x_j) - (y_wheel + s_j phi - w_j) [m] (positive pressed; r the road: the
 drop's obstacle under the rear tires until the release, or the crossing's block profile; s_j the tire's offset from
 the vehicle's centre line, +t/2 on the right wheel line, as MuJoCo's deck; phi the roll, none when rigid in roll),
-its rate c' = r' - (y_wheel' + s_j phi' - w_j') (the deck point's material velocity, as MuJoCo's deck tires). The
-force is the drop's law: two-sided k c + d c' in the static state, then compression-only (common.
-released_tire_force) with half the axle's k and d per tire. The generalised forces are -F dc/dq: +F on y_wheel,
-+s_j F on phi, -N_n F on u_y,n and +N_n e_j F on rot_x,n; the Jacobian (k, d) g g^T with g = dc/dq while the tire
-carries load (the modified Newton's tangent, not the exact one at the switch).
+its rate the total derivative c' = r' - (y_wheel' + s_j phi' - w_j') with w_j' = sum_n N_n (u_y,n' - e_j rot_x,n')
++ x_j' sum_n N_n,x (u_y,n - e_j rot_x,n) (the deck point moving along the deflected slab at x_j' = v; 0 in a drop:
+as the modal crossing's and MuJoCo's). The force is the drop's law: two-sided k c + d c' in the static state, then
+compression-only (common.released_tire_force) with half the axle's k and d per tire. The generalised forces are
+-F dc/dq: +F on y_wheel, +s_j F on phi, -N_n F on u_y,n and +N_n e_j F on rot_x,n; the Jacobian
+g (k g + d v g_x)^T f_ODE2 + d g g^T f_ODE2_t with g = dc/dq and g_x its x-derivative, while the tire carries load
+(the modified Newton's tangent, not the exact one at the switch).
 """
 
 import bisect
@@ -42,8 +44,8 @@ NODE_WEIGHT_FLOOR = 1e-12  # a node's interpolation weight below this is the poi
 class DeckTire:
     """One tire as an ObjectGenericODE2's user functions (module docstring); its coordinates [x_wheel, y_wheel,
     (phi), then the six of each slab node in `nodes`] (indices into stations_m: every node for a crossing, the
-    wheel's station's for a drop). path(t, released) -> x_j [m] and road(x, released) -> (r [m], r' [m/s]) are the
-    drop's or the crossing's; before release() the static state's two-sided law."""
+    wheel's station's for a drop). path(t, released) -> (x_j [m], x_j' [m/s]) and road(x, released) -> (r [m],
+    r' [m/s]) are the drop's or the crossing's; before release() the static state's two-sided law."""
 
     def __init__(self, path, road, lever_m: float, roll_offset_m: float | None, stations_m, nodes, stiffness_N_m: float,
                  damping_N_s_m: float):
@@ -55,40 +57,50 @@ class DeckTire:
         self.stiffness, self.damping = stiffness_N_m, damping_N_s_m
         self.size = self.first_node + NODE_COORDINATES * len(nodes)
         self.released = False
-        self.cached = (None, None, None)  # (t, released, (x, gradient)): Newton's iterations share a time
+        self.cached = (None, None, None)  # (t, released, (x, speed, g, g_x)): Newton's iterations share a time
 
     def release(self) -> None:
         self.released = True
 
-    def gradient(self, x_m: float) -> dict[int, float]:
-        """dc/dq: {coordinate index: coefficient} of the compression with the deck point at x (a ValueError if x
-        needs a node the element does not hold)."""
-        gradient = {1: -1.0}
+    def gradient(self, x_m: float, moving: bool) -> tuple[dict[int, float], dict[int, float]]:
+        """(dc/dq, its x-derivative): {coordinate index: coefficient} of the compression with the deck point at x
+        (the second only where the point moves; a ValueError if x needs a node the element does not hold)."""
+        gradient, along = {1: -1.0}, {}
         if self.roll_offset_m is not None:
             gradient[WHEEL_COORDINATES] = -self.roll_offset_m
         if 0.0 < x_m < self.span_m:
             e = min(bisect.bisect_right(self.stations_m, x_m) - 1, len(self.stations_m) - 2)
-            xi = (x_m - self.stations_m[e]) / (self.stations_m[e + 1] - self.stations_m[e])
-            for node, weight in ((e, 1.0 - xi), (e + 1, xi)):
-                if weight > NODE_WEIGHT_FLOOR:
+            length = self.stations_m[e + 1] - self.stations_m[e]
+            xi = (x_m - self.stations_m[e]) / length
+            for node, weight, slope in ((e, 1.0 - xi, -1.0 / length), (e + 1, xi, 1.0 / length)):
+                if weight > NODE_WEIGHT_FLOOR or (moving and node in self.bases):
                     if node not in self.bases:
                         raise ValueError(f"deck tire at x = {x_m} m: node {node} is not in its element")
                     gradient[self.bases[node] + UY] = weight
+                    if moving:
+                        along[self.bases[node] + UY] = slope
                     if self.lever_m:
                         gradient[self.bases[node] + ROTX] = -self.lever_m * weight
-        return gradient
+                        if moving:
+                            along[self.bases[node] + ROTX] = -self.lever_m * slope
+        return gradient, along
+
+    def point(self, t: float) -> tuple[float, float, dict[int, float], dict[int, float]]:
+        """(x [m], x' [m/s], dc/dq, its x-derivative) at time t (kept for the time: Newton's iterations share it)."""
+        cached_t, cached_released, point = self.cached
+        if cached_t != t or cached_released != self.released:
+            x, speed = self.path(t, self.released)
+            point = (x, speed, *self.gradient(x, speed != 0.0))
+            self.cached = (t, self.released, point)
+        return point
 
     def state(self, t: float, q, q_t) -> tuple[float, float, dict[int, float]]:
         """(compression [m], its rate [m/s], dc/dq) at time t and the element's coordinates."""
-        cached_t, cached_released, point = self.cached
-        if cached_t != t or cached_released != self.released:
-            x = self.path(t, self.released)
-            point = (x, self.gradient(x))
-            self.cached = (t, self.released, point)
-        x, gradient = point
+        x, speed, gradient, along = self.point(t)
         road, road_rate = self.road(x, self.released)
         compression = road + sum(c * float(q[i]) for i, c in gradient.items())
-        rate = road_rate + sum(c * float(q_t[i]) for i, c in gradient.items())
+        rate = road_rate + sum(c * float(q_t[i]) for i, c in gradient.items()) \
+            + speed * sum(c * float(q[i]) for i, c in along.items())
         return float(compression), float(rate), gradient
 
     def force_N(self, compression: float, rate: float) -> float:
@@ -110,8 +122,13 @@ class DeckTire:
         release always), as sparse triplets (an exudyn MatrixContainer: no zero entries)."""
         compression, rate, gradient = self.state(t, q, q_t)
         if self.force_N(compression, rate) > 0.0 or not self.released:
-            scale = factor * self.stiffness + factor_t * self.damping
-            rows = [[i, j, scale * gi * gj] for i, gi in gradient.items() for j, gj in gradient.items()]
+            _, speed, _, along = self.point(t)
+            position = {j: self.stiffness * gj for j, gj in gradient.items()}
+            for j, slope in along.items():
+                position[j] = position.get(j, 0.0) + self.damping * speed * slope
+            rows = [[i, j, gi * (factor * position.get(j, 0.0) + factor_t * self.damping * gradient.get(j, 0.0))]
+                    for i, gi in gradient.items() for j in position.keys() | gradient.keys()]
+            rows = [row for row in rows if row[2]]
         else:
             rows = [[1, 1, 1e-300]]  # not in contact: no stiffness (one negligible entry: the container's shape)
         return _sparse(rows, self.size)
@@ -157,7 +174,7 @@ def add_deck_tires(mbs, params, stations_m, slabs, wheel_nodes: dict, paths: dic
         slab = slabs[deck.slab_at(y)]
         stiffness, damping = axle_law[axle]
         roll_offset = None if roll_node is None else (half_track if name.endswith("right") else -half_track)
-        indices = [int(np.argmin(np.abs(np.asarray(stations_m) - paths[name](0.0, False))))] if standing \
+        indices = [int(np.argmin(np.abs(np.asarray(stations_m) - paths[name](0.0, False)[0])))] if standing \
             else range(len(stations_m))
         tire = DeckTire(paths[name], road(axle), y - slab.centre_z_m, roll_offset, stations_m, indices, stiffness / 2.0,
                         damping / 2.0)

@@ -5,10 +5,11 @@ between its hinges; the approach slabs off the span are rigid and level) plus th
 obstacle's profile r(x). With the wheel's slide q (up positive, 0 where the undeformed tire
 touches the level deck):
 
-    compression d = z_deck(x) + r(x) - q,   rate d' = v_z,deck(x) + r'(x) dx/dt - q',
+    compression d = z_deck(x) + r(x) - q,   rate d' = v_z,deck(x) + (z_deck,x + r'(x)) dx/dt - q',
     F = k_a d + c_a d'  while d > 0 and F > 0, else 0 (the damper never pulls),
 
-F up on the wheel and down on the link at x. The law is
+v_z,deck the link's material point's vertical velocity and z_deck,x its slope (the rate the total
+derivative, as the modal model's and Exudyn's follower's), F up on the wheel and down on the link at x. The law is
 MuJoCo's (process-wide) control callback while the crossing runs (crossing.py installs it and
 restores the previous one), so every forward evaluation (each step, the static Newton, the
 stability check's finite differences) sees it, with the kinematics of its own state. A
@@ -55,10 +56,10 @@ class TireLaw:
         self.loaded = {name: None for name, *_ in self.tires}  # the link each tire pushed at the last call
 
     def road(self, d, x_m: float) -> tuple[float, float, int | None, float, float]:
-        """(z of the deck at x [m], its vertical velocity [m/s], the link body under x (None off the span), and
-        the point's x and z offsets from that link's mass centre [m])."""
+        """(z of the deck at x [m], its material point's vertical velocity [m/s], the link's slope dz/dx, the link
+        body under x (None off the span), and the point's x and z offsets from that link's mass centre [m])."""
         if not 0.0 < x_m < self.span_m:
-            return 0.0, 0.0, None, 0.0, 0.0
+            return 0.0, 0.0, 0.0, None, 0.0, 0.0
         j = min(bisect.bisect_right(self.stations, x_m) - 1, len(self.links) - 1)
         body = self.links[j]
         u = x_m - self.stations[j + 1]            # along the link, in its frame (origin at its far hinge)
@@ -68,7 +69,7 @@ class TireLaw:
         reference = d.subtree_com[self.m.body_rootid[body]]
         omega_x, omega_y = velocity[0], velocity[1]
         vz = velocity[5] + omega_x * (origin[1] - reference[1]) - omega_y * (px - reference[0])
-        return pz, vz, body, px - centre[0], pz - centre[2]
+        return pz, vz, rotation[6] / rotation[0], body, px - centre[0], pz - centre[2]
 
     def __call__(self, m, d) -> None:
         for name, link in self.loaded.items():
@@ -78,13 +79,13 @@ class TireLaw:
         x_carriage, v_carriage = self.start_m + d.qpos[self.carriage_q], d.qvel[self.carriage_v]
         for name, offset, q, dof, k, c in self.tires:
             x = x_carriage + offset
-            z_deck, v_deck, body, arm_x, arm_z = self.road(d, x)
+            z_deck, v_deck, deck_slope, body, arm_x, arm_z = self.road(d, x)
             if self.point_force_N is not None:
                 force = self.point_force_N
             else:
                 r, slope = self.obstacle.height_slope(x) if self.obstacle is not None else (0.0, 0.0)
                 compression = z_deck + r - d.qpos[q]
-                force = k * compression + c * (v_deck + slope * v_carriage - d.qvel[dof])
+                force = k * compression + c * (v_deck + (deck_slope + slope) * v_carriage - d.qvel[dof])
                 force = force if compression > 0.0 and force > 0.0 else 0.0
                 self.compressions_m[name] = compression
                 d.qfrc_applied[dof] = force       # up on the wheel: its slide is vertical

@@ -119,8 +119,9 @@ class DropDeckTires(DeckTires):
 class CrossingDeckTires(DeckTires):
     """The four tires of a crossing: each deck point moves with the truck, x_j(t) = x_rear(t) + its axle's offset,
     on its wheel line: on the span, the point of the slab's body that contains it (rigid between its hinges; its
-    vertical velocity the material point's, as the girder crossing's road); off it, the rigid approach (0). The
-    road r(x) is the block's profile, its rate r'(x) v."""
+    vertical velocity the total derivative, the material point's plus v times the body's slope, as the modal
+    crossing's and Exudyn's); off it, the rigid approach (0). The road r(x) is the block's profile, its rate
+    r'(x) v."""
 
     def __init__(self, model, data, params, crossing, layout):
         super().__init__(model, data, params)
@@ -154,9 +155,12 @@ class CrossingDeckTires(DeckTires):
             link = min(bisect.bisect_right(self.stations_m, x) - 1, len(self.stations_m) - 2)  # the link over x
             middle = 0.5 * (self.stations_m[link] + self.stations_m[link + 1])
             body, frame_x = self.frames_x_m[(slab, link, "lower" if x < middle else "upper")]
-            point = d.xpos[body] + d.xmat[body].reshape(3, 3) @ np.array([x - frame_x, offset_y, 0.0])
+            rotation = d.xmat[body].reshape(3, 3)
+            point = d.xpos[body] + rotation @ np.array([x - frame_x, offset_y, 0.0])
             mujoco.mj_jac(m, d, self.jacobian, None, point, body)
-            points.append((point[2], self.jacobian[2] @ d.qvel, body, point))
+            slope = rotation[2, 0] / rotation[0, 0]  # dz/dx along the body at the wheel line
+            speed = 0.0 if self.two_sided else self.crossing.speed_m_s  # the static start is at rest
+            points.append((point[2], self.jacobian[2] @ d.qvel + slope * speed, body, point))
         return points
 
     def road(self):
