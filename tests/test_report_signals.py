@@ -31,10 +31,14 @@ FAST = ["--quick", "--model", "exudyn", "--heights", "0.15"]  # a height the sou
 
 
 def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
-    from compare.run import main
+    """The old set is written by the one writer every command uses (ReportSet: a whole set with its manifest;
+    a full report for it cost 5 s of the suite); a run signalled while it starts or while its engine runs leaves
+    it as it was, a run that finishes replaces it."""
+    from compare.report.output import ReportSet
 
-    first = run_in_process(main, *FAST, "--out", str(tmp_path))
-    assert first.returncode == 0, first.stderr
+    with ReportSet(str(tmp_path), "bump_audit") as files:
+        files.path("bump_audit.json").write_text('{"the old set": true}')
+        files.commit()
     old = manifest_is_whole(tmp_path / "bump_audit")
     outcomes = set()
     for delay in (0.5, 2.0):  # while the command starts; while the engine runs
