@@ -10,7 +10,6 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import run_in_process
 
 RUN = [sys.executable, "-m", "compare.run"]
 SIGNAL_EXIT_S = 2.0  # the bound: a signalled run ends, workers included, within 2 s
