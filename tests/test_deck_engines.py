@@ -47,7 +47,8 @@ def _engine_against_modal(model, params, height_m, settings, loaded):
 def test_exudyn_deck_drop_is_modal_decks(decks, bridge_of_slabs, case, height_m):
     """The loaded slab's peak deflection within 1 % and peak moment within 2 % of modal_deck (coarse: 20
     elements, a step of at most 1 ms, 0.45 s: the peaks come by 0.39 s after the release; the mesh error of 20
-    linear elements is about -1 % on the moment, a quarter of that at 40)."""
+    linear elements is about -1 % on the moment, a quarter of that at 40; measured: moments -1.63 .. -0.85 %,
+    deflections -0.45 .. -0.17 %)."""
     loaded = next(c.slab for c in bridge_of_slabs.cases if c.name == case) - 1
     engine, reference = _engine_against_modal("exudyn_deck", decks[case], height_m, COARSE_EXUDYN, loaded)
     assert engine[0] == pytest.approx(reference[0], rel=1e-2)

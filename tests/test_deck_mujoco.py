@@ -20,8 +20,8 @@ COARSE_MUJOCO = dict(duration_s=0.45)  # its default 20 links at 0.2 ms (about 1
 def test_mujoco_deck_drop_is_modal_decks(decks, bridge_of_slabs, case, height_m):
     """MuJoCo's chains (20 links per slab: the chain's lumped twist and bending converge like 1 / n^2, -1.2 % on
     case 3's slab 3 statically at 20 links, -0.55 % at 34) within 1 % / 2 % of modal_deck (the suite runs case 3, the
-    governing one of the largest error, at 0.3 m; pytest -m long the others and every case at both heights, 2 s;
-    measured on all six: moments -1.3 .. +0.1 %, deflections +0.1 .. +0.6 %)."""
+    governing one of the largest error, at 0.3 m; pytest -m long the others; measured on all six at 0.45 s:
+    moments -1.53 .. -0.51 %, deflections +0.41 .. +0.45 %)."""
     loaded = next(c.slab for c in bridge_of_slabs.cases if c.name == case) - 1
     engine, reference = _engine_against_modal("mujoco_deck", decks[case], height_m, COARSE_MUJOCO, loaded)
     assert engine[0] == pytest.approx(reference[0], rel=1e-2)
