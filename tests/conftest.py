@@ -180,3 +180,18 @@ def own_deck(girder, slabs=7, edge_m=0.5, joint="hinged"):
                 take(d.slab_masses_kg_m), take(d.slab_polar_inertias_kg_m), joint, edge_m + d.track_width_m / 2.0,
                 d.track_width_m)
     return girder.with_deck(deck, "the test's own deck")
+
+
+def report_block_crossing(section41, height_m: float, speed_km_h: float):
+    """(parameters, crossing) of the crossing study's block (0.6 m ramp, 0.3 m top, a vertical edge at c) on the
+    Section 4.1 girder, until 1 s after the rear axle's edge instead of the study's 2 s after it leaves the block:
+    the peaks come before the rear's edge (the rear axle on the ramp: 1.15 / 1.95 / 1.09 s at 0.1 m and 0.2 m at
+    10 km/h, 0.25 m at 20 km/h; the same peaks and first lift-offs as the whole crossing in the modal model)."""
+    import dataclasses
+
+    from compare.crossing.study import axle_events, crossing_case
+
+    params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
+                                    "test.obstacle_down_ramp_m": 0.0})
+    crossing = crossing_case(params, height_m, speed_km_h / 3.6)
+    return params, dataclasses.replace(crossing, duration_s=axle_events(params, crossing)["rear"]["edge_s"] + 1.0)

@@ -6,7 +6,6 @@
 4. The engines agree on a crossing of the report.
 """
 
-import dataclasses
 import json
 import math
 
@@ -100,15 +99,11 @@ def test_a_slow_crossing_of_a_drop_edge_is_the_stationary_drop(section41, slow_e
 def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, speed_km_h):
     """The report's block (ramp 0.6 m, top 0.3 m, vertical edge at c) at 10 km/h, and the fastest drop off its
     edge that the foot's step rule was measured on (0.25 m at 20 km/h): peak deflections within 1 %, the
-    front wheel's lift-offs within 5 ms. The report's crossing until 1 s after the rear axle's edge: 3.2 and 2.1 s
-    of the report's 4.6 and 3.3 s (it runs 2 s more after the rear leaves the block); the peaks come at 1.95 and
-    1.09 s, the rear axle on the block's ramp, the rear's drop after them."""
-    from compare.crossing.study import axle_events, crossing_case
+    front wheel's lift-offs within 5 ms (conftest.report_block_crossing: 3.2 and 2.1 s of the study's 4.6 and
+    3.3 s)."""
+    from conftest import report_block_crossing
 
-    params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
-                                    "test.obstacle_down_ramp_m": 0.0})
-    crossing = crossing_case(params, height_m, speed_km_h / 3.6)
-    crossing = dataclasses.replace(crossing, duration_s=axle_events(params, crossing)["rear"]["edge_s"] + 1.0)
+    params, crossing = report_block_crossing(section41, height_m, speed_km_h)
     responses = {name: _run(name, params, crossing) for name in CROSSING_MODELS}
     reference = responses["exudyn"]
     for name in ("mujoco", "modal"):

@@ -93,12 +93,11 @@ def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m=0.1):
     as theta^2 / 2 (5e-4 at the pitch h / a = 0.023 rad of h = 0.1 m). On the report's block (0.6 m ramp,
     0.3 m top, vertical edge) at 10 km/h the engines' peak deflections agree with the modal model's within
     0.2 % for h <= 0.1 m; the larger differences at h = 0.2 m (0.45-0.8 % at 10-20 km/h) come with six lift-offs
-    per wheel, not with a theta^2 effect (0.11 % there)."""
-    from compare.crossing.study import crossing_case
+    per wheel, not with a theta^2 effect (0.11 % there). (conftest.report_block_crossing: until 1 s after the
+    rear's edge.)"""
+    from conftest import report_block_crossing
 
-    params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
-                                    "test.obstacle_down_ramp_m": 0.0})
-    crossing = crossing_case(params, height_m, 10 / 3.6)
+    params, crossing = report_block_crossing(section41, height_m, 10.0)
     modal = _run("modal", params, crossing).peak_midspan_deflection_m
     for name in ("exudyn", "mujoco"):
         assert _run(name, params, crossing).peak_midspan_deflection_m == pytest.approx(modal, rel=2e-3)
