@@ -49,7 +49,13 @@ STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
 # The deck's drop (README, "the 3D deck"): at 1 ms and Newton to 1e-3 the loaded slab's peaks are within 0.3 % (moment)
 # and 0.03 % (deflection) of 0.25 ms and 1e-4's on the three Section 5 cases, at a seventh of the time (8 s per 2 s).
-NEWTON_RELATIVE_TOLERANCE = 1e-3  # the residual stalls near 1e-4..1e-3 (the stiffness contrast); finer costs steps
+# Newton converges on its increment: the residual stalls near 1e-4..1e-3 of the step's first (round-off under the
+# stiffness contrast), which in the free vibration after a crossing halved steps to 1/32 (90 s for the 7-slab deck's
+# 3.3 s crossing at 20 elements); on the increment at 1e-3 it takes 13.5 s, and its peaks are those at 1e-5 within
+# 1e-4 (the residual's at 1e-3 within 0.26 %); on the Section 5 drop (case 3, 40 elements) within 7e-6 (the
+# residual's 1e-3 low on the moment).
+NEWTON_CONVERGENCE = "increment"
+NEWTON_RELATIVE_TOLERANCE = 1e-3
 NEWTON_MAX_ITERATIONS = 10        # a step that stalls is halved sooner (the same peaks as with 25, 10-25 % less time)
 DECK_MAX_STEP_S = 1e-3            # the girder's drop takes 0.25 ms (its moment's convergence); the deck's moves 0.3 %
 # The static state's Newton: at 40 elements a slab's residual has a floor of 1.1-1.3e-7 of the load (roundoff, the
@@ -67,6 +73,7 @@ class ExudynDeckSettings(ExudynSettings):
 
     max_step_s: float | None = DECK_MAX_STEP_S
     newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
+    newton_convergence: str = NEWTON_CONVERGENCE
     newton_max_iterations: int = NEWTON_MAX_ITERATIONS
     static_relative_tolerance: float = DECK_STATIC_RELATIVE_TOLERANCE
     vehicle_roll: str = "rigid"

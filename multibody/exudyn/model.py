@@ -47,6 +47,10 @@ STEPS_PER_CONTACT_PERIOD = 60     # automatic step: the shortest wheel-hop perio
 MIN_STEPS_PER_CONTACT_PERIOD = 20 # an explicit step coarser than period / 20 is refused
 LINEAR_SOLVERS = {"sparse": exu.LinearSolverType.EigenSparse, "dense": exu.LinearSolverType.EXUdense}
 TIRE_FUNCTIONS = ("symbolic", "python")
+# Newton's convergence in the time steps: "residual", the residual relative to the step's first (Exudyn's standard);
+# "increment", the Newton increment (Exudyn's newton.residualMode 1, its absolute tolerance the relative one), which
+# Exudyn's documentation advises where round-off keeps a small residual from the relative goal (the deck: deck.py)
+NEWTON_CONVERGENCE = ("residual", "increment")
 
 
 def contact_period_s(params) -> float:
@@ -77,6 +81,7 @@ class ExudynSettings(EngineSettings):
     output_step_s: float | None = None  # None: every time step
     spectral_radius: float = 0.9
     newton_relative_tolerance: float = 1e-6
+    newton_convergence: str = "residual"  # or "increment" (NEWTON_CONVERGENCE)
     newton_max_iterations: int = 25  # Exudyn's own; past it a step is halved
     static_relative_tolerance: float = STATIC_RELATIVE_TOLERANCE  # the static state's Newton (its residual / load)
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
@@ -100,6 +105,7 @@ class ExudynSettings(EngineSettings):
         if not 0 <= self.spectral_radius <= 1:
             raise ValueError(f"spectral_radius = {self.spectral_radius!r}: expected a number in [0, 1]")
         check_positive("newton_relative_tolerance", self.newton_relative_tolerance)
+        check_choice("newton_convergence", self.newton_convergence, NEWTON_CONVERGENCE)
         check_positive("newton_max_iterations", self.newton_max_iterations, integer=True)
         check_positive("static_relative_tolerance", self.static_relative_tolerance)
         check_choice("tire_function", self.tire_function, TIRE_FUNCTIONS)
@@ -297,6 +303,9 @@ def _simulation_settings(settings: ExudynSettings, step_s: float):
     integration.numberOfSteps = int(round(settings.duration_s / step_s))
     integration.newton.useModifiedNewton = True
     integration.newton.relativeTolerance = settings.newton_relative_tolerance
+    if settings.newton_convergence == "increment":
+        integration.newton.residualMode = 1
+        integration.newton.absoluteTolerance = settings.newton_relative_tolerance
     integration.newton.maxIterations = settings.newton_max_iterations
     integration.generalizedAlpha.spectralRadius = settings.spectral_radius
     integration.verboseMode = 0
