@@ -36,8 +36,6 @@ from ..common import float_sign, released_tire_force
 WHEEL_COORDINATES = 2   # the wheel's NodePoint2D: x (held), y
 NODE_COORDINATES = 6    # a slab node: u_x, u_y, u_z, rot_x, rot_y, rot_z
 UY, ROTX = 1, 3
-
-
 NODE_WEIGHT_FLOOR = 1e-12  # a node's interpolation weight below this is the point standing on its neighbour
 
 
@@ -118,8 +116,8 @@ class DeckTire:
         return out
 
     def jacobian(self, mbs, t, item, q, q_t, factor, factor_t):
-        """The left-hand side's derivative (f_ODE2 k + f_ODE2_t d) g g^T while the tire carries load (before the
-        release always), as sparse triplets (an exudyn MatrixContainer: no zero entries)."""
+        """The left-hand side's derivative g (f_ODE2 (k g + d v g_x) + f_ODE2_t d g)^T while the tire carries load
+        (before the release always), as sparse triplets (an exudyn MatrixContainer: no zero entries)."""
         compression, rate, gradient = self.state(t, q, q_t)
         if self.force_N(compression, rate) > 0.0 or not self.released:
             _, speed, _, along = self.point(t)
