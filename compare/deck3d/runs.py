@@ -25,8 +25,9 @@ SHARED_ASSUMPTIONS = (  # what the 3D models share, so that their agreement says
     "Euler-Bernoulli slabs (no shear deformation, no bending rotary inertia; Exudyn's beam: 0.3 % and 0.1 % at "
     "harmonic 3)",
     "small rotations (the joints' and tires' kinematics linear in the angles; Exudyn's beam itself exact)",
-    "the half-car rigid in roll: each axle's two tires on one wheel, half its stiffness and damping each (tested "
-    "on its own where the deck gives the vehicle's roll inertia: the roll check)",
+    "the half-car rigid in roll: each axle's two tires on one wheel, half its stiffness and damping each, the "
+    "standing axle's load shared between them as the deck's flexibility makes it (tested on its own where the deck "
+    "gives the vehicle's roll inertia: the roll check)",
     "the compression-only linear tire (k c + d c' while compressed and compressive)",
     "the damping law: mass- or stiffness-proportional at bridge.damping_ratio on the deck's beam frequency",
     "every slab judged against the same design moment M_s at mid-span",
