@@ -124,10 +124,19 @@ def test_dropped_mass_closed_form(section41):
     (dict(beam_damping="rayleigh"), "beam_damping"),
     (dict(output_step_s=1e-4, step_s=1e-3), "output_step_s"),
     (dict(front_tire="sticky"), "front_tire"),
+    (dict(newton_convergence="energy"), r"newton_convergence = 'energy': expected one of"),
+    (dict(static_relative_tolerance=0.0), "static_relative_tolerance"),
 ])
 def test_bad_settings_are_refused(settings, message):
     with pytest.raises(ValueError, match=message):
         ExudynSettings(**settings)
+
+
+def test_the_decks_tires_are_python_force_elements():
+    from multibody.exudyn.deck import ExudynDeckSettings
+
+    with pytest.raises(ValueError, match=r"tire_function = 'symbolic': the deck's tires are Python force elements"):
+        ExudynDeckSettings(tire_function="symbolic")
 
 
 def test_output_step_below_the_automatic_step_is_refused(section41):
