@@ -29,7 +29,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.contact import contact_events
-from models.deck import DECK_WHEELS, VEHICLE_ROLL, SlabHistories, axle_histories, roll_inertia_kg_m2, wheel_points
+from models.deck import (
+    DECK_WHEELS, VEHICLE_ROLL, SlabHistories, axle_histories, roll_inertia_kg_m2, wheel_points, wheel_tires,
+)
 from models.response import Response
 from models.settings import BEAM_DAMPING, ModelSettings, check_choice, check_positive
 
@@ -111,18 +113,16 @@ class DeckModel:
     def _system(self) -> CoupledSystem:
         v, count, first = self.params.vehicle, self.modes.count, self.vehicle_dofs
         size = first + count
-        axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
         loads = self._standing_wheel_loads_N()
         tires = []
-        for (x, y), name, load in zip(self.wheel_points, self.axles, loads):
-            wheel, k, c = axle[name]
+        for (x, y), name, (k, c, lever), load in zip(self.wheel_points, self.axles, wheel_tires(self.params).values(),
+                                                     loads):
             b = np.zeros(size)
-            b[wheel] = 1.0
+            b[FRONT_WHEEL if name == "front" else REAR_WHEEL] = 1.0
             if self.roll_inertia_kg_m2 is not None:
-                b[VEHICLE_DOFS] = y - self.deck.vehicle_centre_y_m
+                b[VEHICLE_DOFS] = lever
             b[first:] = -self.modes.point_values(self.deck, x, y)
-            tires.append(Spring(k / 2.0, c / 2.0, b, load))
+            tires.append(Spring(k, c, b, load))
         stiffness, damping = np.zeros((size, size)), np.zeros((size, size))
         vehicle = slice(0, VEHICLE_DOFS)
         stiffness[vehicle, vehicle], damping[vehicle, vehicle] = suspension_matrices(v)
@@ -152,13 +152,10 @@ class DeckModel:
         and sum_j s_j F_j = 0 (gravity acts on its centre line), s_j = y_j - y_c. Sharing P_a half and half
         instead (the earlier reference) left the rigid axle's tires at equal compressions over unequal deck
         deflections: on Section 5's case 1 the front pair's forces 0.7 % apart in both engines, none here."""
-        v = self.params.vehicle
         axle_loads = dict(zip(("front", "rear"), self.params.static_axle_loads_N()))
-        stiffness = np.array([(v.front_tire_stiffness_N_m if axle == "front" else v.rear_tire_stiffness_N_m) / 2.0
-                              for axle in self.axles])
+        stiffness, _, levers = np.array(list(wheel_tires(self.params).values())).T
         flexibility = point_flexibility(self.deck, self.params.bridge.span_m, self.wheel_points)
         compliance = flexibility + np.diag(1.0 / stiffness)  # the wheel's height less the tire's rest length, per F
-        levers = np.array([y - self.deck.vehicle_centre_y_m for _, y in self.wheel_points])
         free = self.roll_inertia_kg_m2 is not None
         size = 4 + free
         matrix, right = np.zeros((size, size)), np.zeros(size)

@@ -18,7 +18,7 @@ modes' dynamic remainder.
 import numpy as np
 
 from models.contact import contact_events
-from models.deck import DECK_WHEELS, SlabHistories, axle_histories, roll_inertia_kg_m2, wheel_points
+from models.deck import DECK_WHEELS, SlabHistories, axle_histories, roll_inertia_kg_m2, wheel_points, wheel_tires
 from models.response import Response
 from models.scenario import Crossing, MovingForce
 from models.settings import check_output_step
@@ -58,6 +58,7 @@ class DeckCrossing(NewmarkCrossing):
         self.gravity = np.concatenate([np.zeros(self.n), vehicle_gravity])
         self.force_N = crossing.load.force_N if isinstance(crossing.load, MovingForce) else 0.0
         self.lines_y_m = self._lines()
+        self.levers_m = [lever for _, _, lever in wheel_tires(params).values()] if self.tires else []
         self.line_shapes = np.array([self.modes.shapes @ load_vector(self.deck, y) for y in self.lines_y_m])
         midspan = self.span / 2.0
         deflection, moment = static_influence(self.deck, self.span, midspan, self.lines_y_m)  # (k, slab, path)
@@ -72,13 +73,13 @@ class DeckCrossing(NewmarkCrossing):
         v, g = self.params.vehicle, self.params.test.gravity_m_s2
         roll = roll_inertia_kg_m2(MODEL, self.params, settings.vehicle_roll)
         self.roll_dof = None if roll is None else self.n + VEHICLE_DOFS
-        axle = {"front": (FRONT_WHEEL, v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                "rear": (REAR_WHEEL, v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
         offsets = self.crossing.axle_offsets_m(self.params)
+        laws = wheel_tires(self.params)
         self.tires = []
         for wheel, (name, _, _) in wheel_points(self.params).items():
-            dof, k, c = axle[name]
-            self.tires.append(CrossingTire(wheel, offsets[name], self.n + dof, k / 2.0, c / 2.0))
+            k, c, _ = laws[wheel]
+            dof = FRONT_WHEEL if name == "front" else REAR_WHEEL
+            self.tires.append(CrossingTire(wheel, offsets[name], self.n + dof, k, c))
         count = VEHICLE_DOFS + (roll is not None)
         stiffness, damping = np.zeros((count, count)), np.zeros((count, count))
         stiffness[:VEHICLE_DOFS, :VEHICLE_DOFS], damping[:VEHICLE_DOFS, :VEHICLE_DOFS] = suspension_matrices(v)
@@ -106,7 +107,7 @@ class DeckCrossing(NewmarkCrossing):
         for j, tire in enumerate(self.tires):
             g[:, j, tire.dof] = 1.0
             if self.roll_dof is not None:
-                g[:, j, self.roll_dof] = self.lines_y_m[j] - self.deck.vehicle_centre_y_m
+                g[:, j, self.roll_dof] = self.levers_m[j]
         h = np.zeros_like(g)
         h[..., :self.n] = -slopes * self.crossing.speed_m_s
         return {"x": x, "shapes": shapes, "g": g, "h": h, "r": self.crossing.profile_at(x),

@@ -141,6 +141,17 @@ def wheel_points(params) -> dict:
             "rear_left": ("rear", rear, left), "rear_right": ("rear", rear, right)}
 
 
+def wheel_tires(params) -> dict:
+    """{wheel of DECK_WHEELS: (stiffness [N/m], damping [N s/m], lever [m])} of every 3D model's tires: each axle's
+    tire split onto its two wheel lines, half its stiffness and damping each; the lever y_j - y_c, the wheel line's
+    offset from the vehicle's centre line (-t/2 on the left, +t/2 on the right: the roll's arm)."""
+    v, centre = params.vehicle, params.deck.vehicle_centre_y_m
+    axles = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
+             "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
+    return {wheel: (axles[axle][0] / 2.0, axles[axle][1] / 2.0, y - centre)
+            for wheel, (axle, _, y) in wheel_points(params).items()}
+
+
 def axle_histories(wheel_forces_N, wheel_compressions_m) -> tuple[dict, dict]:
     """({axle: force}, {axle: compression}) of the shared Response from DECK_WHEELS' histories (wheel, time): an
     axle's force the sum of its two tires', its compression their mean."""

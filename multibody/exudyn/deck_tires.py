@@ -29,7 +29,7 @@ import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2, SensorBody
 
-from models.deck import DECK_WHEELS, wheel_points
+from models.deck import DECK_WHEELS, wheel_points, wheel_tires
 
 from ..common import float_sign, released_tire_force
 
@@ -163,19 +163,15 @@ def add_deck_tires(mbs, params, stations_m, slabs, wheel_nodes: dict, paths: dic
     road(axle)(x, released) its road; wheel_nodes {axle: the wheel's node}; standing (the drop): each tire's
     element holds only the node at its station (eight coordinates instead of the slab's), else every node of the
     slab (the crossing); (the tires, their coordinate sensors)."""
-    v, deck = params.vehicle, params.deck
-    axle_law = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
-    half_track = deck.track_width_m / 2.0
+    deck, laws = params.deck, wheel_tires(params)
     tires, sensors = {}, {}
     for name, (axle, _, y) in wheel_points(params).items():
         slab = slabs[deck.slab_at(y)]
-        stiffness, damping = axle_law[axle]
-        roll_offset = None if roll_node is None else (half_track if name.endswith("right") else -half_track)
+        stiffness, damping, lever = laws[name]
         indices = [int(np.argmin(np.abs(np.asarray(stations_m) - paths[name](0.0, False)[0])))] if standing \
             else range(len(stations_m))
-        tire = DeckTire(paths[name], road(axle), y - slab.centre_z_m, roll_offset, stations_m, indices, stiffness / 2.0,
-                        damping / 2.0)
+        tire = DeckTire(paths[name], road(axle), y - slab.centre_z_m, None if roll_node is None else lever, stations_m,
+                        indices, stiffness, damping)
         nodes = [wheel_nodes[axle], *([] if roll_node is None else [roll_node]), *(slab.nodes[i] for i in indices)]
         item = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=_sparse([[1, 1, 1e-300]], tire.size),
                                                forceUserFunction=tire.forces, jacobianUserFunction=tire.jacobian))

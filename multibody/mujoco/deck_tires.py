@@ -11,7 +11,7 @@ import bisect
 import mujoco
 import numpy as np
 
-from models.deck import DECK_WHEELS, wheel_points
+from models.deck import DECK_WHEELS, wheel_points, wheel_tires
 
 from ..common import released_tire_force
 from .deck_mjcf import WHEEL_AXLE, link_name
@@ -24,17 +24,12 @@ class DeckTires:
 
     def __init__(self, model, data, params):
         self.model, self.data = model, data
-        v = params.vehicle
-        axle = {"front": (v.front_tire_stiffness_N_m, v.front_tire_damping_N_s_m),
-                "rear": (v.rear_tire_stiffness_N_m, v.rear_tire_damping_N_s_m)}
         self.tires = []  # (tire site, wheel body, axle)
         for wheel in DECK_WHEELS:
             name, side = wheel.split("_")
             self.tires.append((model.site(f"tire_{name}_{side}").id, model.body(WHEEL_AXLE[name]).id, name))
-        self.stiffness = np.array([axle[name][0] / 2.0 for *_, name in self.tires])
-        self.damping_N_s_m = np.array([axle[name][1] / 2.0 for *_, name in self.tires])
-        half = params.deck.track_width_m / 2.0
-        self.offsets_m = np.array([half if wheel.endswith("right") else -half for wheel in DECK_WHEELS])
+        laws = wheel_tires(params)
+        self.stiffness, self.damping_N_s_m, self.offsets_m = np.array([laws[wheel] for wheel in DECK_WHEELS]).T
         roll = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "vehicle_roll")  # -1: rigid in roll
         self.roll = None if roll < 0 else (int(model.jnt_qposadr[roll]), int(model.jnt_dofadr[roll]))
         self.two_sided = True
