@@ -106,15 +106,21 @@ def deck_modes(deck, span_m: float, harmonic_count: int) -> DeckModes:
                      np.vstack(shapes)[order])
 
 
+def _harmonic_solutions(deck, span_m: float, y_values, harmonics: int):
+    """(wavenumbers lambda_k, the reduced basis T, the loads h = T^T g(y) (r, line), S_k^-1 h (k, r, line)): each
+    harmonic's static solution for a unit point load on each line y, S_k = (l / 2)(lambda_k^4 B + lambda_k^2 J)."""
+    basis, _, bending, torsion = _reduced_terms(deck)
+    wavenumber = np.arange(1, harmonics + 1) * np.pi / span_m
+    stiffness = (span_m / 2.0) * (wavenumber[:, None, None] ** 4 * bending + wavenumber[:, None, None] ** 2 * torsion)
+    loads = np.array([basis.T @ load_vector(deck, y) for y in y_values]).T
+    return wavenumber, basis, loads, np.linalg.solve(stiffness, np.broadcast_to(loads, (harmonics,) + loads.shape))
+
+
 def static_influence(deck, span_m: float, x_m: float, y_values, harmonics: int = STATIC_HARMONICS):
     """(deflection, moment) coefficients of each slab's axis at x per unit point load on the lines y_values,
     arrays (harmonic k, slab, line): a load P at (x_p, y_j) gives slab i P sum_k sin(k pi x_p / l) c[k, i, j]
     (the harmonic series up to `harmonics`; deflection [m/N] down, sagging moment [N m/N])."""
-    basis, _, bending, torsion = _reduced_terms(deck)
-    wavenumber = np.arange(1, harmonics + 1) * np.pi / span_m
-    stiffness = (span_m / 2.0) * (wavenumber[:, None, None] ** 4 * bending + wavenumber[:, None, None] ** 2 * torsion)
-    forces = np.array([basis.T @ load_vector(deck, y) for y in y_values]).T               # (r, lines)
-    reduced = np.linalg.solve(stiffness, np.broadcast_to(forces, (harmonics,) + forces.shape))  # (k, r, lines)
+    wavenumber, basis, _, reduced = _harmonic_solutions(deck, span_m, y_values, harmonics)
     amplitudes = np.einsum("ar,krl->kal", basis, reduced)[:, 0::2, :]                     # (k, slabs, lines)
     deflection = amplitudes * np.sin(wavenumber * x_m)[:, None, None]
     moment = np.asarray(deck.slab_bending_stiffnesses_Nm2)[None, :, None] * deflection * wavenumber[:, None, None] ** 2
@@ -126,11 +132,7 @@ def point_flexibility(deck, span_m: float, points, harmonics: int = STATIC_HARMO
     the twist's lever y_j - y_c) per unit point load (down) at point i, from the harmonic series:
     G_ji = sum_k sin(k pi x_j / l) sin(k pi x_i / l) h_j^T S_k^-1 h_i, h = T^T g(y) (load_vector), S_k the
     harmonic's reduced stiffness (l / 2)(lambda_k^4 B + lambda_k^2 J). Symmetric (Maxwell)."""
-    basis, _, bending, torsion = _reduced_terms(deck)
-    wavenumber = np.arange(1, harmonics + 1) * np.pi / span_m
-    stiffness = (span_m / 2.0) * (wavenumber[:, None, None] ** 4 * bending + wavenumber[:, None, None] ** 2 * torsion)
-    loads = np.array([basis.T @ load_vector(deck, y) for _, y in points]).T                 # (r, points)
-    reduced = np.linalg.solve(stiffness, np.broadcast_to(loads, (harmonics,) + loads.shape))  # (k, r, points)
+    wavenumber, _, loads, reduced = _harmonic_solutions(deck, span_m, [y for _, y in points], harmonics)
     along = np.sin(np.multiply.outer(wavenumber, [x for x, _ in points]))                   # (k, points)
     return np.einsum("kj,rj,kri,ki->ji", along, loads, reduced, along)
 
