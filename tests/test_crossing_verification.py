@@ -104,9 +104,18 @@ def test_the_linear_pitch_of_the_modal_model_is_sized(section41, height_m=0.1):
 
 
 def test_the_scalar_profile_is_the_vectorized_one():
-    """Obstacle.height_slope (MuJoCo's tire law, every step) against height_at / slope_at (the other models)."""
+    """Obstacle.height_slope and Crossing.road_at (the engines' tire laws, every step) against height_at /
+    slope_at and profile_at (the modal models'), on a block and on a smooth deck."""
     for obstacle in (LONG_BLOCK, Obstacle(0.2, 9.1, 0.6, 0.3)):
         xs = np.linspace(obstacle.start_x_m - 1.0, obstacle.end_x_m + 1.0, 997)
         scalar = np.array([obstacle.height_slope(float(x)) for x in xs])
         assert np.allclose(scalar[:, 0], obstacle.height_at(xs), rtol=0.0, atol=1e-15)  # round-off of the two forms
         assert np.array_equal(scalar[:, 1], obstacle.slope_at(xs))
+    for obstacle in (LONG_BLOCK, None):
+        crossing = Crossing(4.0, -2.0, 5.0, obstacle=obstacle)
+        times = np.linspace(0.0, 5.0, 401)
+        road = np.array([crossing.road_at(float(t), 3.2) for t in times])
+        x = crossing.rear_axle_x_m(times) + 3.2
+        assert np.allclose(road[:, 0], x, rtol=0.0, atol=1e-14)
+        assert np.allclose(road[:, 1], crossing.profile_at(x), rtol=0.0, atol=1e-15)
+        assert np.array_equal(road[:, 2], crossing.profile_slope_at(x))

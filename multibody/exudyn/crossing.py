@@ -50,9 +50,9 @@ class ProfileTire:
         self.two_sided = False
 
     def __call__(self, mbs, t, item, displacement, velocity, stiffness, damping, offset):
-        x = float(self.crossing.rear_axle_x_m(0.0 if self.two_sided else t)) + self.offset_m  # static: t = 0
-        compression = float(self.crossing.profile_at(x)) - displacement[1]
-        rate = float(self.crossing.profile_slope_at(x)) * self.crossing.speed_m_s - velocity[1]
+        _, height, slope = self.crossing.road_at(0.0 if self.two_sided else t, self.offset_m)  # static: t = 0
+        compression = height - displacement[1]
+        rate = slope * self.crossing.speed_m_s - velocity[1]
         force = (stiffness[1] * compression + damping[1] * rate if self.two_sided
                  else released_tire_force(compression, rate, stiffness[1], damping[1]))
         return [0.0, -force, 0.0]
@@ -70,7 +70,8 @@ class _FollowerPath:
         self.moving = True
 
     def x_m(self, t: float) -> float:
-        return min(max(float(self.crossing.rear_axle_x_m(t)) + self.offset_m, self.low), self.high)
+        c = self.crossing
+        return min(max(c.rear_axle_start_m + c.speed_m_s * t + self.offset_m, self.low), self.high)
 
     def __call__(self, mbs, t, item, offset):
         return self.x_m(t if self.moving else 0.0) - self.reference_x_m
