@@ -38,8 +38,9 @@ def user_report(tmp_path_factory):
     from compare.run import main
 
     with layout_checked():
-        done = run_in_process(main, "--quick", "--params", USER, "--model", "mujoco", "--design-moment", "0.95e6",
-                              "--out", str(out), umask=UMASK)  # one engine: the report's words, not the engines, on trial
+        # one engine at one height: the report's words, not the engines, on trial (two heights: test_compare.py)
+        done = run_in_process(main, "--quick", "--params", USER, "--model", "mujoco", "--heights", "0.1",
+                              "--design-moment", "0.95e6", "--out", str(out), umask=UMASK)
     return out / "bump_audit", done
 
 

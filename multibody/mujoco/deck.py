@@ -160,7 +160,10 @@ def damping_matrix(m, d, sites) -> np.ndarray:
 
 
 def _record(m, d, params, height_m, settings, layout, tires):
-    """Step and sample every output_step_s until settings.duration_s (d.time from 0: the release, or the start)."""
+    """Step and sample every output_step_s until settings.duration_s (d.time from 0: the release, or the start).
+
+    Each step is MuJoCo's split step: mj_step1 (the state's kinematics and velocities), the tires' forces from
+    them (tires.apply), mj_step2 (accelerations, the Euler update): the forces of the step's own state."""
     deck = params.deck
     midspan = layout.station(params.bridge.span_m / 2.0)
     bodies = [m.body(station_body(i, midspan, layout)).id for i in range(deck.slab_count)]
@@ -169,13 +172,13 @@ def _record(m, d, params, height_m, settings, layout, tires):
     steps = int(round(settings.output_step_s / settings.step))
     deflections, moments = np.empty((count, deck.slab_count)), np.empty((count, deck.slab_count))
     forces, compressions = np.empty((4, count)), np.empty((4, count))
+    mujoco.mj_step1(m, d)
     for k in range(count):
         if k:
             for _ in range(steps):
                 tires.apply()
-                mujoco.mj_step(m, d)
-                mujoco.mj_kinematics(m, d)
-                mujoco.mj_comPos(m, d)
+                mujoco.mj_step2(m, d)
+                mujoco.mj_step1(m, d)
             if not np.all(np.isfinite(d.qpos)) or d.warning.number.any():
                 raise EngineError(ENGINE, d.time, "the deck's state became non-finite or MuJoCo warned (step?)")
         deflections[k] = -d.xpos[bodies, 2]
