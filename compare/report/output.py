@@ -78,7 +78,7 @@ class ReportSet:
             self.committed = True
             shutil.rmtree(old)
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *_exc_info) -> None:
         """Remove the staging folder: the partial new set, or after the exchange the rest of the old one."""
         try:
             if self.staging is not None and self.staging.exists():
