@@ -253,15 +253,14 @@ def vehicle_on_deck(mbs, params, settings, step_s: float, stations, slabs, lift_
     wheel_nodes = {axle: mbs.GetMarker(points[f"{axle}_wheel"][0])["nodeNumber"] for axle in ("front", "rear")}
     roll = add_roll_node(mbs, roll_inertia_kg_m2(f"{ENGINE}_deck", params, settings.vehicle_roll))
     tires, sensors = add_deck_tires(mbs, params, stations, slabs, wheel_nodes, paths, road, roll, standing)
-    for i, slab in enumerate(slabs):
-        for name, sensor in _midspan_sensors(mbs, slab, stations, midspan).items():
-            sensors[f"slab{i} {name}"] = sensor
+    slab_sensors = [_midspan_sensors(mbs, slab, stations, midspan) for slab in slabs]
     simulation = assembled_static_state(mbs, settings, step_s)
     for tire in tires.values():
         tire.release()
     with _quiet_allocation_check():
         _solve_dynamic(mbs, simulation, settings)
-    return _deck_response(mbs, sensors, tires, params, height_m, settings, step_s, len(stations), scenario)
+    return _deck_response(mbs, sensors, slab_sensors, tires, params, height_m, settings, step_s, len(stations),
+                          scenario)
 
 
 @contextmanager
@@ -288,18 +287,18 @@ def _check_midspan_stencil(stations, midspan_m: float) -> None:
                          "choose an element_count that gives two equal elements on each side")
 
 
-def _deck_response(mbs, sensors, tires, params, height_m, settings, step_s, node_count, scenario: str):
-    """Histories in the shared convention (Exudyn's y up: deflection down); each tire's force and compression from
-    its stored coordinates by its own law (deck_tires.tire_histories)."""
-    data = stored_data(mbs, sensors)
+def _deck_response(mbs, sensors, slab_sensors, tires, params, height_m, settings, step_s, node_count, scenario: str):
+    """Histories in the shared convention (Exudyn's y up: deflection down): each slab's from its mid-span sensors
+    (slab_sensors, one dict per slab: _midspan_sensors); each tire's force and compression from its stored
+    coordinates (sensors) by its own law (deck_tires.tire_histories)."""
     deck = params.deck
-    slabs = range(deck.slab_count)
-    time = data["slab0 deflection"][:, 0]
-    deflections = np.column_stack([-data[f"slab{i} deflection"][:, 2] for i in slabs])
-    moments = np.column_stack([midspan_moment_Nm({k.split(" ", 1)[1]: v[:, 3] for k, v in data.items()
-                                                  if k.startswith(f"slab{i} ") and not k.endswith("deflection")},
-                                                 deck.slab_bending_stiffnesses_Nm2[i]) for i in slabs])
-    forces, compressions = tire_histories(data, tires, time)
+    slab_data = [stored_data(mbs, slab) for slab in slab_sensors]
+    time = slab_data[0]["deflection"][:, 0]
+    deflections = np.column_stack([-slab["deflection"][:, 2] for slab in slab_data])
+    curvatures = [{name: rows[:, 3] for name, rows in slab.items() if name != "deflection"} for slab in slab_data]
+    moments = np.column_stack([midspan_moment_Nm(slab, ei)
+                               for slab, ei in zip(curvatures, deck.slab_bending_stiffnesses_Nm2)])
+    forces, compressions = tire_histories(stored_data(mbs, sensors), tires, time)
     return deck_response(ENGINE + "_deck", params, height_m, time, deflections, moments, forces, compressions,
                          settings={"engine": ENGINE, "exudyn_version": exu.__version__, **asdict(settings),
                                    "step_used_s": step_s, "nodes_per_slab": node_count, "joint": deck.joint,
