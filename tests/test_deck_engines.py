@@ -70,26 +70,33 @@ COARSE = {"exudyn_deck": COARSE_EXUDYN, "mujoco_deck": dict(duration_s=0.45)}  #
 @pytest.mark.parametrize("model", ENGINE_DECKS)
 def test_the_engines_free_roll_is_modal_decks(decks, model):
     """vehicle_roll = "free" (MuJoCo: the roll hinge; Exudyn: a roll coordinate in the tire elements; both moved by
-    the tires' forces times their offsets): case 1 at 0.2 m, the four wheels' peak forces within 1 % of
-    modal_deck's, the loaded slab's moment within 2 %, and the roll moves the front wheels' peaks the same way in
-    both (left up, right down against rigid). Measured: the wheels within 0.11 % (both engines), the moment -0.4 %
-    (MuJoCo) / -0.7 % (Exudyn); the front wheels' shift +0.93 / -0.92 % in all three (modal_deck's was +0.61 %
-    while its reference state shared each axle's load half and half between the wheel lines: for a rigid axle
-    the deck's flexibility shares it, as the engines' static solves do; DeckModel._standing_wheel_loads_N)."""
+    the tires' forces times their offsets): case 1 at 0.2 m over 0.45 s, the four wheels' largest forces within
+    1 % of modal_deck's, the loaded slab's moment within 2 %, and each wheel's roll shift (free against rigid,
+    relative) within ROLL_SHIFT of modal_deck's. Measured: the wheels within 0.11 %, the moment -0.4 % (MuJoCo) /
+    -0.7 % (Exudyn); the shifts +0.93 / -0.92 % (front left / right), +0.24 / -0.24 % (rear) in all three, the
+    engines within 5e-5 of modal_deck's. The rear's are their landing peaks; the front wheels' forces are still
+    rising at 0.45 s (the body's pitch), so theirs are the window's end: over 2 s modal_deck's front peaks come
+    later and the roll shifts them the other way (-0.80 / +0.81 %). (modal_deck's front shift was +0.61 % while its
+    reference state shared each axle's load half and half between the wheel lines: for a rigid axle the deck's
+    flexibility shares it, as the engines' static solves do; DeckModel._standing_wheel_loads_N.)"""
     from compare.registry import model_runner
     from test_deck import with_roll_inertia
 
     params = with_roll_inertia(decks["case 1"])
-    peaks = {}
+    slabs = {}
     for name, settings in ((model, COARSE[model]), ("modal_deck", {"duration_s": 0.45})):
         for roll in ("rigid", "free"):
-            peaks[name, roll] = model_runner(name, vehicle_roll=roll, **settings)(params, 0.2).slabs
-    engine, reference = peaks[model, "free"], peaks["modal_deck", "free"]
+            slabs[name, roll] = model_runner(name, vehicle_roll=roll, **settings)(params, 0.2).slabs
+    engine, reference = slabs[model, "free"], slabs["modal_deck", "free"]
     assert engine.peak_wheel_forces_N == pytest.approx(reference.peak_wheel_forces_N, rel=1e-2)
     assert engine.peak_moments_Nm[0] == pytest.approx(reference.peak_moments_Nm[0], rel=2e-2)
-    for name in (model, "modal_deck"):
-        shift = np.subtract(peaks[name, "free"].peak_wheel_forces_N[:2], peaks[name, "rigid"].peak_wheel_forces_N[:2])
-        assert shift[0] > 0 > shift[1], (name, shift)
+    shifts = {name: np.divide(slabs[name, "free"].peak_wheel_forces_N, slabs[name, "rigid"].peak_wheel_forces_N) - 1.0
+              for name in (model, "modal_deck")}
+    assert np.all(np.abs(shifts["modal_deck"]) > 2e-3)  # the roll acts: every wheel moves by 0.2 % or more
+    assert shifts[model] == pytest.approx(shifts["modal_deck"], rel=0, abs=ROLL_SHIFT)
+
+
+ROLL_SHIFT = 2e-4  # a wheel's roll shift against modal_deck's: 2 % of the front's 0.93 %, the engines' are within 5e-5
 
 
 def _line_load_moments(model, params, slab):
