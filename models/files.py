@@ -5,6 +5,7 @@ UTF-8 and goes through read_toml; a file may name another (based_on, parameters)
 path relative to itself or by the name of a set shipped in models/data/ (resolve_named_file).
 """
 
+import functools
 import hashlib
 import tomllib
 from pathlib import Path
@@ -45,9 +46,24 @@ def read_toml(path, what: str = "parameter file") -> dict:
     except UnicodeDecodeError as error:
         raise ParameterError(f"{path}: not UTF-8 text (byte {error.start}); expected a {what} in UTF-8 TOML") from None
     try:
-        return tomllib.loads(text)
+        return _copied(_parsed(text))  # a copy: the caller may change its document
     except tomllib.TOMLDecodeError as error:
         raise ParameterError(f"{path}: not valid TOML ({error})") from None
+
+
+@functools.lru_cache(maxsize=64)
+def _parsed(text: str) -> dict:
+    """A TOML text's document, parsed once per text (a sweep reads its base file for each of its cases)."""
+    return tomllib.loads(text)
+
+
+def _copied(value):
+    """A TOML value's copy: its tables and arrays new, its scalars (immutable) shared."""
+    if isinstance(value, dict):
+        return {key: _copied(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_copied(item) for item in value]
+    return value
 
 
 def resolve_named_file(referring: Path, key: str, value) -> Path:

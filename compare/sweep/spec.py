@@ -27,6 +27,7 @@
 Every case is a frozen, picklable CaseSpec; its hash keys the cache.
 """
 
+import functools
 import hashlib
 import json
 import math
@@ -99,7 +100,11 @@ class CaseSpec:
     def key(self) -> str:
         """The hash of everything that decides the result: every resolved parameter value (after based_on and
         the case's values, so a changed parent file changes it), the model, the scenario, the settings and the
-        model code."""
+        model code; computed once per CaseSpec (the cache, the run and the records ask for it)."""
+        return self._key
+
+    @functools.cached_property
+    def _key(self) -> str:
         from compare.report.provenance import model_code_sha256
 
         try:
@@ -284,7 +289,8 @@ def sample(spec: SweepSpec) -> list[dict[str, float]]:
 
         unit = qmc.LatinHypercube(d=max(1, len(free)), seed=spec.seed).random(spec.cases)
         cases = [{v.key: _from_unit(v, u) for v, u in zip(free, row)} for row in unit]
-    return [_with_fractions(spec, case) for case in cases]
+    base = load_parameters(spec.base_file).values()
+    return [_with_fractions(spec, case, base) for case in cases]
 
 
 def _grid_values(vary: Vary, points: int) -> list[float]:
@@ -303,13 +309,13 @@ def _from_unit(vary: Vary, u: float) -> float:
     return float(vary.values[min(int(u * len(vary.values)), len(vary.values) - 1)])
 
 
-def _with_fractions(spec: SweepSpec, case: dict) -> dict:
-    params = load_parameters(spec.base_file)
-    flat = params.values()
+def _with_fractions(spec: SweepSpec, case: dict, base: dict) -> dict:
+    """The case's values with each fraction_of key, a fraction of its key's value in the case (else the base
+    file's: `base`, its flat values)."""
     for vary in spec.vary:
         if vary.kind == "fraction_of":
             other, fraction = vary.values
-            case[vary.key] = fraction * case.get(other, flat[other])
+            case[vary.key] = fraction * case.get(other, base[other])
     return {key: float(value) for key, value in case.items()}
 
 
