@@ -1,9 +1,11 @@
-"""--animate: the drop as a GIF (matplotlib's Pillow writer, no external encoder) from one model's span outputs.
+"""--animate: the drop as a GIF (Pillow, no external encoder) from one model's span outputs.
 
 Each frame (every FRAME_STEP_S by default) draws the deflected deck, the supports, the wheels,
 the tires and suspensions as springs and the body, with the time and both tire forces. The
 vertical motion is exaggerated by VERTICAL_SCALE (said on every frame): a drop moves the deck by
-centimetres on a span of tens of metres.
+centimetres on a span of tens of metres. The axes, ticks and supports are drawn once; each
+frame redraws only the moving parts over them (blitting: matplotlib's animation writer drew
+every frame twice in full, 0.2 s a frame).
 """
 
 import matplotlib
@@ -12,7 +14,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from PIL import Image  # noqa: E402
 
 FRAME_STEP_S = 0.01
 VERTICAL_SCALE = 5.0   # deck and vehicle alike, so that the tires' drawn lengths stay true to scale x 5
@@ -43,12 +45,13 @@ def write_animation(path, response, params, frame_step_s: float = FRAME_STEP_S) 
     frames = frame_times_s(response, frame_step_s)
     rear, front = params.rear_axle_x_m, params.front_axle_x_m
     figure, axes = plt.subplots(figsize=(9, 3.6), dpi=80)
-    deck, = axes.plot([], [], color="0.3", lw=3)
-    parts = {name: axes.plot([], [], color=colour, lw=lw)[0] for name, colour, lw in (
+    deck, = axes.plot([], [], color="0.3", lw=3, animated=True)
+    parts = {name: axes.plot([], [], color=colour, lw=lw, animated=True)[0] for name, colour, lw in (
         ("front_tire", "k", 1), ("rear_tire", "k", 1), ("front_suspension", "tab:green", 1),
         ("rear_suspension", "tab:green", 1), ("body", "tab:blue", 6))}
-    wheels = {axle: axes.plot([], [], "o", color="0.2", ms=11)[0] for axle in ("front", "rear")}
-    label = axes.text(0.01, 0.97, "", transform=axes.transAxes, va="top", family="monospace", fontsize=8)
+    wheels = {axle: axes.plot([], [], "o", color="0.2", ms=11, animated=True)[0] for axle in ("front", "rear")}
+    label = axes.text(0.01, 0.97, "", transform=axes.transAxes, va="top", family="monospace", fontsize=8,
+                      animated=True)
     axes.plot([0, span.stations_m[-1]], [-0.35, -0.35], "^", color="0.4", ms=10)
     low = -VERTICAL_SCALE * max(float(span.deflection_m.max()), max(float(v.max()) for v in vehicle.values())) - 0.6
     high = BODY_LEVEL_M + 0.6 - VERTICAL_SCALE * min(float(v.min()) for v in vehicle.values())
@@ -74,7 +77,19 @@ def write_animation(path, response, params, frame_step_s: float = FRAME_STEP_S) 
                        f"rear tire {response.rear_tire_force_N[k] / 1e3:7.1f} kN")
         return [deck, label, *parts.values(), *wheels.values()]
 
-    animation = FuncAnimation(figure, draw, frames=frames, blit=False)
-    animation.save(str(path), writer=PillowWriter(fps=FRAMES_PER_SECOND))
+    figure.tight_layout()  # the axis labels inside the frame
+    canvas = figure.canvas
+    canvas.draw()  # the still parts (the moving ones are animated: left out)
+    background = canvas.copy_from_bbox(figure.bbox)
+    images = []
+    for k in frames:
+        canvas.restore_region(background)
+        for artist in draw(k):
+            axes.draw_artist(artist)
+        pixels = np.asarray(canvas.buffer_rgba())
+        # one palette for every frame, the first's (the same few colours throughout): no median cut per frame
+        images.append(Image.fromarray(pixels[..., :3]).quantize(palette=images[0], dither=Image.Dither.NONE) if images
+                      else Image.fromarray(pixels).convert("P", palette=Image.Palette.ADAPTIVE))
     plt.close(figure)
+    images[0].save(str(path), save_all=True, append_images=images[1:], duration=int(1000 / FRAMES_PER_SECOND), loop=0)
     return len(frames)
