@@ -40,8 +40,7 @@ def era(signals: np.ndarray, fs: float, order: int, block_rows: int = ERA_BLOCK_
         raise ValueError(f"ERA: {samples} samples are too few for {block_rows} block rows and order {order}")
     hankel = np.vstack([y[:, i:i + columns + 1] for i in range(block_rows)])
     h0, h1 = hankel[:, :-1], hankel[:, 1:]
-    u, s, vt = np.linalg.svd(h0, full_matrices=False)
-    u, s, vt = u[:, :order], s[:order], vt[:order]
+    u, s, vt = _leading_singular_triplets(h0, order)
     root = 1.0 / np.sqrt(s)
     a = (root[:, None] * (u.T @ h1 @ vt.T)) * root[None, :]
     z, psi = np.linalg.eig(a)
@@ -54,6 +53,24 @@ def era(signals: np.ndarray, fs: float, order: int, block_rows: int = ERA_BLOCK_
             continue
         poles.append(Pole(abs(lam) / (2 * np.pi), -lam.real / abs(lam), float(np.linalg.norm(c[:, k]) * abs(x0[k]))))
     return sorted(poles, key=lambda p: -p.amplitude)
+
+
+GRAM_CONDITION = 1e-8  # the Gram route while the kept s_k^2 >= this x s_1^2 (it loses digits as (s_1 / s_k)^2 eps)
+
+
+def _leading_singular_triplets(h0: np.ndarray, order: int):
+    """(U, s, V^T) of h0's `order` largest singular values, h0 = U S V^T truncated. The Hankel matrix is short
+    and wide (block rows x channels against the samples): the eigenpairs of its Gram matrix h0 h0^T give U and
+    s^2, V^T = S^-1 U^T h0, a fifth of the full SVD's time; where the kept s span more than GRAM_CONDITION in s^2
+    (a noise-free decay, its model order above its modes), the SVD itself."""
+    values, vectors = np.linalg.eigh(h0 @ h0.T)
+    kept = np.argsort(values)[::-1][:order]
+    if values[kept[-1]] >= GRAM_CONDITION * values[kept[0]] > 0:
+        s = np.sqrt(values[kept])
+        u = vectors[:, kept]
+        return u, s, (u.T @ h0) / s[:, None]
+    u, s, vt = np.linalg.svd(h0, full_matrices=False)
+    return u[:, :order], s[:order], vt[:order]
 
 
 def ssi_cov(signals: np.ndarray, fs: float, frequencies_Hz, max_order: int = 20, block_rows: int = 20) -> list[Pole]:
