@@ -33,7 +33,7 @@ from models.response import Response
 from models.scenario import Crossing, MovingForce, SprungMass
 from models.settings import check_output_step
 
-from .beam import mode_curvature_factors, mode_shapes, static_state
+from .beam import mode_curvature_factors, mode_shapes, point_load_deflection_m, point_load_moment_Nm
 from .half_car import FRONT_WHEEL, REAR_WHEEL, gravity_N, masses, suspension_matrices
 
 MODEL = "analytic[crossing]"
@@ -118,8 +118,9 @@ class NewmarkCrossing:
         K, C, F = self.assembled(coupling, 0, active)
         a = np.linalg.solve(self.mass, F - K @ x - C @ v)
         states = [(x, v)]
+        stepper = NewmarkStepper(self, coupling, step_s)
         for k in range(1, steps + 1):
-            x, v, a, active = _step(self, coupling, k, step_s, x, v, a, active)
+            x, v, a, active = stepper.step(k, x, v, a, active)
             if k % per_output == 0:
                 states.append((x, v))
         return coupling, states, per_output
@@ -197,55 +198,95 @@ def simulate_crossing(params, crossing: Crossing, settings: CrossingSettings = C
     return _response(system, coupling, states, per_output, settings)
 
 
-def _step(system, coupling, k, dt, x, v, a, active):
-    """One Newmark step, iterating the tires' contact states until they agree with the solution."""
-    predictor_x = x + dt * v + dt * dt / 4.0 * a
-    predictor_v = v + dt / 2.0 * a
-    for _ in range(MAX_ACTIVE_SET_ITERATIONS):
-        K, C, F = system.assembled(coupling, k, active)
-        matrix = system.mass + dt / 2.0 * C + dt * dt / 4.0 * K
-        a_new = np.linalg.solve(matrix, F - K @ predictor_x - C @ predictor_v)
-        x_new = predictor_x + dt * dt / 4.0 * a_new
-        v_new = predictor_v + dt / 2.0 * a_new
-        state = list(system.linear_forces(coupling, k, x_new, v_new)[0] > 0)
-        if state == active:
-            return x_new, v_new, a_new, active
-        active = state
-    raise RuntimeError(f"{MODEL}: the tire contact states did not settle at t = {k * dt:.6g} s")
+class NewmarkStepper:
+    """Newmark's average acceleration on one crossing's system: each step's matrix M + dt/2 C + dt^2/4 K is the
+    structure's and vehicle's constant part A plus one rank-one term per tire in contact (g_j against
+    w_j = (dt/2 c_j + dt^2/4 k_j) g_j + dt^2/4 c_j h_j), solved by the Woodbury identity on A^-1 (formed once):
+    (A + G^T W)^-1 b = y - Z (I + W Z)^-1 W y, y = A^-1 b, Z = A^-1 G^T; the same solution as the assembled
+    system's LU (to round-off) in O(n^2) a step instead of O(n^3)."""
+
+    def __init__(self, system, coupling: dict, step_s: float):
+        self.system, self.coupling, self.dt = system, coupling, step_s
+        dt = step_s
+        self.base_inverse = np.linalg.inv(system.mass + dt / 2.0 * system.damping + dt * dt / 4.0 * system.stiffness)
+        self.stiffness = np.array([tire.stiffness_N_m for tire in system.tires])
+        self.damping = np.array([tire.damping_N_s_m for tire in system.tires])
+
+    def step(self, k: int, x, v, a, active):
+        """(x, v, a, contact states) at step k from step k - 1, iterating the tires' contact states until they
+        agree with the solution."""
+        system, coupling, dt = self.system, self.coupling, self.dt
+        predictor_x = x + dt * v + dt * dt / 4.0 * a
+        predictor_v = v + dt / 2.0 * a
+        force = system.gravity.copy()
+        if system.force_N:
+            force[:system.n] += system.force_N * coupling["shapes"][k, 0]
+        free = self.base_inverse @ (force - system.stiffness @ predictor_x - system.damping @ predictor_v)
+        g, h, r, r_rate = coupling["g"][k], coupling["h"][k], coupling["r"][k], coupling["r_rate"][k]
+        for _ in range(MAX_ACTIVE_SET_ITERATIONS):
+            a_new = self._acceleration(free, np.flatnonzero(active), g, h, r, r_rate, predictor_x, predictor_v)
+            x_new = predictor_x + dt * dt / 4.0 * a_new
+            v_new = predictor_v + dt / 2.0 * a_new
+            state = list(system.linear_forces(coupling, k, x_new, v_new)[0] > 0)
+            if state == active:
+                return x_new, v_new, a_new, active
+            active = state
+        raise RuntimeError(f"{MODEL}: the tire contact states did not settle at t = {k * dt:.6g} s")
+
+    def _acceleration(self, free, tires, g, h, r, r_rate, predictor_x, predictor_v):
+        """The step's acceleration with the given tires in contact: A^-1 of the right-hand side less the tires'
+        forces at the predictor, corrected by Woodbury for their terms in the matrix."""
+        if not len(tires):
+            return free
+        dt, k, c = self.dt, self.stiffness[tires], self.damping[tires]
+        rows, rates = g[tires], h[tires]
+        forces = k * (rows @ predictor_x + r[tires]) + c * (rates @ predictor_x + rows @ predictor_v + r_rate[tires])
+        weights = ((dt / 2.0 * c + dt * dt / 4.0 * k)[:, None] * rows) + (dt * dt / 4.0 * c)[:, None] * rates
+        z = self.base_inverse @ rows.T
+        y = free - z @ forces
+        return y - z @ np.linalg.solve(np.eye(len(tires)) + weights @ z, weights @ y)
 
 
-def _outputs(system, coupling, k, x, v) -> tuple:
-    """(mid-span deflection, moment, tire forces, tire compressions) at step k, by mode acceleration."""
-    linear, compressions = system.linear_forces(coupling, k, x, v)
-    forces = np.maximum(linear, 0.0)
-    positions = coupling["x"][k]
-    loads = [(xi, f) for xi, f in zip(positions, forces) if 0 < xi < system.span]
-    if system.force_N and 0 < positions[0] < system.span:
-        loads.append((positions[0], system.force_N))
+def _outputs(system, coupling, steps, states) -> tuple:
+    """(mid-span deflection, moment, tire forces, tire compressions) at the given steps (forces and compressions
+    (sample, tire)), by mode acceleration: the exact static state under the tires' forces (and a moving force)
+    on the span plus the modal series of the dynamic remainder."""
+    x = np.array([state for state, _ in states])
+    v = np.array([velocity for _, velocity in states])
+    g, h = coupling["g"][steps], coupling["h"][steps]
+    compressions = np.einsum("stn,sn->st", g, x) + coupling["r"][steps]
+    rates = np.einsum("stn,sn->st", g, v) + np.einsum("stn,sn->st", h, x) + coupling["r_rate"][steps]
+    stiffness = np.array([tire.stiffness_N_m for tire in system.tires])
+    damping = np.array([tire.damping_N_s_m for tire in system.tires])
+    forces = np.where(compressions > 0, stiffness * compressions + damping * rates, 0.0).clip(min=0.0)
+    positions = coupling["x"][steps][:, :len(system.tires)]
+    loads = forces
+    if system.force_N:  # a verification force carries no tire (ModalCrossing._vehicle)
+        positions, loads = coupling["x"][steps][:, :1], np.full((len(steps), 1), system.force_N)
+    loads = np.where((positions > 0.0) & (positions < system.span), loads, 0.0)
     midspan = system.span / 2.0
-    static_deflection, static_moment = static_state(midspan, loads, system.span, system.bending_stiffness)
-    static_modes = sum((f * mode_shapes(xi, system.span, system.n) for xi, f in loads),
-                       np.zeros(system.n)) / system.modal_stiffness
-    dynamic = x[:system.n] - static_modes
-    deflection = static_deflection + mode_shapes(midspan, system.span, system.n) @ dynamic
+    span, n = system.span, system.n
+    static_deflection = point_load_deflection_m(midspan, positions, loads, span, system.bending_stiffness).sum(axis=1)
+    static_moment = point_load_moment_Nm(midspan, positions, loads, span).sum(axis=1)
+    static_modes = np.einsum("st,stn->sn", loads, mode_shapes(positions, span, n)) / system.modal_stiffness
+    dynamic = x[:, :n] - static_modes
+    deflection = static_deflection + dynamic @ mode_shapes(midspan, span, n)
     phi = system.params.bridge.distribution_coefficient
-    moment = phi * (static_moment + system.bending_stiffness *
-                    (mode_curvature_factors(midspan, system.span, system.n) @ dynamic))
+    moment = phi * (static_moment + system.bending_stiffness * (dynamic @ mode_curvature_factors(midspan, span, n)))
     return deflection, moment, forces, compressions
 
 
 def _response(system, coupling, states, per_output, settings) -> Response:
     from models.contact import contact_events
 
-    rows = [_outputs(system, coupling, j * per_output, x, v) for j, (x, v) in enumerate(states)]
-    times = np.arange(len(rows)) * settings.output_step_s
+    steps = np.arange(len(states)) * per_output
+    deflection, moment, tire_forces, tire_compressions = _outputs(system, coupling, steps, states)
+    times = np.arange(len(states)) * settings.output_step_s
     forces = {tire: np.zeros(len(times)) for tire in ("front", "rear")}
     compressions = {tire: np.full(len(times), -1.0) for tire in ("front", "rear")}  # no tire: an open gap
     for j, tire in enumerate(system.tires):
-        forces[tire.name] = np.array([row[2][j] for row in rows])
-        compressions[tire.name] = np.array([row[3][j] for row in rows])
-    deflection = np.array([row[0] for row in rows])
-    moment = np.array([row[1] for row in rows])
+        forces[tire.name] = tire_forces[:, j]
+        compressions[tire.name] = tire_compressions[:, j]
     contact = contact_events(system.params, times, forces, compressions)
     return Response(model=MODEL, height_m=system.crossing.obstacle.height_m if system.crossing.obstacle else 0.0,
                     time_s=times, midspan_deflection_m=deflection, midspan_moment_Nm=moment,
