@@ -39,6 +39,7 @@ class TireLaw:
         self.m, self.span_m = m, params.bridge.span_m
         self.stations = [float(x) for x in model.layout.stations_m]
         self.links = [m.body(body_name(j)).id for j in range(len(self.stations) - 1)]
+        self.roots = [int(m.body_rootid[link]) for link in self.links]
         self.carriage_q, self.carriage_v = model.carriage.qposadr[0], model.carriage.dofadr[0]
         self.start_m = crossing.rear_axle_start_m  # the carriage's slide is its travel from there
         self.obstacle = crossing.obstacle
@@ -55,28 +56,31 @@ class TireLaw:
         self.compressions_m = {name: 0.0 for name, *_ in self.tires}
         self.loaded = {name: None for name, *_ in self.tires}  # the link each tire pushed at the last call
 
-    def road(self, d, x_m: float) -> tuple[float, float, int | None, float, float]:
+    def road(self, d, x_m: float) -> tuple[float, float, float, int | None, float, float]:
         """(z of the deck at x [m], its material point's vertical velocity [m/s], the link's slope dz/dx, the link
         body under x (None off the span), and the point's x and z offsets from that link's mass centre [m])."""
         if not 0.0 < x_m < self.span_m:
             return 0.0, 0.0, 0.0, None, 0.0, 0.0
         j = min(bisect.bisect_right(self.stations, x_m) - 1, len(self.links) - 1)
-        body = self.links[j]
+        body, root = self.links[j], self.roots[j]
         u = x_m - self.stations[j + 1]            # along the link, in its frame (origin at its far hinge)
-        origin, rotation, centre = d.xpos[body], d.xmat[body], d.xipos[body]
-        px, pz = origin[0] + rotation[0] * u, origin[2] + rotation[6] * u
-        velocity = d.cvel[body]                   # [omega, v] at the subtree centre of the chain's root
-        reference = d.subtree_com[self.m.body_rootid[body]]
-        omega_x, omega_y = velocity[0], velocity[1]
-        vz = velocity[5] + omega_x * (origin[1] - reference[1]) - omega_y * (px - reference[0])
-        return pz, vz, rotation[6] / rotation[0], body, px - centre[0], pz - centre[2]
+        ox, oy, oz = d.xpos[body].tolist()
+        cos_pitch, sin_pitch = float(d.xmat[body, 0]), float(d.xmat[body, 6])
+        cx, _, cz = d.xipos[body].tolist()
+        px, pz = ox + cos_pitch * u, oz + sin_pitch * u
+        omega_x, omega_y, _, _, _, v_z = d.cvel[body].tolist()  # [omega, v] at the subtree centre of the root
+        rx, ry, _ = d.subtree_com[root].tolist()
+        vz = v_z + omega_x * (oy - ry) - omega_y * (px - rx)
+        return pz, vz, sin_pitch / cos_pitch, body, px - cx, pz - cz
 
     def __call__(self, m, d) -> None:
+        wrenches = d.xfrc_applied
         for name, link in self.loaded.items():
             if link is not None:
-                d.xfrc_applied[link] = 0.0
+                wrenches[link] = 0.0
                 self.loaded[name] = None
-        x_carriage, v_carriage = self.start_m + d.qpos[self.carriage_q], d.qvel[self.carriage_v]
+        qpos, qvel = d.qpos, d.qvel
+        x_carriage, v_carriage = self.start_m + float(qpos[self.carriage_q]), float(qvel[self.carriage_v])
         for name, offset, q, dof, k, c in self.tires:
             x = x_carriage + offset
             z_deck, v_deck, deck_slope, body, arm_x, arm_z = self.road(d, x)
@@ -84,14 +88,14 @@ class TireLaw:
                 force = self.point_force_N
             else:
                 r, slope = self.obstacle.height_slope(x) if self.obstacle is not None else (0.0, 0.0)
-                compression = z_deck + r - d.qpos[q]
-                force = k * compression + c * (v_deck + (deck_slope + slope) * v_carriage - d.qvel[dof])
+                compression = z_deck + r - float(qpos[q])
+                force = k * compression + c * (v_deck + (deck_slope + slope) * v_carriage - float(qvel[dof]))
                 force = force if compression > 0.0 and force > 0.0 else 0.0
                 self.compressions_m[name] = compression
                 d.qfrc_applied[dof] = force       # up on the wheel: its slide is vertical
             self.forces_N[name] = force
             if body is not None and force:
-                wrench = d.xfrc_applied[body]     # (-F e_z) at the point: force and its moment about the centre
+                wrench = wrenches[body]           # (-F e_z) at the point: force and its moment about the centre
                 wrench[2] -= force
                 wrench[4] += force * arm_x        # torque_y = arm_z F_x - arm_x F_z, F_z = -force
                 self.loaded[name] = body
