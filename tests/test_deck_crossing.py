@@ -26,8 +26,9 @@ def test_a_moving_force_on_a_rigid_deck_is_the_beams_crossing(decks):
     rigid = params.with_deck(dataclasses.replace(params.deck, joint="rigid"), "the test")
     crossing = Crossing(20.0, 0.0, 1.3, load=MovingForce(1e5))
     deck, girder = model_entry("modal_deck"), model_entry("modal")
-    slabs = deck.run(rigid, crossing, deck.settings(output_step_s=1e-3)).slabs
-    beam = girder.run(deck_as_beam(rigid), crossing, girder.settings())
+    beam_settings = girder.settings()
+    slabs = deck.run(rigid, crossing, deck.settings(output_step_s=1e-3, crossing_step_s=beam_settings.step_s)).slabs
+    beam = girder.run(deck_as_beam(rigid), crossing, beam_settings)  # the same Newmark step in both
     assert slabs.moment_Nm.sum(axis=1).max() == pytest.approx(beam.midspan_moment_Nm.max(), rel=1e-4)
     assert max(slabs.peak_deflections_m) == pytest.approx(beam.peak_midspan_deflection_m, rel=1e-5)
     assert min(slabs.peak_deflections_m) == pytest.approx(beam.peak_midspan_deflection_m, rel=1e-5)
@@ -62,8 +63,8 @@ def test_the_deck_crossing_refuses_what_it_does_not_carry(decks):
     crossing = Crossing(5.0, 0.5, 1.0, load=SprungMass(1e4, 4e6, 2e4))
     with pytest.raises(ValueError, match="the deck carries the vehicle or a MovingForce"):
         entry.run(decks["case 3"], crossing, entry.settings())
-    with pytest.raises(ValueError, match="output_step_s = 0.00075 s: expected a multiple of crossing_step_s"):
-        entry.run(decks["case 3"], Crossing(5.0, 0.5, 1.0), entry.settings(output_step_s=7.5e-4))
+    with pytest.raises(ValueError, match="output_step_s = 0.0006 s: expected a multiple of crossing_step_s"):
+        entry.run(decks["case 3"], Crossing(5.0, 0.5, 1.0), entry.settings(output_step_s=6e-4))
 
 
 def test_the_crossing_study_crosses_the_deck_where_the_file_has_one(girder):
