@@ -24,6 +24,7 @@ state under the current tire forces plus the modal series of the dynamic remaind
 so that the moment converges with the modes as the deflection does.
 """
 
+import functools
 import math
 from dataclasses import asdict, dataclass
 
@@ -86,16 +87,23 @@ class NewmarkCrossing:
                 F -= g * (tire.stiffness_N_m * coupling["r"][k, j] + tire.damping_N_s_m * coupling["r_rate"][k, j])
         return K, C, F
 
-    def compressions(self, coupling: dict, k: int, state, velocity) -> tuple[np.ndarray, np.ndarray]:
-        """(d, d') of every tire at step k."""
+    @functools.cached_property
+    def tire_laws(self) -> tuple[np.ndarray, np.ndarray]:
+        """(k [N/m], c [N s/m]) of each tire."""
+        return (np.array([tire.stiffness_N_m for tire in self.tires]),
+                np.array([tire.damping_N_s_m for tire in self.tires]))
+
+    def compressions(self, coupling: dict, k, state, velocity) -> tuple[np.ndarray, np.ndarray]:
+        """(d, d') of every tire at step k (an index: state (coordinate,); or an array of steps: state (step,
+        coordinate), d (step, tire))."""
         g, h = coupling["g"][k], coupling["h"][k]
-        return g @ state + coupling["r"][k], g @ velocity + h @ state + coupling["r_rate"][k]
+        return (_rows_dot(g, state) + coupling["r"][k],
+                _rows_dot(g, velocity) + _rows_dot(h, state) + coupling["r_rate"][k])
 
     def linear_forces(self, coupling, k, state, velocity) -> np.ndarray:
-        """The tires' linear-law forces k d + c d' (meaningful where d > 0)."""
+        """The tires' linear-law forces k d + c d' (meaningful where d > 0), and d; k as in compressions."""
         d, rate = self.compressions(coupling, k, state, velocity)
-        stiffness = np.array([tire.stiffness_N_m for tire in self.tires])
-        damping = np.array([tire.damping_N_s_m for tire in self.tires])
+        stiffness, damping = self.tire_laws
         return np.where(d > 0, stiffness * d + damping * rate, -1.0), d
 
     def static_start(self, coupling) -> np.ndarray:
@@ -124,6 +132,11 @@ class NewmarkCrossing:
             if k % per_output == 0:
                 states.append((x, v))
         return coupling, states, per_output
+
+
+def _rows_dot(rows: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """rows . vector: (tire, n) . (n,), or per step (step, tire, n) . (step, n) -> (step, tire)."""
+    return (rows @ vector[..., None])[..., 0]
 
 
 class ModalCrossing(NewmarkCrossing):
@@ -209,8 +222,7 @@ class NewmarkStepper:
         self.system, self.coupling, self.dt = system, coupling, step_s
         dt = step_s
         self.base_inverse = np.linalg.inv(system.mass + dt / 2.0 * system.damping + dt * dt / 4.0 * system.stiffness)
-        self.stiffness = np.array([tire.stiffness_N_m for tire in system.tires])
-        self.damping = np.array([tire.damping_N_s_m for tire in system.tires])
+        self.stiffness, self.damping = system.tire_laws
 
     def step(self, k: int, x, v, a, active):
         """(x, v, a, contact states) at step k from step k - 1, iterating the tires' contact states until they
@@ -252,13 +264,8 @@ def _outputs(system, coupling, steps, states) -> tuple:
     (sample, tire)), by mode acceleration: the exact static state under the tires' forces (and a moving force)
     on the span plus the modal series of the dynamic remainder."""
     x = np.array([state for state, _ in states])
-    v = np.array([velocity for _, velocity in states])
-    g, h = coupling["g"][steps], coupling["h"][steps]
-    compressions = np.einsum("stn,sn->st", g, x) + coupling["r"][steps]
-    rates = np.einsum("stn,sn->st", g, v) + np.einsum("stn,sn->st", h, x) + coupling["r_rate"][steps]
-    stiffness = np.array([tire.stiffness_N_m for tire in system.tires])
-    damping = np.array([tire.damping_N_s_m for tire in system.tires])
-    forces = np.where(compressions > 0, stiffness * compressions + damping * rates, 0.0).clip(min=0.0)
+    linear, compressions = system.linear_forces(coupling, steps, x, np.array([velocity for _, velocity in states]))
+    forces = np.maximum(linear, 0.0)
     positions = coupling["x"][steps][:, :len(system.tires)]
     loads = forces
     if system.force_N:  # a verification force carries no tire (ModalCrossing._vehicle)

@@ -113,11 +113,13 @@ class DeckCrossing(NewmarkCrossing):
         return {"x": x, "shapes": shapes, "g": g, "h": h, "r": self.crossing.profile_at(x),
                 "r_rate": self.crossing.profile_slope_at(x) * self.crossing.speed_m_s}
 
-    def tire_outputs(self, coupling, k: int, state, velocity):
-        """(the paths' forces [N], the tires' compressions [m]) at step k."""
+    def tire_outputs(self, coupling, steps, states):
+        """(the paths' forces [N], the tires' compressions [m]), (sample, path) and (sample, tire), at the steps of
+        the states [(x, v), ...]."""
         if not self.tires:
-            return np.array([self.force_N]), np.zeros(0)
-        linear, compressions = self.linear_forces(coupling, k, state, velocity)
+            return np.full((len(steps), 1), self.force_N), np.zeros((len(steps), 0))
+        linear, compressions = self.linear_forces(coupling, steps, np.array([x for x, _ in states]),
+                                                  np.array([v for _, v in states]))
         return np.maximum(linear, 0.0), compressions
 
     def slab_outputs(self, coupling, steps, states, forces) -> tuple[np.ndarray, np.ndarray]:
@@ -150,12 +152,11 @@ def simulate_deck_crossing(params, crossing: Crossing, settings: DeckSettings = 
     coupling, states, per_output = system.integrate(crossing.duration_s, settings.crossing_step_s,
                                                     settings.output_step_s)
     steps = np.arange(len(states)) * per_output
-    tires = [system.tire_outputs(coupling, k, x, v) for k, (x, v) in zip(steps, states)]
-    forces_N = np.array([f for f, _ in tires])
+    forces_N, tire_compressions = system.tire_outputs(coupling, steps, states)
     deflections, moments = system.slab_outputs(coupling, steps, states, forces_N)
     times = steps * settings.crossing_step_s
     if system.tires:
-        wheel_forces, wheel_compressions = forces_N.T, np.array([c for _, c in tires]).T
+        wheel_forces, wheel_compressions = forces_N.T, tire_compressions.T
     else:  # a moving force: no tire (an open gap, as the girder's crossing)
         wheel_forces, wheel_compressions = np.zeros((len(DECK_WHEELS), len(times))), -np.ones((len(DECK_WHEELS), len(times)))
     slabs = SlabHistories.of(deflections, moments, wheel_forces)
