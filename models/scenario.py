@@ -156,10 +156,15 @@ class Crossing:
     def profile_slope_at(self, x_m):
         return np.zeros_like(np.asarray(x_m, float)) if self.obstacle is None else self.obstacle.slope_at(x_m)
 
+    def axle_x_m(self, time_s: float, offset_m: float = 0.0) -> float:
+        """x [m] of the axle `offset_m` ahead of the rear at t [s], a plain float: for a caller at every time step
+        (rear_axle_x_m is the arrays' form)."""
+        return self.rear_axle_start_m + self.speed_m_s * time_s + offset_m
+
     def road_at(self, time_s: float, offset_m: float) -> tuple[float, float, float]:
         """(x [m], r(x) [m], r'(x) [-]) under the axle `offset_m` ahead of the rear at t [s], as plain floats: for
         a caller at every time step (profile_at and profile_slope_at are the arrays' form)."""
-        x = self.rear_axle_start_m + self.speed_m_s * time_s + offset_m
+        x = self.axle_x_m(time_s, offset_m)
         height, slope = (0.0, 0.0) if self.obstacle is None else self.obstacle.height_slope(x)
         return x, height, slope
 

@@ -70,8 +70,7 @@ class _FollowerPath:
         self.moving = True
 
     def x_m(self, t: float) -> float:
-        c = self.crossing
-        return min(max(c.rear_axle_start_m + c.speed_m_s * t + self.offset_m, self.low), self.high)
+        return min(max(self.crossing.axle_x_m(t, self.offset_m), self.low), self.high)
 
     def __call__(self, mbs, t, item, offset):
         return self.x_m(t if self.moving else 0.0) - self.reference_x_m

@@ -41,8 +41,8 @@ def _moving(crossing: Crossing, offset_m: float):
     axle's offset at the crossing's speed."""
     def path(t: float, released: bool) -> tuple[float, float]:
         if not released:
-            return float(crossing.rear_axle_x_m(0.0)) + offset_m, 0.0
-        return float(crossing.rear_axle_x_m(t)) + offset_m, crossing.speed_m_s
+            return crossing.axle_x_m(0.0, offset_m), 0.0
+        return crossing.axle_x_m(t, offset_m), crossing.speed_m_s
     return path
 
 

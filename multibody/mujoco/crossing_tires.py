@@ -36,7 +36,7 @@ class TireLaw:
     def __init__(self, model):
         m = model.model
         crossing, params = model.crossing, model.params
-        self.m, self.span_m = m, params.bridge.span_m
+        self.span_m = params.bridge.span_m
         self.stations = [float(x) for x in model.layout.stations_m]
         self.links = [m.body(body_name(j)).id for j in range(len(self.stations) - 1)]
         self.roots = [int(m.body_rootid[link]) for link in self.links]

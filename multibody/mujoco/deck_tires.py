@@ -138,8 +138,7 @@ class CrossingDeckTires(DeckTires):
         self.jacobian = np.zeros((3, model.nv))
 
     def positions_m(self) -> list[float]:
-        x_rear = float(self.crossing.rear_axle_x_m(self.data.time))
-        return [x_rear + offset for offset in self.offsets_x_m]
+        return [self.crossing.axle_x_m(self.data.time, offset) for offset in self.offsets_x_m]
 
     def deck_points(self):
         m, d, points = self.model, self.data, []
