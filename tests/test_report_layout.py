@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from compare.report.frame import PAGE_SIZE_IN, rendered_pages, text_block
-from compare.report.layout import FOOTER_BAND, axes_grid, layout_problems, table
+from compare.report.layout import FOOTER_BAND, axes_grid, grid_table, layout_problems, table, table_cells
 
 META = {"meta": {"case": "a case", "git_commit": "0" * 12, "date": "today", "quick": False}}
 
@@ -59,12 +59,9 @@ def test_each_fault_is_found(fault, expected):
             axes.plot([0, 1], [k, k], label=f"series number {k}")
         axes.legend(loc="center")
     elif fault == "squeezed table":
-        axes = figure.add_axes([0.1, 0.5, 0.2, 0.1])
+        axes = figure.add_axes([0.1, 0.5, 0.1, 0.1])
         axes.set_axis_off()
-        squeezed = axes.table(cellText=[["a text far too long for the cell it is in"]], colLabels=["header"],
-                              bbox=[0, 0, 1, 1])
-        squeezed.auto_set_font_size(False)
-        squeezed.set_fontsize(10)
+        grid_table(axes, ["header"], [["a text far too long for the cell it is in"]], [1.0], ["left"])
     else:
         figure.text(0.5, FOOTER_BAND / 3, "low text")
     problems = layout_problems(figure)
@@ -83,7 +80,7 @@ def test_a_table_too_wide_cuts_only_the_columns_it_may_with_dots():
 
     figure = _page(draw)
     assert layout_problems(figure) == []
-    texts = [cell.get_text().get_text() for axes in figure.axes for t in axes.tables for cell in t.get_celld().values()]
+    texts = [text.get_text() for axes in figure.axes for text, _width in table_cells(axes)]
     plt.close(figure)
     assert "vehicle.front_suspension_stiffness_N_m" in texts and "2.47e+06" in texts
     cut = [t for t in texts if t.startswith("a source text")]

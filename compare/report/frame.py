@@ -5,6 +5,7 @@ verdict page (page 1), the cover with the provenance, text blocks of at least 8 
 and one colour and line style per model.
 """
 
+import io
 import logging
 import os
 import textwrap
@@ -13,12 +14,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+from matplotlib.backends.backend_pdf import FigureCanvasPdf, PdfFile, PdfPages, RendererPdf  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_problems, table  # noqa: E402
 
 PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
+PAGE_DPI = 72                 # a PDF page's own unit: a pixel of the page's layout is a point of the file
 TEXT_PT = 8                   # no text below 8 pt
 MODEL_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:gray",
                  "tab:olive", "tab:cyan", "tab:pink")
@@ -36,17 +38,15 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     report set); closing it then may fail too, and that failure must not replace the interrupt.
     """
     pdf = PdfPages(path)
-    standard_fonts = _ascii_only(data)
     fonts = logging.getLogger("matplotlib.font_manager")
     level = fonts.level
     fonts.setLevel(logging.ERROR)  # the standard fonts' weight is 'Medium', which findfont warns about
     try:
-        for figure in rendered_pages(data, histories, pages):
-            with matplotlib.rc_context({"pdf.use14corefonts": standard_fonts}):
+        # the fonts the file is set in govern the pages' layout too (text is measured in them: PageCanvas)
+        with matplotlib.rc_context({"pdf.use14corefonts": _ascii_only(data)}):
+            for figure in rendered_pages(data, histories, pages):
                 pdf.savefig(figure)
-            plt.close(figure)
     except BaseException:
-        plt.close("all")
         try:
             pdf.close()
         except Exception:  # a half-written page: the staging folder is thrown away anyway
@@ -55,6 +55,30 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     finally:
         fonts.setLevel(level)
     pdf.close()
+
+
+class PageCanvas(FigureCanvasPdf):
+    """A report page's canvas: its renderer, for the layout (tight boxes, wrapping, table columns, the layout
+    check) before the page is written, is a PDF renderer of the page's size, so text is measured in the fonts
+    the PDF sets it in (with the standard fonts, their metrics: no glyph is rasterised to be measured)."""
+
+    def __init__(self, figure):
+        super().__init__(figure)
+        self._renderer = None
+
+    def get_renderer(self):
+        if self._renderer is None:
+            width_in, height_in = self.figure.get_size_inches()
+            self._renderer = RendererPdf(PdfFile(io.BytesIO()), PAGE_DPI, height_in, width_in)
+        return self._renderer
+
+
+def page_figure() -> Figure:
+    """An empty A4 landscape report page at PAGE_DPI on its PageCanvas (not registered with pyplot: nothing
+    to close)."""
+    figure = Figure(figsize=PAGE_SIZE_IN, dpi=PAGE_DPI)
+    PageCanvas(figure)
+    return figure
 
 
 def rendered_pages(data: dict, histories: dict, pages):
@@ -66,7 +90,7 @@ def rendered_pages(data: dict, histories: dict, pages):
     page or in the footer band, or a legend over most of its axes is an error."""
     check = os.environ.get(LAYOUT_CHECK_VARIABLE) == "1"
     for number, (title, draw) in enumerate(pages, start=1):
-        figure = plt.figure(figsize=PAGE_SIZE_IN)
+        figure = page_figure()
         figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
         draw(figure, data, histories)
         fit_axes(figure)
@@ -74,7 +98,6 @@ def rendered_pages(data: dict, histories: dict, pages):
         if check:
             problems = layout_problems(figure)
             if problems:
-                plt.close(figure)
                 raise AssertionError(f"page {number} ({title}): " + "; ".join(problems))
         yield figure
 

@@ -57,11 +57,10 @@ def layout_problems(figure) -> list[str]:
         for second, other in zip(axes[i + 1:], boxes[i + 1:]):
             if _overlap(one, other) > TOLERANCE_PX ** 2:
                 problems.append(f"axes '{label}' and '{_name(second)}' overlap")
-        for drawn in first.tables:
-            for cell in drawn.get_celld().values():
-                if cell.get_text().get_window_extent(renderer).width > cell.get_window_extent(renderer).width + TOLERANCE_PX:
-                    problems.append(f"text '{cell.get_text().get_text()[:30]}' overflows its table cell")
-                    break
+        for text, cell_width in table_cells(first):
+            if text.get_window_extent(renderer).width > cell_width * first.bbox.width + TOLERANCE_PX:
+                problems.append(f"text '{text.get_text()[:30]}' overflows its table cell")
+                break
         legend = first.get_legend()
         if legend is not None and legend.get_visible():
             share = _overlap(legend.get_window_extent(renderer), first.bbox) / max(first.bbox.width * first.bbox.height, 1)
@@ -130,21 +129,49 @@ def table(figure, columns, rows, top: float, left: float = 0.02, right: float = 
         axes.set_label("table")
         header, cells, widths = fitted_columns(figure, list(columns), [[str(c) for c in row] for row in chunk], width,
                                                cuttable)
-        drawn = axes.table(cellText=cells, colLabels=header, colWidths=[w / width for w in widths],
-                           loc="upper left", bbox=[0, 0, 1, 1])
-        drawn.auto_set_font_size(False)
-        drawn.set_fontsize(TABLE_PT)
-        for (row, column), cell in drawn.get_celld().items():
-            cell.set_linewidth(0.3)
-            cell.set_text_props(ha=align[column] if row else "center", weight="bold" if row == 0 else "normal")
-            cell.PAD = CELL_PAD
-            if row == 0:
-                cell.set_facecolor("0.92")
+        grid_table(axes, header, cells, [w / width for w in widths], align)
         bottom = min(bottom, top - height)
     return bottom - 0.015
 
 
-CELL_PAD = 0.02  # a cell's text inset, as a fraction of the cell's width (matplotlib's Cell.PAD)
+CELL_PAD = 0.02  # a cell's text inset, as a fraction of the cell's width
+LINE_WIDTH_PT = 0.3
+
+
+def grid_table(axes, header, cells, column_widths, align) -> None:
+    """A table filling `axes`: the header row (bold, centred, on grey) over one row per item, hairlines around
+    every cell; column_widths as fractions of the axes' width, align per column 'left' or 'right'. Each cell is
+    one text and the grid one line collection (no patch per cell); the cells are kept for the layout check
+    (table_cells)."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Rectangle
+
+    rows = [list(header)] + [list(row) for row in cells]
+    row_height = 1.0 / len(rows)
+    edges = [0.0]
+    for width in column_widths:
+        edges.append(edges[-1] + width)
+    axes.add_patch(Rectangle((0, 1 - row_height), 1, row_height, transform=axes.transAxes, facecolor="0.92",
+                             edgecolor="none"))
+    lines = [[(0, k * row_height), (1, k * row_height)] for k in range(len(rows) + 1)]
+    lines += [[(edge, 0), (edge, 1)] for edge in edges]
+    axes.add_collection(LineCollection(lines, transform=axes.transAxes, colors="black", linewidths=LINE_WIDTH_PT))
+    kept = []
+    for r, row in enumerate(rows):
+        middle = 1 - (r + 0.5) * row_height
+        for j, content in enumerate(row):
+            left, width = edges[j], column_widths[j]
+            ha = align[j] if r else "center"
+            x = {"left": left + CELL_PAD * width, "right": left + (1 - CELL_PAD) * width, "center": left + width / 2}[ha]
+            text = axes.text(x, middle, content, transform=axes.transAxes, ha=ha, va="center", fontsize=TABLE_PT,
+                             weight="bold" if r == 0 else "normal", clip_on=False)
+            kept.append((text, width))
+    axes._bump_table_cells = kept
+
+
+def table_cells(axes) -> list:
+    """[(text, its cell's width as a fraction of the axes' width)] of a grid_table drawn in `axes`."""
+    return getattr(axes, "_bump_table_cells", [])
 
 
 def fitted_columns(figure, header, cells, width: float, cuttable=None):
