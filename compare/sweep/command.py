@@ -67,7 +67,7 @@ class ProgressBar:
 
 
 SCHEDULER_TIMEOUT_S = 5
-POLL_S = 2.0             # how often a waiting sweep checks that its cluster still has workers
+POLL_S = 2.0             # how often a waiting sweep checks that its cluster still has workers (at most)
 
 SECONDS_PER_RESULT = 0.14  # the shipped sweep: 3100 results in 7.4 min on 2 workers
 
@@ -137,9 +137,10 @@ def _compute(client, todo, cache, bar, workers_lost_s: float = 30.0) -> None:
     futures = client.map(run_batch, groups, pure=False)
     group_of = {future.key: group for future, group in zip(futures, groups)}
     pending, lost_since = set(futures), None
+    poll_s = min(POLL_S, workers_lost_s / 2)  # the stated time kept to within half of itself
     while pending:
         try:
-            done, pending = wait(pending, timeout=POLL_S, return_when="FIRST_COMPLETED")
+            done, pending = wait(pending, timeout=poll_s, return_when="FIRST_COMPLETED")
         except DaskTimeout:
             done = set()
         for future in done:
