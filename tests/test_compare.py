@@ -168,6 +168,9 @@ def test_no_design_moment_means_no_limit_height(quick_report):
 
 
 def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch):
+    """MuJoCo fails at every run; Exudyn's results still come out, its limit search among them: with a design
+    moment no engine reaches below --max-height, 'not reached up to h' is a result too (said on page 1, no
+    recommendation). A reached limit beside a failed engine: tests/test_report_io.py (one engine given)."""
     real = study_module.model_runner
 
     def broken(params, height_m, settings):
@@ -180,14 +183,21 @@ def test_failing_engine_is_reported_and_the_rest_comes_out(tmp_path, monkeypatch
         return runner
 
     monkeypatch.setattr(study_module, "model_runner", failing)
-    code = run_module.main(["--quick", "--heights", "0.2", "--design-moment", "1.2e6", "--out", str(tmp_path)])
+    code = run_module.main(["--quick", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
+                            "--out", str(tmp_path)])
     assert code == 1
     data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
     assert any(f["engine"] == "mujoco" and "t = 0.123 s" in f["error"] for f in data["failures"])
     assert any(row["engine"] == "exudyn" for row in data["errors"])
     assert any(flag["kind"] == "engine failed" and flag["model"] == "mujoco" for flag in data["flags"])
-    assert data["limit"]["limits"]["mujoco"] is None and data["limit"]["limits"]["exudyn"]["status"] == "reached"
-    assert pdf_page_count(tmp_path / "bump_audit" / "bump_audit.pdf") == len(VALIDATION_PAGES)
+    limits = data["limit"]["limits"]
+    assert limits["mujoco"] is None
+    assert limits["exudyn"]["status"] == "not reached" and limits["exudyn"]["searched_up_to_m"] == pytest.approx(0.3)
+    assert data["limit"]["recommended"] is None
+    pages = pdf_text_pages(tmp_path / "bump_audit" / "bump_audit.pdf")
+    assert len(pages) == len(VALIDATION_PAGES)
+    assert "No engine reaches M_s = 1000000000.0 kN m up to h = 0.3 m" in pages[0]
+    assert "exudyn not reached up to h = 0.3 m" in pages[0]
 
 
 def test_bad_options_exit_with_a_message():

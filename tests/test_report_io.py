@@ -81,21 +81,6 @@ def test_file_modes_follow_the_umask(user_report):
         assert path.stat().st_mode & 0o777 == 0o666 & ~UMASK, path
 
 
-def test_a_limit_that_is_not_reached_is_a_result(tmp_path):
-    from compare.run import main
-
-    done = run_in_process(main, "--quick", "--model", "mujoco", "--heights", "0.1", "--design-moment", "1e12", "--max-height", "0.3",
-                          "--out", str(tmp_path))
-    assert done.returncode == 0, done.stderr
-    data = json.loads((tmp_path / "bump_audit" / "bump_audit.json").read_text())
-    for model, found in data["limit"]["limits"].items():
-        assert found["status"] == "not reached" and found["searched_up_to_m"] == pytest.approx(0.3), model
-    assert data["limit"]["recommended"] is None
-    page = squeeze(pdf_pages(tmp_path / "bump_audit" / "bump_audit.pdf")[0])
-    assert "No engine reaches M_s = 1000000000.0 kN m up to h = 0.3 m" in page
-    assert "mujoco not reached up to h = 0.3 m" in page
-
-
 def write(tmp_path, name, text):
     path = tmp_path / name
     path.write_text(text)
