@@ -191,19 +191,21 @@ def test_console_scripts_give_their_own_name():
     assert done.returncode == 0 and done.stdout.startswith("bump-limit (bump-audit "), done.stdout
 
 
-@pytest.mark.parametrize("positions_m, code, said", [((9.0, 10.0), 0, "4 computed, 0 from the cache, 0 failed"),
-                                                      ((17.0, 18.0), 1, "every one of the 4 case x model results failed")])
-def test_the_sweep_command_runs_its_cases_on_its_workers(tmp_path, positions_m, code, said):
+@pytest.mark.parametrize("positions_m, code, said, own_process", [
+    ((9.0, 10.0), 0, "4 computed, 0 from the cache, 0 failed", True),
+    ((17.0, 18.0), 1, "every one of the 4 case x model results failed", False)])
+def test_the_sweep_command_runs_its_cases_on_its_workers(tmp_path, positions_m, code, said, own_process):
     """The command itself, its cases (a reading and an engine) on a dask worker process: every case computed
-    (exit 0), or, with the front
-    axle off the span in every case (rear axle at 17 m of 20 m), exit 1 saying so, each failure the axle's."""
+    (exit 0; the command as its own process), or, with the front axle off the span in every case (rear axle at
+    17 m of 20 m), exit 1 saying so, each failure the axle's (its main in this process)."""
     spec = tmp_path / "spec.toml"
     spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
                     'engine_cases = 2\nheights_m = [0.2]\n'
                     '[sampling]\nplan = "grid"\n[vary]\n"test.rear_axle_position_m" = { choice = '
                     f"[{positions_m[0]}, {positions_m[1]}] }}\n")
-    done = subprocess.run([sys.executable, "-m", "compare.sweep", "--spec", str(spec), "--workers", "1", "--out",
-                           str(tmp_path)], capture_output=True, text=True, timeout=120)
+    args = ["--spec", str(spec), "--workers", "1", "--out", str(tmp_path)]
+    done = (subprocess.run([sys.executable, "-m", "compare.sweep", *args], capture_output=True, text=True, timeout=120)
+            if own_process else run(*args, module="compare.sweep"))
     assert done.returncode == code and said in done.stderr, done.stderr[-2000:]
     failures = json.loads((tmp_path / "bump_audit_sweep" / "sweep.json").read_text())["failures"]
     assert all("axle" in failure["error"] for failure in failures) and len(failures) == 4 * code, failures
