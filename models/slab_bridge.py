@@ -100,16 +100,12 @@ def influence_matrix(slab_count: int, gamma: float) -> np.ndarray:
     hinges = slab_count - 1
     system = (np.diag(np.full(hinges, -2.0 * (1.0 + gamma)))
               + np.diag(np.full(hinges - 1, 1.0 - gamma), 1) + np.diag(np.full(hinges - 1, 1.0 - gamma), -1))
-    eta = np.empty((slab_count, slab_count))
-    for loaded in range(slab_count):
-        load = np.zeros(hinges)
-        if loaded < hinges:
-            load[loaded] -= 1.0
-        if loaded >= 1:
-            load[loaded - 1] += 1.0
-        hinge_forces = np.concatenate([[0.0], np.linalg.solve(system, load), [0.0]])
-        eta[loaded] = np.eye(slab_count)[loaded] + hinge_forces[:-1] - hinge_forces[1:]
-    return eta
+    loads = np.zeros((hinges, slab_count))  # column `loaded`: -1 at the hinge right of it, +1 at the one left
+    loads[np.arange(hinges), np.arange(hinges)] = -1.0
+    loads[np.arange(hinges), np.arange(1, slab_count)] = 1.0
+    hinge_forces = np.zeros((slab_count + 1, slab_count))  # the deck's free edges carry none
+    hinge_forces[1:-1] = np.linalg.solve(system, loads)
+    return np.eye(slab_count) + (hinge_forces[:-1] - hinge_forces[1:]).T
 
 
 @dataclass(frozen=True)
