@@ -13,12 +13,25 @@ is the result "not reached up to h = X m" and no model is run beyond X.
 import math
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
 from .errors import ParameterError
 
 PITCH_LINEARITY = 0.01  # sin(theta) / theta >= 1 - 1 %
-SMALL_PITCH_RAD = brentq(lambda theta: math.sin(theta) / theta - (1.0 - PITCH_LINEARITY), 1e-3, 1.0)  # 0.2452 rad
+
+
+def pitch_where_sine_departs(linearity: float) -> float:
+    """theta [rad] with sin(theta) / theta = 1 - linearity (0 < linearity < 1 - sin(1)), by Newton's method from
+    the series' root sqrt(6 linearity); sin(theta) / theta falls monotonically on (0, pi)."""
+    theta = math.sqrt(6.0 * linearity)
+    for _ in range(50):
+        value = math.sin(theta) / theta - (1.0 - linearity)
+        step = value / ((theta * math.cos(theta) - math.sin(theta)) / theta**2)
+        theta -= step
+        if abs(step) <= 1e-15 * theta:
+            return theta
+    raise ArithmeticError(f"no pitch found where sin(theta) / theta = 1 - {linearity}")
+
+
+SMALL_PITCH_RAD = pitch_where_sine_departs(PITCH_LINEARITY)  # 0.2452 rad
 
 
 @dataclass(frozen=True)

@@ -8,13 +8,7 @@ frame redraws only the moving parts over them (blitting: matplotlib's animation 
 every frame twice in full, 0.2 s a frame).
 """
 
-import matplotlib
-
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from PIL import Image  # noqa: E402
+import numpy as np
 
 FRAME_STEP_S = 0.01
 VERTICAL_SCALE = 5.0   # deck and vehicle alike, so that the tires' drawn lengths stay true to scale x 5
@@ -44,6 +38,12 @@ def write_animation(path, response, params, frame_step_s: float = FRAME_STEP_S) 
         raise ValueError(f"{response.model}: --animate needs the vehicle's motion (span outputs of an engine)")
     frames = frame_times_s(response, frame_step_s)
     rear, front = params.rear_axle_x_m, params.front_axle_x_m
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
     figure, axes = plt.subplots(figsize=(9, 3.6), dpi=80)
     deck, = axes.plot([], [], color="0.3", lw=3, animated=True)
     parts = {name: axes.plot([], [], color=colour, lw=lw, animated=True)[0] for name, colour, lw in (

@@ -5,22 +5,13 @@ verdict page (page 1), the cover with the provenance, text blocks of at least 8 
 and one colour and line style per model.
 """
 
-import io
 import logging
 import os
 import textwrap
 
-import matplotlib
+from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_problems, table
 
-matplotlib.use("Agg")
-
-from matplotlib.backends.backend_pdf import FigureCanvasPdf, PdfFile, PdfPages, RendererPdf  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-
-from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_problems, table  # noqa: E402
-
-PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape
-PAGE_DPI = 72                 # a PDF page's own unit: a pixel of the page's layout is a point of the file
+PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape (the pages' figures: compare/report/canvas.py)
 TEXT_PT = 8                   # no text below 8 pt
 MODEL_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:gray",
                  "tab:olive", "tab:cyan", "tab:pink")
@@ -37,6 +28,9 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     An interrupt while a page is written leaves a broken file in the staging folder (discarded by the
     report set); closing it then may fail too, and that failure must not replace the interrupt.
     """
+    import matplotlib
+    from matplotlib.backends.backend_pdf import PdfPages
+
     pdf = PdfPages(path)
     fonts = logging.getLogger("matplotlib.font_manager")
     level = fonts.level
@@ -57,30 +51,6 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     pdf.close()
 
 
-class PageCanvas(FigureCanvasPdf):
-    """A report page's canvas: its renderer, for the layout (tight boxes, wrapping, table columns, the layout
-    check) before the page is written, is a PDF renderer of the page's size, so text is measured in the fonts
-    the PDF sets it in (with the standard fonts, their metrics: no glyph is rasterised to be measured)."""
-
-    def __init__(self, figure):
-        super().__init__(figure)
-        self._renderer = None
-
-    def get_renderer(self):
-        if self._renderer is None:
-            width_in, height_in = self.figure.get_size_inches()
-            self._renderer = RendererPdf(PdfFile(io.BytesIO()), PAGE_DPI, height_in, width_in)
-        return self._renderer
-
-
-def page_figure() -> Figure:
-    """An empty A4 landscape report page at PAGE_DPI on its PageCanvas (not registered with pyplot: nothing
-    to close)."""
-    figure = Figure(figsize=PAGE_SIZE_IN, dpi=PAGE_DPI)
-    PageCanvas(figure)
-    return figure
-
-
 def rendered_pages(data: dict, histories: dict, pages):
     """Each page as a drawn figure (the caller closes it): the one page frame of every study.
 
@@ -88,6 +58,8 @@ def rendered_pages(data: dict, histories: dict, pages):
     axes_grid are fitted between its text and the footer (fit_axes). With BUMP_AUDIT_CHECK_LAYOUT=1 (the
     tests) every page is checked (compare/report/layout.py) and a page with overlapping axes, text off the
     page or in the footer band, or a legend over most of its axes is an error."""
+    from compare.report.canvas import page_figure
+
     check = os.environ.get(LAYOUT_CHECK_VARIABLE) == "1"
     for number, (title, draw) in enumerate(pages, start=1):
         figure = page_figure()
