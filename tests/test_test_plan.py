@@ -16,6 +16,10 @@ from multibody.exudyn.checks import beam_free_decay as exudyn_free_decay
 from multibody.mujoco import MujocoSettings
 from multibody.mujoco.checks import beam_free_decay as mujoco_free_decay
 
+# one test worker runs the module (its engine drops shared through conftest.engine_drop), and as a group it starts
+# among the first (xdist schedules the groups first): its study run, ~8 s, had been the two-worker run's tail
+pytestmark = pytest.mark.xdist_group(__name__)
+
 FREQUENCY = 5e-3   # the bounds: 0.5 % in frequency,
 DAMPING = 5e-2     # 5 % in damping ratio
 FS = 200.0
