@@ -219,7 +219,7 @@ def test_every_command_ends_on_a_signal_with_130(module, args):
     process = subprocess.Popen([sys.executable, "-m", module, "--height", "0.2", *args] if module != "compare.limit"
                                else [sys.executable, "-m", module, "--design-moment", "1.2e6"],
                                stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
-    time.sleep(3.0)  # past the imports: inside the solve or the limit search
+    time.sleep(1.5)  # past the imports (0.5-0.6 s, --help): inside the solve or the limit search
     process.send_signal(signal.SIGINT)
     assert process.wait(timeout=30) == 130 and "interrupted" in process.stderr.read()
 
