@@ -133,9 +133,11 @@ except KeyboardInterrupt:
 @pytest.mark.parametrize("engine", ["exudyn", "mujoco"])
 def test_a_signal_inside_the_engines_solver_is_an_interrupt_not_an_engine_failure(engine):
     """SIGTERM while the engine integrates a 60 s drop: a KeyboardInterrupt within SIGNAL_EXIT_S of the signal,
-    never an EngineError (Exudyn used to report 'SolveSystem returned a result with an exception set')."""
+    never an EngineError (Exudyn used to report 'SolveSystem returned a result with an exception set'); the
+    engine's own messages (Exudyn's "DYNAMIC SOLVER FAILED" banner) on stderr, stdout only what the script printed."""
     delay_s = 1.5
     done = subprocess.run([sys.executable, "-c", SOLVER_INTERRUPT, engine, str(delay_s)], capture_output=True,
                           text=True, timeout=60)
     assert done.returncode == 130, done.stderr[-2000:]
-    assert float(done.stdout.split()[-1]) < delay_s + SIGNAL_EXIT_S
+    printed = done.stdout.split()
+    assert len(printed) == 1 and float(printed[0]) < delay_s + SIGNAL_EXIT_S, done.stdout

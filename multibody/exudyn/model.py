@@ -7,8 +7,10 @@ beam is excluded, gravity acts on the vehicle only (as the paper's FEM output).
     response = simulate_drop(params, height_m=0.25, settings=ExudynSettings())
 """
 
+import contextlib
 import dataclasses
 import math
+import sys
 from dataclasses import asdict, dataclass
 
 import exudyn as exu
@@ -332,9 +334,16 @@ STATIC_HINT = ("the static state on the obstacle: check the girder's E I and mas
                "stiffnesses and the element count")
 
 
+def _messages_to_stderr():
+    """Exudyn's own console messages (exudyn.Print: its "SOLVER FAILED" banner on a failed or interrupted solve,
+    its warnings) go to stderr: a command's stdout carries only its answer (compare.run: the verdict)."""
+    return contextlib.redirect_stdout(sys.stderr)
+
+
 def _solve_static(mbs, simulation) -> None:
     try:
-        converged = mbs.SolveStatic(simulation, updateInitialValues=True)
+        with _messages_to_stderr():
+            converged = mbs.SolveStatic(simulation, updateInitialValues=True)
     except Exception as error:  # Exudyn raises its own types from C++
         raise _engine_error(0.0, f"static solve failed ({STATIC_HINT})", error) from error
     if not converged:
@@ -350,7 +359,8 @@ def _let_signals_in(_mbs, _time_s) -> bool:
 def _solve_dynamic(mbs, simulation, settings: ExudynSettings) -> None:
     mbs.SetPreStepUserFunction(_let_signals_in)
     try:
-        finished = mbs.SolveDynamic(simulation)
+        with _messages_to_stderr():
+            finished = mbs.SolveDynamic(simulation)
     except Exception as error:
         raise _engine_error(mbs.systemData.GetTime(), "dynamic solve failed", error) from error
     reached = mbs.systemData.GetTime()
