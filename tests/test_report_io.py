@@ -39,7 +39,7 @@ def user_report(tmp_path_factory):
 
     with layout_checked():
         # one engine at one height: the report's words, not the engines, on trial (two heights: test_compare.py)
-        done = run_in_process(main, "--quick", "--params", USER, "--model", "mujoco", "--heights", "0.1",
+        done = run_in_process(main, "--quick", "--params", USER, "--model", "exudyn", "--heights", "0.1",
                               "--design-moment", "0.95e6", "--out", str(out), umask=UMASK)
     return out / "bump_audit", done
 
