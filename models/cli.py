@@ -56,19 +56,30 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
                     interrupts.raise_if_requested()  # a signal in the imports that a library's bare except swallowed
                 return function(*args, **kwargs)
             except KeyboardInterrupt:
-                command = interrupts.is_command()
-                if command:
-                    _ignore_signals()
-                print(message, file=sys.stderr)
-                if command:
-                    _exit_now(INTERRUPTED)
-                return INTERRUPTED
+                return _interrupted(message)
+            except Exception:
+                if not interrupts.requested():
+                    raise
+                # the error a library made of the interrupt that cut it (Exudyn: "Error in AddObject(...)" for a
+                # signal while the model is built): the signal, not an error of the command
+                return _interrupted(message)
             finally:
                 restore()
 
         return wrapped
 
     return decorate(main) if main is not None else decorate
+
+
+def _interrupted(message: str) -> int:
+    """The end of an interrupted command: its message; as a command, exit 130 at once (signals ignored from here)."""
+    command = interrupts.is_command()
+    if command:
+        _ignore_signals()
+    print(message, file=sys.stderr)
+    if command:
+        _exit_now(INTERRUPTED)
+    return INTERRUPTED
 
 
 def _ignore_signals() -> None:

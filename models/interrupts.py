@@ -59,10 +59,17 @@ def install():
 
     def restore():
         _state["running"] = False
+        _state["requested"] = None  # the command is over: the next one (in this process) starts unsignalled
         for number, handler in previous.items():
             signal.signal(number, handler)
 
     return restore
+
+
+def requested() -> bool:
+    """True once a signal has arrived in the running command (recorded by the handler, even where the
+    KeyboardInterrupt it raised was caught or turned into a library's own error)."""
+    return _state["requested"] is not None
 
 
 def raise_if_requested(error: BaseException | None = None) -> None:

@@ -211,6 +211,38 @@ def test_the_sweep_command_runs_its_cases_on_its_workers(tmp_path, positions_m, 
     assert all("axle" in failure["error"] for failure in failures) and len(failures) == 4 * code, failures
 
 
+def test_the_error_a_library_makes_of_an_interrupt_is_the_interrupt(capsys):
+    """A signal that cuts a library call which turns the KeyboardInterrupt into an error of its own (Exudyn: a
+    SIGTERM while the model is built, "RuntimeError: Error in AddObject(...)", had given a traceback and exit 1)
+    ends the command as interrupted: 130 and its one line. The same error with no signal is an error, and the
+    next command in the process starts unsignalled."""
+    import os
+    import signal
+    import time
+
+    from models import interrupts
+    from models.cli import interruptible
+
+    assert not interrupts.is_command()  # in the test process: 130 returned, not os._exit
+
+    @interruptible
+    def cut(argv=None):
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)  # the handler raises KeyboardInterrupt in the next bytecodes
+            time.sleep(5)
+        except KeyboardInterrupt:
+            raise RuntimeError("Error in AddObject(...)") from None  # as Exudyn reports it
+        return 0
+
+    @interruptible
+    def broken(argv=None):
+        raise RuntimeError("Error in AddObject(...)")
+
+    assert cut() == 130 and capsys.readouterr().err.strip() == "interrupted: nothing written"
+    with pytest.raises(RuntimeError, match="AddObject"):
+        broken()
+
+
 @pytest.mark.parametrize("module, args", [("multibody.exudyn", ["--duration", "60"]), ("compare.limit", [])])
 def test_every_command_ends_on_a_signal_with_130(module, args):
     import signal
