@@ -243,6 +243,33 @@ def test_the_error_a_library_makes_of_an_interrupt_is_the_interrupt(capsys):
         broken()
 
 
+def test_a_signal_a_library_swallowed_ends_the_run_at_its_next_step():
+    """A library that catches the KeyboardInterrupt of a signal and carries on (the signal recorded by the
+    handler): the run's next progress line raises it, so the command ends as interrupted instead of running on."""
+    import io
+    import os
+    import signal
+    import time
+
+    from compare.report.progress import Progress
+    from models import interrupts
+
+    restore = interrupts.install()
+    try:
+        progress = Progress(io.StringIO())
+        progress("a step before the signal")
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)
+        except KeyboardInterrupt:
+            pass  # what the library did with it
+        with pytest.raises(KeyboardInterrupt):
+            progress("the next step")
+    finally:
+        restore()
+    Progress(io.StringIO())("a later command's step")  # the record ends with its command
+
+
 @pytest.mark.parametrize("module, args", [("multibody.exudyn", ["--duration", "60"]), ("compare.limit", [])])
 def test_every_command_ends_on_a_signal_with_130(module, args):
     import signal
