@@ -112,7 +112,6 @@ def test_a_page_measures_text_in_the_font_the_pdf_sets_it_in():
     """An ASCII report is set in the PDF's standard Helvetica (compare/report/frame.py write_report): a page
     measures text by Helvetica's metrics, the AFM widths matplotlib ships (kerning aside: within 1 %), not by the
     DejaVu glyphs a screen backend rasterises (11 % wider on this line: the pages' lines were wrapped early)."""
-    import logging
     import re
     from pathlib import Path
 
@@ -120,18 +119,13 @@ def test_a_page_measures_text_in_the_font_the_pdf_sets_it_in():
     from matplotlib.font_manager import FontProperties
 
     from compare.report.canvas import page_figure
+    from compare.report.frame import set_in
 
     text, size_pt = "The method against the engines, peak deflection (method - engine) / engine", 10
     afm = (Path(matplotlib.get_data_path()) / "fonts" / "pdfcorefonts" / "Helvetica.afm").read_text(encoding="latin-1")
     advance = {int(code): int(width) for code, width in re.findall(r"^C (\d+) ; WX (\d+) ;", afm, re.M)}
     helvetica_pt = sum(advance[ord(c)] for c in text) / 1000 * size_pt
-    fonts = logging.getLogger("matplotlib.font_manager")
-    level = fonts.level
-    fonts.setLevel(logging.ERROR)  # the standard Helvetica's weight is 'Medium', which findfont warns about
-    try:
-        with matplotlib.rc_context({"pdf.use14corefonts": True}):
-            renderer = page_figure().canvas.get_renderer()
-            measured_pt = renderer.get_text_width_height_descent(text, FontProperties(size=size_pt), ismath=False)[0]
-    finally:
-        fonts.setLevel(level)
+    with set_in(standard_fonts=True):
+        renderer = page_figure().canvas.get_renderer()
+        measured_pt = renderer.get_text_width_height_descent(text, FontProperties(size=size_pt), ismath=False)[0]
     assert measured_pt == pytest.approx(helvetica_pt, rel=1e-2)

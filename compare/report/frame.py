@@ -5,6 +5,7 @@ verdict page (page 1), the cover with the provenance, text blocks of at least 8 
 and one colour and line style per model.
 """
 
+import contextlib
 import logging
 import os
 import textwrap
@@ -28,16 +29,11 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
     An interrupt while a page is written leaves a broken file in the staging folder (discarded by the
     report set); closing it then may fail too, and that failure must not replace the interrupt.
     """
-    import matplotlib
     from matplotlib.backends.backend_pdf import PdfPages
 
     pdf = PdfPages(path)
-    fonts = logging.getLogger("matplotlib.font_manager")
-    level = fonts.level
-    fonts.setLevel(logging.ERROR)  # the standard fonts' weight is 'Medium', which findfont warns about
     try:
-        # the fonts the file is set in govern the pages' layout too (text is measured in them: PageCanvas)
-        with matplotlib.rc_context({"pdf.use14corefonts": _ascii_only(data)}):
+        with set_in(standard_fonts=_ascii_only(data)):
             for figure in rendered_pages(data, histories, pages):
                 pdf.savefig(figure)
     except BaseException:
@@ -46,9 +42,23 @@ def write_report(path, data: dict, histories: dict, pages) -> None:
         except Exception:  # a half-written page: the staging folder is thrown away anyway
             pass
         raise
+    pdf.close()
+
+
+@contextlib.contextmanager
+def set_in(standard_fonts: bool):
+    """Pages drawn and written inside are set in the PDF's standard fonts (Helvetica, Courier) or, if not, in
+    embedded DejaVu; the pages' layout measures text in those same fonts (compare/report/canvas.py)."""
+    import matplotlib
+
+    fonts = logging.getLogger("matplotlib.font_manager")
+    level = fonts.level
+    fonts.setLevel(logging.ERROR)  # the standard fonts' weight is 'Medium', which findfont warns about
+    try:
+        with matplotlib.rc_context({"pdf.use14corefonts": standard_fonts}):
+            yield
     finally:
         fonts.setLevel(level)
-    pdf.close()
 
 
 def rendered_pages(data: dict, histories: dict, pages):
