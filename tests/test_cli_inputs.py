@@ -195,12 +195,13 @@ def test_console_scripts_give_their_own_name():
     ((9.0, 10.0), 0, "4 computed, 0 from the cache, 0 failed", True),
     ((17.0, 18.0), 1, "every one of the 4 case x model results failed", False)])
 def test_the_sweep_command_runs_its_cases_on_its_workers(tmp_path, positions_m, code, said, own_process):
-    """The command itself, its cases (a reading and an engine) on a dask worker process: every case computed
-    (exit 0; the command as its own process), or, with the front axle off the span in every case (rear axle at
-    17 m of 20 m), exit 1 saying so, each failure the axle's (its main in this process)."""
+    """The command itself, its cases (a reading and an engine, quick: the command, not the engine, on trial) on a
+    dask worker process: every case computed (exit 0; the command as its own process), or, with the front axle off
+    the span in every case (rear axle at 17 m of 20 m), exit 1 saying so, each failure the axle's (its main in this
+    process)."""
     spec = tmp_path / "spec.toml"
     spec.write_text('[sweep]\nparameters = "tan2017_section41"\nmodels = ["analytic[paper]"]\nengines = ["exudyn"]\n'
-                    'engine_cases = 2\nheights_m = [0.2]\n'
+                    'engine_cases = 2\nheights_m = [0.2]\nquick = true\n'
                     '[sampling]\nplan = "grid"\n[vary]\n"test.rear_axle_position_m" = { choice = '
                     f"[{positions_m[0]}, {positions_m[1]}] }}\n")
     args = ["--spec", str(spec), "--workers", "1", "--out", str(tmp_path)]

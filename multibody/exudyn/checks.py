@@ -13,8 +13,8 @@ from exudyn.itemInterface import LoadForceVector, LoadMassProportional, MarkerBo
 from ..common import WHEEL_HEIGHT_M, engine_response
 from .beam import build_beam
 from .model import (
-    ENGINE, UnilateralTire, _connector_sensor, _simulation_settings, _solve_dynamic, _vertical_spring, _wheel,
-    assembled_static_state, stored_data,
+    ENGINE, UnilateralTire, _connector_sensor, _messages_to_stderr, _simulation_settings, _solve_dynamic,
+    _vertical_spring, _wheel, assembled_static_state, stored_data,
 )
 
 COORDINATES_PER_NODE = 4  # x, y, slope x, slope y
@@ -32,8 +32,9 @@ def beam_natural_frequencies_hz(params, settings, count: int) -> np.ndarray:
     total = COORDINATES_PER_NODE * len(beam.nodes)
     axial = [i for i in range(total) if i % COORDINATES_PER_NODE in (0, 2)]
     supports = [1, total - COORDINATES_PER_NODE + 1]
-    values, _ = mbs.ComputeODE2Eigenvalues(
-        constrainedCoordinates=sorted(axial + supports), ignoreAlgebraicEquations=True, useAbsoluteValues=True)
+    with _messages_to_stderr():
+        values, _ = mbs.ComputeODE2Eigenvalues(
+            constrainedCoordinates=sorted(axial + supports), ignoreAlgebraicEquations=True, useAbsoluteValues=True)
     return np.sqrt(np.sort(values)[:count]) / (2 * np.pi)
 
 

@@ -43,7 +43,8 @@ from models.settings import check_choice
 from ..common import check_axles_inside_span, deck_response, half_sine_nodal_loads_N, LINE_LOAD_N_M, stations_with_nodes_at
 from .beam import add_grounded_dashpots
 from .deck_tires import add_deck_tires, add_roll_node, tire_histories
-from .model import ENGINE, ExudynSettings, _solve_dynamic, add_half_car, assembled_static_state, stored_data
+from .model import (ENGINE, ExudynSettings, _messages_to_stderr, _solve_dynamic, add_half_car, assembled_static_state,
+                    stored_data)
 
 STIFF_FACTOR = 30.0            # EA = GA = 30 (10 pi / l)^2 EI: shear deflection 0.3 % of bending at harmonic 3
 ROTARY_INERTIA_FACTOR = 0.03   # bending rotary inertia 0.03 I_p: harmonic 3's frequency -0.1 % (Euler-Bernoulli: none)
@@ -311,7 +312,8 @@ def deck_frequencies_Hz(params, settings: ExudynDeckSettings = ExudynDeckSetting
     mbs = exu.SystemContainer().AddSystem()
     build_deck(mbs, params, settings, [params.bridge.span_m / 2.0])
     mbs.Assemble()
-    squares, _ = mbs.ComputeODE2Eigenvalues(exu.SimulationSettings(), useSparseSolver=False,
-                                            ignoreAlgebraicEquations=False, convert2Frequencies=False,
-                                            useAbsoluteValues=True)
+    with _messages_to_stderr():
+        squares, _ = mbs.ComputeODE2Eigenvalues(exu.SimulationSettings(), useSparseSolver=False,
+                                                ignoreAlgebraicEquations=False, convert2Frequencies=False,
+                                                useAbsoluteValues=True)
     return np.sqrt(np.sort(np.abs(squares))[:count]) / (2.0 * np.pi)
