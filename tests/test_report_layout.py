@@ -42,7 +42,8 @@ def test_a_page_made_with_the_frame_helpers_passes():
 @pytest.mark.parametrize("fault, expected", [
     ("overlap", "overlap"), ("footer", "enter the footer band"), ("text", "leaves the page"),
     ("legend", "covers"), ("text in footer", "text 'low text' enters the footer band"),
-    ("squeezed table", "overflows its table cell"),
+    ("squeezed table", "overflows its table cell"), ("legend over a curve", "covers data (the line 'a curve')"),
+    ("legend over a bar", "covers data (a bar)"), ("small text", "'tiny' is set in 7 pt (below 8 pt)"),
 ])
 def test_each_fault_is_found(fault, expected):
     figure = plt.figure(figsize=PAGE_SIZE_IN)
@@ -58,6 +59,17 @@ def test_each_fault_is_found(fault, expected):
         for k in range(12):
             axes.plot([0, 1], [k, k], label=f"series number {k}")
         axes.legend(loc="center")
+    elif fault == "legend over a curve":
+        axes = figure.add_axes([0.1, 0.3, 0.5, 0.5])
+        axes.plot([0, 1], [0.5, 0.5], label="a curve")  # through the centre, where the legend is put
+        axes.legend(loc="center")
+    elif fault == "legend over a bar":
+        axes = figure.add_axes([0.1, 0.3, 0.5, 0.5])
+        axes.bar([1, 2, 3], [3, 3, 3], label="bars")
+        axes.set_ylim(0, 3.2)
+        axes.legend(loc="center")
+    elif fault == "small text":
+        figure.add_axes([0.1, 0.3, 0.5, 0.5]).text(0.5, 0.5, "tiny", fontsize=7)
     elif fault == "squeezed table":
         axes = figure.add_axes([0.1, 0.5, 0.1, 0.1])
         axes.set_axis_off()
@@ -67,6 +79,28 @@ def test_each_fault_is_found(fault, expected):
     problems = layout_problems(figure)
     plt.close(figure)
     assert any(expected in problem for problem in problems), problems
+
+
+def test_the_frame_moves_a_legend_off_the_data_it_covers():
+    """A legend put over a page's curve, and one over its bars wherever it goes inside the axes: the frame moves
+    each off the data (matplotlib's best place inside, else beside the axes) and the page then passes."""
+    from compare.report.layout import data_under
+
+    def draw(figure, _data, _histories):
+        left, right = axes_grid(figure, 1, 2)[0]
+        left.plot(np.linspace(0, 1, 50), np.linspace(0, 1, 50), label="a rising curve")
+        left.legend(loc="center")
+        right.bar(np.arange(1, 6), np.full(5, 3.0), label="bars up to the top", width=1.0)
+        right.set_ylim(0, 3.0)
+        right.legend(loc="center")
+    figure = _page(draw)
+    renderer = figure.canvas.get_renderer()
+    for axes in figure.axes:
+        assert data_under(axes, axes.get_legend().get_window_extent(renderer), renderer) == ""
+    bars = figure.axes[1]
+    assert bars.get_legend().get_window_extent(renderer).x0 >= bars.bbox.x1  # nowhere inside is free: beside it
+    assert layout_problems(figure) == []
+    plt.close(figure)
 
 
 def test_a_table_too_wide_cuts_only_the_columns_it_may_with_dots():
@@ -129,3 +163,23 @@ def test_a_page_measures_text_in_the_font_the_pdf_sets_it_in():
         renderer = page_figure().canvas.get_renderer()
         measured_pt = renderer.get_text_width_height_descent(text, FontProperties(size=size_pt), ismath=False)[0]
     assert measured_pt == pytest.approx(helvetica_pt, rel=1e-2)
+
+
+@pytest.mark.parametrize("ascii_report", [True, False])
+def test_negative_tick_labels_print_their_minus(tmp_path, ascii_report):
+    """A page's negative tick labels read '-10' in the written PDF, in the standard fonts (whose encoding has no
+    Unicode minus: it was written as '?10') as in embedded DejaVu (a non-ASCII name in the data)."""
+    import pypdf
+
+    from compare.report.frame import write_report
+
+    def draw(figure, _data, _histories):
+        axes = axes_grid(figure)[0][0]
+        axes.plot([0, 1], [-20, 20])
+        axes.set_yticks([-20, -10, 0, 10, 20])
+    data = {"meta": dict(META["meta"], case="a case" if ascii_report else "a case on the Dřevnice")}
+    path = tmp_path / "page.pdf"
+    write_report(path, data, {}, [("a page", draw)])
+    text = pypdf.PdfReader(path).pages[0].extract_text()
+    assert "?1" not in text and "?2" not in text
+    assert all(label in text.replace("\u2212", "-") for label in ("-20", "-10")), text

@@ -27,7 +27,7 @@ def peaks_page(figure, data, _histories):
             axes.set(xlabel="speed [km/h]", ylabel=label, title=f"h = {h:g} m")
             axes.grid(alpha=0.3)
             if row_index == 0 and column == 1:
-                axes.legend(fontsize=TEXT_PT - 1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+                axes.legend(fontsize=TEXT_PT, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 
 
 def histories_page_for(height_m: float):

@@ -48,12 +48,13 @@ def deck_page(figure, data, _histories, key: str = "slab_bridge"):
         if "heights" in reference:
             moments = np.asarray(reference["heights"][middle]["peak_moments_Nm"]) / 1e3
             lower.bar(np.arange(1, len(moments) + 1), moments, color="lightgrey", label=f"{deck['reference_model']}")
+            lower.set_xticks(np.arange(1, len(moments) + 1))  # every slab numbered
             for number, definition in enumerate(slab["phi"]):
                 girder = deck["beam_references_Nm"][name][definition][middle]
                 lower.axhline(girder / 1e3, color="black", ls=DEFINITION_LINES[number % len(DEFINITION_LINES)],
                               lw=1, label=f"phi x girder ({definition})")
         lower.set(xlabel="slab", ylabel="peak moment [kN m]", title=f"every slab at h = {100 * middle:g} cm")
         lower.grid(alpha=0.3, axis="y")
-        if index == 0:
-            upper.legend(fontsize=TEXT_PT - 1)
-            lower.legend(fontsize=TEXT_PT - 1, loc="lower left")
+        if index == len(names) - 1:  # one legend per row, right of its last panel: no panel's data under it
+            for axes in (upper, lower):
+                axes.legend(fontsize=TEXT_PT, loc="upper left", bbox_to_anchor=(1.02, 1.0))

@@ -10,7 +10,7 @@ import logging
 import os
 import textwrap
 
-from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_problems, table
+from compare.report.layout import LAYOUT_CHECK_VARIABLE, fit_axes, layout_problems, table, uncover_data
 
 PAGE_SIZE_IN = (11.69, 8.27)  # A4 landscape (the pages' figures: compare/report/canvas.py)
 TEXT_PT = 8                   # no text below 8 pt
@@ -55,7 +55,8 @@ def set_in(standard_fonts: bool):
     level = fonts.level
     fonts.setLevel(logging.ERROR)  # the standard fonts' weight is 'Medium', which findfont warns about
     try:
-        with matplotlib.rc_context({"pdf.use14corefonts": standard_fonts}):
+        # the standard fonts' encoding (cp1252) has no U+2212: a tick label's minus would be written as '?'
+        with matplotlib.rc_context({"pdf.use14corefonts": standard_fonts, "axes.unicode_minus": not standard_fonts}):
             yield
     finally:
         fonts.setLevel(level)
@@ -65,7 +66,8 @@ def rendered_pages(data: dict, histories: dict, pages):
     """Each page as a drawn figure (the caller closes it): the one page frame of every study.
 
     The frame: A4 landscape, the title in TITLE_BAND, the footer in FOOTER_BAND; the axes a page makes with
-    axes_grid are fitted between its text and the footer (fit_axes). With BUMP_AUDIT_CHECK_LAYOUT=1 (the
+    axes_grid are fitted between its text and the footer (fit_axes), a legend that covers data moved off it
+    (uncover_data) and the page fitted again. With BUMP_AUDIT_CHECK_LAYOUT=1 (the
     tests) every page is checked (compare/report/layout.py) and a page with overlapping axes, text off the
     page or in the footer band, or a legend over most of its axes is an error."""
     from compare.report.canvas import page_figure
@@ -76,6 +78,8 @@ def rendered_pages(data: dict, histories: dict, pages):
         figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
         draw(figure, data, histories)
         fit_axes(figure)
+        if uncover_data(figure):  # a legend over a curve, a marker or a bar moved off it
+            fit_axes(figure)
         _footer(figure, data, number, len(pages))
         if check:
             problems = layout_problems(figure)

@@ -6,7 +6,8 @@ its text) and the footer band, and fit_axes (called by the frame after the page 
 cells so that tick labels, axis labels and titles neither overlap nor leave that area. layout_problems
 lists what a drawn page does wrong: two axes whose tight boxes overlap, text outside the page or (other
 than the footer's) in the footer band, axes in the footer band, a table cell's text wider than its cell, a
-legend covering more than LEGEND_SHARE of its axes.
+legend covering more than LEGEND_SHARE of its axes or any of their data (a curve, a marker, a bar), any text
+set below MIN_TEXT_PT.
 """
 
 import warnings
@@ -16,6 +17,7 @@ TITLE_BAND = 0.05
 FOOTER_BAND = 0.04
 LEGEND_SHARE = 0.4       # a legend inside its axes may cover at most this share of them
 TOLERANCE_PX = 1.0       # touching boxes (a shared edge) are not an overlap
+MIN_TEXT_PT = 8          # no text on a page below this (the frame's TEXT_PT)
 
 
 def axes_grid(figure, rows: int = 1, columns: int = 1, top: float = 1.0 - TITLE_BAND - 0.02, left: float = 0.0,
@@ -38,6 +40,29 @@ def fit_axes(figure) -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             figure.tight_layout(rect=rect, pad=0.6, h_pad=1.2, w_pad=1.2)
+
+
+def uncover_data(figure) -> bool:
+    """Move each legend that covers data (data_under) to matplotlib's best place inside its axes or, where that
+    covers data too, just outside the axes' right edge; True if one moved (the page is then fitted again)."""
+    renderer = figure.canvas.get_renderer()
+
+    def covering(axes):
+        legend = axes.get_legend()
+        visible = legend is not None and legend.get_visible()
+        return legend if visible and data_under(axes, legend.get_window_extent(renderer), renderer) else None
+
+    moved = False
+    for axes in figure.axes:
+        legend = covering(axes)
+        if legend is None:
+            continue
+        legend.set_loc("best")
+        if covering(axes) is not None:
+            legend.set_loc("upper left")
+            legend.set_bbox_to_anchor((1.01, 1.0), transform=axes.transAxes)
+        moved = True
+    return moved
 
 
 def layout_problems(figure) -> list[str]:
@@ -63,9 +88,15 @@ def layout_problems(figure) -> list[str]:
                 break
         legend = first.get_legend()
         if legend is not None and legend.get_visible():
-            share = _overlap(legend.get_window_extent(renderer), first.bbox) / max(first.bbox.width * first.bbox.height, 1)
+            box = legend.get_window_extent(renderer)
+            share = _overlap(box, first.bbox) / max(first.bbox.width * first.bbox.height, 1)
             if share > LEGEND_SHARE:
                 problems.append(f"the legend of '{label}' covers {share:.0%} of its axes")
+            covered = data_under(first, box, renderer)
+            if covered:
+                problems.append(f"the legend of '{label}' covers data ({covered})")
+    problems += [f"text '{text.get_text().strip()[:30]}' is set in {text.get_fontsize():g} pt (below {MIN_TEXT_PT} pt)"
+                 for text in _small_texts(figure)]
     texts = list(figure.texts) + ([figure._suptitle] if figure._suptitle is not None else [])
     for text in texts:
         if not text.get_visible() or not text.get_text().strip():
@@ -82,6 +113,64 @@ def layout_problems(figure) -> list[str]:
             if _overlap(box, one) > TOLERANCE_PX ** 2:
                 problems.append(f"text '{words}' overlaps axes '{_name(a)}'")
     return problems
+
+
+def _small_texts(figure) -> list:
+    """The visible, non-empty texts of the page (its own, the axes', ticks', labels' and legends') set below
+    MIN_TEXT_PT."""
+    from matplotlib.text import Text
+
+    return [text for text in figure.findobj(Text) if text.get_visible() and text.get_text().strip()
+            and text.get_fontsize() < MIN_TEXT_PT - 1e-9]
+
+
+def data_under(axes, legend_box, renderer) -> str:
+    """What of the axes' data lies under its legend (inside the axes): a data line's path or marker ('the line
+    <label>'), a bar ('a bar'), a scatter point; '' if nothing. Reference lines across the axes (axhline, axvline:
+    not in data coordinates), grids and shaded bands are not data here."""
+    from matplotlib.patches import Rectangle
+    from matplotlib.transforms import Bbox
+
+    x0, y0 = max(legend_box.x0, axes.bbox.x0), max(legend_box.y0, axes.bbox.y0)
+    x1, y1 = min(legend_box.x1, axes.bbox.x1), min(legend_box.y1, axes.bbox.y1)
+    if x1 - x0 <= TOLERANCE_PX or y1 - y0 <= TOLERANCE_PX:
+        return ""  # the legend is outside its axes
+    under = Bbox.from_extents(x0, y0, x1, y1)
+    for line in axes.get_lines():
+        if line.get_visible() and line.get_transform() == axes.transData:
+            joined = line.get_linestyle() not in ("None", "none", "", " ")  # markers alone: their points only
+            if _path_meets(line.get_transform().transform(line.get_xydata()), under, joined):
+                return f"the line '{line.get_label()}'"
+    for patch in axes.patches:
+        if isinstance(patch, Rectangle) and patch.get_visible() and patch.get_data_transform() == axes.transData:
+            if _overlap(patch.get_window_extent(renderer), under) > TOLERANCE_PX ** 2:
+                return "a bar"
+    for collection in axes.collections:
+        offsets = collection.get_offsets()
+        if collection.get_visible() and len(offsets) and collection.get_offset_transform() == axes.transData:
+            if _path_meets(axes.transData.transform(offsets), under, joined=False):
+                return "a scatter point"
+    return ""
+
+
+def _path_meets(points, box, joined: bool = True) -> bool:
+    """True if a display point, or (joined) a segment between consecutive finite points, lies in `box`."""
+    import numpy as np
+    from matplotlib.path import Path
+
+    points = np.asarray(points, float)
+    finite = np.all(np.isfinite(points), axis=1)
+    x, y = points[:, 0], points[:, 1]
+    inside = finite & (x >= box.x0) & (x <= box.x1) & (y >= box.y0) & (y <= box.y1)
+    if inside.any():
+        return True
+    if not joined:
+        return False
+    for run in np.split(points, np.flatnonzero(~finite)):
+        run = run[np.all(np.isfinite(run), axis=1)]
+        if len(run) > 1 and Path(run).intersects_bbox(box, filled=False):
+            return True
+    return False
 
 
 def _name(axes) -> str:

@@ -102,7 +102,7 @@ def histories_page(figure, data, _histories):
                           label=f"{model} (h = {100 * result['limit_height_m']:.1f} cm)", **model_style(model))
         axes.set(xlabel="time from the model's first rear-tire landing [s]", ylabel="mid-span deflection, down [mm]",
                  title=f"{name} at each model's limit height")
-        axes.legend(fontsize=TEXT_PT - 1, loc="lower right")
+        axes.legend(fontsize=TEXT_PT, loc="lower right")
         axes.grid(alpha=0.3)
 
 
@@ -128,7 +128,7 @@ def definitions_page(figure, data, _histories):
                   label="the source's limit heights")
     axes.set(ylabel="limit bump height [cm]", title="Limit heights by phi definition and model")
     axes.grid(alpha=0.3)
-    axes.legend(fontsize=TEXT_PT - 1 if number > 12 else TEXT_PT, ncol=1, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    axes.legend(fontsize=TEXT_PT, ncol=1, loc="upper left", bbox_to_anchor=(1.02, 1.0))
 
 
 def section_search_page(figure, data, _histories):

@@ -200,7 +200,7 @@ def damping_page(figure, data, _histories):
         bars = axes.bar(np.arange(len(heights)) + i * width, 1e3 * np.asarray(values), width,
                         label=f"{model}, zeta = {ratio}", color=model_style(model)["color"],
                         hatch=None if given else "//", edgecolor="white" if given else "k", linewidth=0.5)
-        axes.bar_label(bars, fmt="%.2f", fontsize=TEXT_PT - 1)
+        axes.bar_label(bars, fmt="%.2f", fontsize=TEXT_PT)
     axes.set_xticks(np.arange(len(heights)) + 0.4 - width / 2, [f"h = {height_key(h)} m" for h in heights])
     axes.set(ylabel="peak mid-span deflection [mm]",
              title=f"Damping ratio: the input's {ratios[0]} (plain) against a typical 0.02 (hatched)")

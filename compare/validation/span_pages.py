@@ -51,7 +51,7 @@ def shapes_page(figure, data, _histories):
         lower.set(xlabel="x from the pin [m]", ylabel="moment, sagging [kN m]")
         for axes in (upper, lower):
             axes.grid(alpha=0.3)
-        upper.legend(fontsize=TEXT_PT - 1, loc="lower center")
+        upper.legend(fontsize=TEXT_PT, loc="lower center")
 
 
 def envelope_page(figure, data, _histories):
