@@ -133,6 +133,8 @@ def test_slab_study_report_quick(tmp_path, checked_layout):
     data = json.loads((folder / "bump_audit_slab_bridge.json").read_text())
     # the top-level keys: limit heights per definition, model and case; phi per definition and case
     assert list(data["limit_heights_m"]) == ["wheel_lines"] and list(data["phi"]) == ["wheel_lines"]
+    # the report's case (page 1, the footers) is the slab bridge of all its cases, then its girder's parameter set
+    assert data["meta"]["case"].startswith(load_slab_bridge(SLABS).name + "; girder: ")
     assert set(data["limit_heights_m"]["wheel_lines"]) == {"analytic[paper]", "analytic[consistent]",
                                                            "analytic[mechanics]", "exudyn"}
     phis = data["phi"]["wheel_lines"]

@@ -44,8 +44,10 @@ def prepare(args) -> Job:
 
 def run(job: Job, files, argv, progress) -> int:
     slab = run_slab_study(job.inputs, progress)
+    # the report is the slab bridge's (every case), not its girder parameter set's alone
     data = {"meta": meta(job, argv, progress, job.inputs.quick, job.inputs.engines) | {
-                "readings": list(METHOD_READINGS), "heights_m": []},
+                "case": f"{job.inputs.bridge.name}; girder: {job.params.name}", "readings": list(METHOD_READINGS),
+                "heights_m": []},
             "limit_heights_m": slab["limit_heights_m"], "phi": slab["phi"],
             "phi_dyn": slab["deck"]["phi_dyn"], "limit_heights_3d_m": slab["deck"]["limit_heights_3d_m"],
             "parameters": parameter_rows(job.params), "slab_bridge": slab, "failures": slab["failures"],
