@@ -44,6 +44,7 @@ def test_a_page_made_with_the_frame_helpers_passes():
     ("legend", "covers"), ("text in footer", "text 'low text' enters the footer band"),
     ("squeezed table", "overflows its table cell"), ("legend over a curve", "covers data (the line 'a curve')"),
     ("legend over a bar", "covers data (a bar)"), ("small text", "'tiny' is set in 7 pt (below 8 pt)"),
+    ("text over text", "text 'second words' overlaps text 'first words'"),
 ])
 def test_each_fault_is_found(fault, expected):
     figure = plt.figure(figsize=PAGE_SIZE_IN)
@@ -68,6 +69,9 @@ def test_each_fault_is_found(fault, expected):
         axes.bar([1, 2, 3], [3, 3, 3], label="bars")
         axes.set_ylim(0, 3.2)
         axes.legend(loc="center")
+    elif fault == "text over text":
+        figure.text(0.3, 0.5, "first words", fontsize=12)
+        figure.text(0.32, 0.5, "second words", fontsize=12)
     elif fault == "small text":
         figure.add_axes([0.1, 0.3, 0.5, 0.5]).text(0.5, 0.5, "tiny", fontsize=7)
     elif fault == "squeezed table":
@@ -79,6 +83,22 @@ def test_each_fault_is_found(fault, expected):
     problems = layout_problems(figure)
     plt.close(figure)
     assert any(expected in problem for problem in problems), problems
+
+
+def test_a_long_title_on_a_quick_page_ends_left_of_the_quick_run_mark():
+    """The quick-run mark sits at the title's height on the right: a title that would run into it is set smaller
+    (not below TITLE_MIN_PT) until it ends left of it, and the page passes the check (texts must not overlap)."""
+    from compare.report.frame import TITLE_MIN_PT
+
+    quick = {"meta": dict(META["meta"], quick=True)}
+    title = "Moment envelopes over the span; the critical section where a design envelope is given"
+    figure = next(rendered_pages(quick, {}, [(title, lambda figure, data, histories: None)]))
+    renderer = figure.canvas.get_renderer()
+    mark = next(text for text in figure.texts if text.get_text().startswith("QUICK RUN"))
+    assert TITLE_MIN_PT <= figure._suptitle.get_fontsize() < 14
+    assert figure._suptitle.get_window_extent(renderer).x1 < mark.get_window_extent(renderer).x0
+    assert layout_problems(figure) == []
+    plt.close(figure)
 
 
 def test_the_frame_moves_a_legend_off_the_data_it_covers():

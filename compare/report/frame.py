@@ -107,13 +107,29 @@ def _footer(figure, data, number, count):
     text = f"{meta['case'][:90]}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{count}"
     marks = [figure.text(0.02, 0.012, text, fontsize=TEXT_PT, color="0.4")]
     if meta["quick"]:
-        figure.text(0.98, 0.985, "QUICK RUN: coarse engine settings, not for decisions", fontsize=11,
-                    color="red", ha="right", va="top", weight="bold")
+        mark = figure.text(0.98, 0.985, "QUICK RUN: coarse engine settings, not for decisions", fontsize=11,
+                           color="red", ha="right", va="top", weight="bold")
+        _title_left_of(figure, mark)
     if data.get("failures"):
         marks.append(figure.text(0.98, 0.012, f"{len(data['failures'])} engine failure(s): see page 1",
                                  fontsize=TEXT_PT, color="red", ha="right"))
     for mark in marks:
         mark._bump_footer = True  # the frame's own, in the footer band (compare/report/layout.py)
+
+
+TITLE_MIN_PT = 10  # a page title is set smaller, down to this, where it would run into the quick-run mark
+
+
+def _title_left_of(figure, mark) -> None:
+    """The page title (suptitle) set in a smaller size, half a point at a time down to TITLE_MIN_PT, until it ends
+    left of `mark` (the quick-run mark at the title's height)."""
+    title = figure._suptitle
+    if title is None:
+        return
+    renderer = figure.canvas.get_renderer()
+    left_of = mark.get_window_extent(renderer).x0 - 6.0  # 6 pt apart
+    while title.get_window_extent(renderer).x1 > left_of and title.get_fontsize() > TITLE_MIN_PT:
+        title.set_fontsize(title.get_fontsize() - 0.5)
 
 
 MONOSPACE_EM = 0.63  # a monospace character's advance over its font size, as rendered (DejaVu Sans Mono, Courier)

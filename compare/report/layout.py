@@ -97,11 +97,15 @@ def layout_problems(figure) -> list[str]:
                 problems.append(f"the legend of '{label}' covers data ({covered})")
     problems += [f"text '{text.get_text().strip()[:30]}' is set in {text.get_fontsize():g} pt (below {MIN_TEXT_PT} pt)"
                  for text in _small_texts(figure)]
-    texts = list(figure.texts) + ([figure._suptitle] if figure._suptitle is not None else [])
+    texts = list(figure.texts) + [figure._suptitle] * (figure._suptitle not in figure.texts)  # each once
+    texts = [text for text in texts if text is not None and text.get_visible() and text.get_text().strip()]
+    placed = []
     for text in texts:
-        if not text.get_visible() or not text.get_text().strip():
-            continue
         box = text.get_window_extent(renderer)
+        for other, other_box in placed:
+            if _overlap(box, other_box) > TOLERANCE_PX ** 2:
+                problems.append(f"text '{text.get_text().strip()[:30]}' overlaps text '{other.get_text().strip()[:30]}'")
+        placed.append((text, box))
         words = text.get_text().strip().splitlines()[0][:40]
         if not _inside(box, page):
             problems.append(f"text '{words}' leaves the page")
