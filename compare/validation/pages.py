@@ -6,7 +6,7 @@ from compare.keys import height_key
 from compare.report.frame import (
     TEXT_PT, cover, figure_note, model_style, signed_percent, text_block, verdict_page, wrapped_text,
 )
-from compare.report.layout import FOOTER_BAND, axes_grid, table
+from compare.report.layout import axes_grid, table
 from compare.report.parameters import parameters_page
 from compare.validation.span_pages import SPAN_PAGES
 from compare.validation.verdict import LIMIT_PAGE
@@ -294,15 +294,16 @@ def claim_readings_page(figure, data, _histories):
         "Total: the peak deflection; dynamic: the peak "
         "less the static deflection under the vehicle at rest. No reading is tuned to reach the claim."], 0.93,
         size=TEXT_PT + 1)
-    table(figure, ["reading of the FEM description", "h [m]", "claimed", "total", "verdict", "dynamic part", "verdict"],
-          [[r["reading"], f"{r['height_m']:g}", f"{r['claimed']:.2%}", f"{r['total_excess']:.1%}",
-            r["total_verdict"].upper(), f"{r['dynamic_excess']:.1%}", r["dynamic_verdict"].upper()]
-           if "error" not in r else [r["reading"], f"{r['height_m']:g}", "-", "FAILED", r["error"][:60], "-", "-"]
-           for r in rows], top=top - 0.01)
+    cells = [[r["reading"], f"{r['height_m']:g}", f"{r['claimed']:.2%}", f"{r['total_excess']:.1%}",
+              r["total_verdict"].upper(), f"{r['dynamic_excess']:.1%}", r["dynamic_verdict"].upper()]
+             if "error" not in r else [r["reading"], f"{r['height_m']:g}", "-", "FAILED", r["error"][:60], "-", "-"]
+             for r in rows]
+    below = table(figure, ["reading of the FEM description", "h [m]", "claimed", "total", "verdict", "dynamic part",
+                           "verdict"], cells, top=top - 0.01)
     close = [r for r in rows if "error" not in r and "reproduced" in (r["total_verdict"], r["dynamic_verdict"])]
     note = ("Within 2 points of the claim: " + ", ".join(sorted({r["reading"] for r in close}))) if close else \
         "No reading comes within 2 points of the claim."
-    figure.text(0.02, FOOTER_BAND + 0.02, note, fontsize=TEXT_PT + 2, weight="bold")
+    figure.text(0.02, below - 0.01, note, fontsize=TEXT_PT + 2, weight="bold", va="top")  # the table's conclusion
 
 
 VALIDATION_PAGES = (
