@@ -69,7 +69,8 @@ def rendered_pages(data: dict, histories: dict, pages):
     axes_grid are fitted between its text and the footer (fit_axes), a legend that covers data moved off it
     (uncover_data) and the page fitted again. With BUMP_AUDIT_CHECK_LAYOUT=1 (the
     tests) every page is checked (compare/report/layout.py) and a page with overlapping axes, text off the
-    page or in the footer band, or a legend over most of its axes is an error."""
+    page, in the footer band, over other text or below 8 pt, or a legend over most of its axes or over data is
+    an error."""
     from compare.report.canvas import page_figure
 
     check = os.environ.get(LAYOUT_CHECK_VARIABLE) == "1"

@@ -6,8 +6,8 @@ its text) and the footer band, and fit_axes (called by the frame after the page 
 cells so that tick labels, axis labels and titles neither overlap nor leave that area. layout_problems
 lists what a drawn page does wrong: two axes whose tight boxes overlap, text outside the page or (other
 than the footer's) in the footer band, axes in the footer band, a table cell's text wider than its cell, a
-legend covering more than LEGEND_SHARE of its axes or any of their data (a curve, a marker, a bar), any text
-set below MIN_TEXT_PT.
+legend covering more than LEGEND_SHARE of its axes or any of their data (a curve, a marker, a bar), two texts
+of the page over each other, any text set below MIN_TEXT_PT.
 """
 
 import warnings
