@@ -45,6 +45,7 @@ def test_a_page_made_with_the_frame_helpers_passes():
     ("squeezed table", "overflows its table cell"), ("legend over a curve", "covers data (the line 'a curve')"),
     ("legend over a bar", "covers data (a bar)"), ("small text", "'tiny' is set in 7 pt (below 8 pt)"),
     ("text over text", "text 'second words' overlaps text 'first words'"),
+    ("crowded ticks", "the x tick labels of 'crowded' overlap"),
 ])
 def test_each_fault_is_found(fault, expected):
     figure = plt.figure(figsize=PAGE_SIZE_IN)
@@ -69,6 +70,10 @@ def test_each_fault_is_found(fault, expected):
         axes.bar([1, 2, 3], [3, 3, 3], label="bars")
         axes.set_ylim(0, 3.2)
         axes.legend(loc="center")
+    elif fault == "crowded ticks":
+        axes = figure.add_axes([0.1, 0.3, 0.2, 0.5])
+        axes.set_xticks(np.arange(20), [f"label {k}" for k in range(20)])
+        axes.set_title("crowded")
     elif fault == "text over text":
         figure.text(0.3, 0.5, "first words", fontsize=12)
         figure.text(0.32, 0.5, "second words", fontsize=12)
@@ -120,6 +125,23 @@ def test_the_frame_moves_a_legend_off_the_data_it_covers():
     bars = figure.axes[1]
     assert bars.get_legend().get_window_extent(renderer).x0 >= bars.bbox.x1  # nowhere inside is free: beside it
     assert layout_problems(figure) == []
+    plt.close(figure)
+
+
+def test_a_legend_on_a_page_that_places_its_own_axes_stays_inside_them():
+    """Without axes_grid nothing makes room beside an axes (fit_axes fits axes_grid's only): a legend over data
+    goes to matplotlib's best place inside its axes, never over the neighbouring panel."""
+    def draw(figure, _data, _histories):
+        axes = figure.add_axes([0.07, 0.2, 0.4, 0.6])
+        axes.bar(np.arange(1, 6), np.full(5, 3.0), label="bars up to the top", width=1.0)
+        axes.set_ylim(0, 3.0)
+        axes.legend(loc="center")
+        figure.add_axes([0.54, 0.2, 0.4, 0.6])
+    figure = _page(draw)
+    renderer = figure.canvas.get_renderer()
+    axes = figure.axes[0]
+    box = axes.get_legend().get_window_extent(renderer)
+    assert axes.bbox.x0 <= box.x0 and box.x1 <= axes.bbox.x1
     plt.close(figure)
 
 

@@ -7,7 +7,7 @@ cells so that tick labels, axis labels and titles neither overlap nor leave that
 lists what a drawn page does wrong: two axes whose tight boxes overlap, text outside the page or (other
 than the footer's) in the footer band, axes in the footer band, a table cell's text wider than its cell, a
 legend covering more than LEGEND_SHARE of its axes or any of their data (a curve, a marker, a bar), two texts
-of the page over each other, any text set below MIN_TEXT_PT.
+of the page over each other, an axis's tick labels over each other, any text set below MIN_TEXT_PT.
 """
 
 import warnings
@@ -44,8 +44,10 @@ def fit_axes(figure) -> None:
 
 def uncover_data(figure) -> bool:
     """Move each legend that covers data (data_under) to matplotlib's best place inside its axes or, where that
-    covers data too, just outside the axes' right edge; True if one moved (the page is then fitted again)."""
+    covers data too and the page's axes are fitted (axes_grid), just outside the axes' right edge; True if one
+    moved (the page is then fitted again). A page that places its own axes gives a shared legend its own room."""
     renderer = figure.canvas.get_renderer()
+    fitted = getattr(figure, "_bump_fit_rect", None) is not None  # axes_grid's: room beside an axes is made by fitting
 
     def covering(axes):
         legend = axes.get_legend()
@@ -58,7 +60,7 @@ def uncover_data(figure) -> bool:
         if legend is None:
             continue
         legend.set_loc("best")
-        if covering(axes) is not None:
+        if covering(axes) is not None and fitted:
             legend.set_loc("upper left")
             legend.set_bbox_to_anchor((1.01, 1.0), transform=axes.transAxes)
         moved = True
@@ -86,6 +88,8 @@ def layout_problems(figure) -> list[str]:
             if text.get_window_extent(renderer).width > cell_width * first.bbox.width + TOLERANCE_PX:
                 problems.append(f"text '{text.get_text()[:30]}' overflows its table cell")
                 break
+        for axis, labels in _crowded_tick_labels(first, renderer):
+            problems.append(f"the {axis} tick labels of '{label}' overlap ('{labels[0]}', '{labels[1]}')")
         legend = first.get_legend()
         if legend is not None and legend.get_visible():
             box = legend.get_window_extent(renderer)
@@ -104,7 +108,8 @@ def layout_problems(figure) -> list[str]:
         box = text.get_window_extent(renderer)
         for other, other_box in placed:
             if _overlap(box, other_box) > TOLERANCE_PX ** 2:
-                problems.append(f"text '{text.get_text().strip()[:30]}' overlaps text '{other.get_text().strip()[:30]}'")
+                problems.append(f"text '{text.get_text().strip()[:30]}' overlaps text "
+                                f"'{other.get_text().strip()[:30]}'")
         placed.append((text, box))
         words = text.get_text().strip().splitlines()[0][:40]
         if not _inside(box, page):
@@ -117,6 +122,20 @@ def layout_problems(figure) -> list[str]:
             if _overlap(box, one) > TOLERANCE_PX ** 2:
                 problems.append(f"text '{words}' overlaps axes '{_name(a)}'")
     return problems
+
+
+def _crowded_tick_labels(axes, renderer) -> list:
+    """[(axis name, (first text, second text))] for each axis of `axes` on which two shown tick labels (major and
+    minor) overlap."""
+    crowded = []
+    for name, axis in (("x", axes.xaxis), ("y", axes.yaxis)):
+        shown = [t for t in axis.get_ticklabels(which="both") if t.get_visible() and t.get_text().strip()]
+        boxes = [t.get_window_extent(renderer) for t in shown]
+        pairs = ((i, j) for i in range(len(shown)) for j in range(i + 1, len(shown)))
+        hit = next(((i, j) for i, j in pairs if _overlap(boxes[i], boxes[j]) > TOLERANCE_PX ** 2), None)
+        if hit is not None:
+            crowded.append((name, (shown[hit[0]].get_text(), shown[hit[1]].get_text())))
+    return crowded
 
 
 def _small_texts(figure) -> list:

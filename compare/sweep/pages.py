@@ -99,6 +99,14 @@ def distribution_page(spec, errors):
     return "The method's error over the population, per reading", draw
 
 
+def _log_x_if_wide(axes, values) -> None:
+    """A log x scale where the values span a decade or more; a narrower range stays linear (a log axis labels it by
+    its minor ticks, whose labels run into each other)."""
+    positive = [v for v in values if v > 0]
+    if positive and max(positive) >= 10 * min(positive):
+        axes.set_xscale("log")
+
+
 def groups_page(spec, errors):
     name = error_names(spec)[-1]
 
@@ -106,16 +114,19 @@ def groups_page(spec, errors):
         present = varying_groups(errors)
         for slot, group in enumerate(present):
             axes = figure.add_axes([0.07 + 0.47 * (slot % 2), 0.56 - 0.44 * (slot // 2), 0.4, 0.33])
+            shown = []
             for index, reading in enumerate(_readings(errors)):
                 rows = _values([r for r in errors if r["reading"] == reading], name, group)
+                shown += [row[group] for row in rows]
                 axes.scatter([row[group] for row in rows], [100 * row[name] for row in rows], s=8,
                              color=model_style(index)["color"], label=reading)
             axes.axhspan(-100 * WITHIN, 100 * WITHIN, color="0.9", zorder=0)
             axes.set(xlabel=GROUP_LABELS[group], ylabel=f"{name} [%]")
             if group in ("mass_ratio", "height_over_static_deflection"):
-                axes.set_xscale("log")
-            if slot == 0:
-                axes.legend(fontsize=TEXT_PT)
+                _log_x_if_wide(axes, shown)
+        if present:  # one legend of the readings for every panel, in the free corner right of the title
+            figure.legend(*figure.axes[0].get_legend_handles_labels(), loc="upper right", fontsize=TEXT_PT,
+                          bbox_to_anchor=(0.98, 0.93), ncol=min(4, len(_readings(errors))))
     return f"{name} against the derived groups (grey band: within {WITHIN:.0%})", draw
 
 
@@ -129,8 +140,8 @@ def region_page(spec, errors):
                 chosen = [r for r in rows if r["within_10_percent"] is within]
                 axes.scatter([r["mass_ratio"] for r in chosen], [r["frequency_ratio"] for r in chosen], s=14,
                              marker=marker, color="tab:green" if within else "tab:red", label=label)
-            axes.set(xscale="log", xlabel=GROUP_LABELS["mass_ratio"], ylabel=GROUP_LABELS["frequency_ratio"],
-                     title=reading)
+            axes.set(xlabel=GROUP_LABELS["mass_ratio"], ylabel=GROUP_LABELS["frequency_ratio"], title=reading)
+            _log_x_if_wide(axes, [r["mass_ratio"] for r in rows])
             axes.title.set_fontsize(9)
             axes.legend(fontsize=TEXT_PT)
         if len(readings) > 4:
