@@ -105,7 +105,8 @@ def _ascii_only(value) -> bool:
 
 def _footer(figure, data, number, count):
     meta = data["meta"]
-    text = f"{meta['case'][:90]}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{count}"
+    case = textwrap.shorten(meta["case"], 90, placeholder=" ...")  # cut at a word
+    text = f"{case}  |  commit {meta['git_commit'][:12]}  |  {meta['date']}  |  page {number}/{count}"
     marks = [figure.text(0.02, 0.012, text, fontsize=TEXT_PT, color="0.4")]
     if meta["quick"]:
         mark = figure.text(0.98, 0.985, "QUICK RUN: coarse engine settings, not for decisions", fontsize=11,
