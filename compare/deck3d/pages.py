@@ -43,6 +43,7 @@ def deck_page(figure, data, _histories, key: str = "slab_bridge"):
                           label=f"phi ({definition})")
         upper.set(xlabel="bump height h [cm]", ylabel="M_slab / M_beam",
                   title=f"{name}: phi_dyn of slab {case['slab']}")
+        upper.margins(y=0.15)  # the markers clear of the axes' edges
         upper.grid(alpha=0.3)
         reference = deck["results"][deck["reference_model"]][name]
         if "heights" in reference:
