@@ -102,7 +102,7 @@ def layout_problems(figure) -> list[str]:
     problems += [f"text '{text.get_text().strip()[:30]}' is set in {text.get_fontsize():g} pt (below {MIN_TEXT_PT} pt)"
                  for text in _small_texts(figure)]
     texts = list(figure.texts) + [figure._suptitle] * (figure._suptitle not in figure.texts)  # each once
-    texts = [text for text in texts if text is not None and text.get_visible() and text.get_text().strip()]
+    texts = [text for text in texts if _shown(text)]
     placed = []
     for text in texts:
         box = text.get_window_extent(renderer)
@@ -129,7 +129,7 @@ def _crowded_tick_labels(axes, renderer) -> list:
     minor) overlap."""
     crowded = []
     for name, axis in (("x", axes.xaxis), ("y", axes.yaxis)):
-        shown = [t for t in axis.get_ticklabels(which="both") if t.get_visible() and t.get_text().strip()]
+        shown = [t for t in axis.get_ticklabels(which="both") if _shown(t)]
         boxes = [t.get_window_extent(renderer) for t in shown]
         pairs = ((i, j) for i in range(len(shown)) for j in range(i + 1, len(shown)))
         hit = next(((i, j) for i, j in pairs if _overlap(boxes[i], boxes[j]) > TOLERANCE_PX ** 2), None)
@@ -143,8 +143,12 @@ def _small_texts(figure) -> list:
     MIN_TEXT_PT."""
     from matplotlib.text import Text
 
-    return [text for text in figure.findobj(Text) if text.get_visible() and text.get_text().strip()
-            and text.get_fontsize() < MIN_TEXT_PT - 1e-9]
+    return [text for text in figure.findobj(Text) if _shown(text) and text.get_fontsize() < MIN_TEXT_PT - 1e-9]
+
+
+def _shown(text) -> bool:
+    """A text that is drawn: visible and not blank."""
+    return text is not None and text.get_visible() and bool(text.get_text().strip())
 
 
 def data_under(axes, legend_box, renderer) -> str:
