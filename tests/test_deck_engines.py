@@ -42,13 +42,16 @@ def _engine_against_modal(model, params, height_m, settings, loaded):
              reference.peak_midspan_moment_Nm])
 
 
-@pytest.mark.parametrize("case", ["case 1", "case 2", "case 3"])
-@pytest.mark.parametrize("height_m", [0.1, 0.3])
+@pytest.mark.parametrize("case, height_m", [("case 3", 0.1), ("case 3", 0.3),
+                                             *(pytest.param(case, height, marks=pytest.mark.long)
+                                               for height in (0.1, 0.3) for case in ("case 1", "case 2"))])
 def test_exudyn_deck_drop_is_modal_decks(decks, bridge_of_slabs, case, height_m):
     """The loaded slab's peak deflection within 1 % and peak moment within 2 % of modal_deck (coarse: 20
     elements, a step of at most 1 ms, 0.45 s: the peaks come by 0.39 s after the release; the mesh error of 20
-    linear elements is about -1 % on the moment, a quarter of that at 40; measured: moments -1.63 .. -0.85 %,
-    deflections -0.45 .. -0.17 %)."""
+    linear elements is about -1 % on the moment, a quarter of that at 40). The suite runs case 3, the largest
+    errors of the six in both quantities, at both heights; pytest -m long cases 1 and 2 (as MuJoCo's,
+    tests/test_deck_mujoco.py). Measured (moment, deflection): case 1 -1.07 / -0.27 % at 0.1 m, -0.85 / -0.20 %
+    at 0.3 m; case 2 -1.36 / -0.17 %, -1.35 / -0.20 %; case 3 -1.59 / -0.45 %, -1.63 / -0.21 %."""
     loaded = next(c.slab for c in bridge_of_slabs.cases if c.name == case) - 1
     engine, reference = _engine_against_modal("exudyn_deck", decks[case], height_m, COARSE_EXUDYN, loaded)
     assert engine[0] == pytest.approx(reference[0], rel=1e-2)
