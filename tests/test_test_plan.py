@@ -54,11 +54,11 @@ def first_mode_of_decay(times, deflection, f1):
 def test_bare_beam_decay_identifies_the_input_damping(section41, engine, law):
     """No vehicle: a mid-span load removed; ERA on the decay gives zeta_1 = 0.02 (both laws) within 5 %.
 
-    Exudyn's Newton converges on its increment (norm at most 1e-8) here: on the residual relative to the step's first (its
-    default) the steps stall as the decay dies out (the residual's round-off floor), and with stiffness-proportional
-    damping they were halved and the Jacobian rebuilt ~5000 times: 4.6 s against 0.7 s, and 0.35 % of the peak
-    deflection off the history converged on the increment at 1e-10 (the increment's at 1e-8 within 2e-9 of it;
-    mass-proportional both within 2.3e-8)."""
+    Exudyn's Newton converges on its increment (norm at most 1e-8) here: on the residual relative to the step's
+    first (its default) the steps stall as the decay dies out (the residual's round-off floor), and with
+    stiffness-proportional damping they were halved and the Jacobian rebuilt ~5000 times: 4.6 s against 0.7 s, and
+    0.35 % of the peak deflection off the history converged on the increment at 1e-10 (the increment's at 1e-8
+    within 2e-9 of it; mass-proportional both within 2.3e-8)."""
     params = replaced(section41, "bridge", damping_ratio=0.02)
     if engine == "exudyn":
         settings = ExudynSettings(beam_damping=law, duration_s=2.0, newton_convergence="increment",
