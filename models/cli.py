@@ -51,8 +51,9 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
         @functools.wraps(function)
         def wrapped(*args, **kwargs):
             restore = interrupts.install()
+            command = interrupts.is_command()
             try:
-                if interrupts.is_command():
+                if command:
                     interrupts.raise_if_requested()  # a signal in the imports that a library's bare except swallowed
                 return function(*args, **kwargs)
             except KeyboardInterrupt:
@@ -64,7 +65,13 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
                 # signal while the model is built): the signal, not an error of the command
                 return _interrupted(message)
             finally:
-                restore()
+                if command:
+                    # its outcome is decided (its outputs final, its code chosen): a signal in the interpreter's
+                    # shutdown (0.4-0.7 s after a report run) changes nothing; restored to the default, it killed
+                    # the process (exit 143) over a complete new set
+                    _ignore_signals()
+                else:
+                    restore()
 
         return wrapped
 

@@ -284,6 +284,27 @@ def test_every_command_ends_on_a_signal_with_130(module, args):
     assert process.wait(timeout=30) == 130 and "interrupted" in process.stderr.read()
 
 
+@pytest.mark.parametrize("signum", ["SIGTERM", "SIGINT"])
+def test_a_signal_after_a_command_has_answered_leaves_its_exit_code(signum, tmp_path):
+    """A signal in the interpreter's shutdown, after the command has printed its answer (its outputs final), leaves
+    the command's own exit code: the handlers had been restored to the defaults there, and a signal 20 ms after
+    the answer ended the process by it (returncode -15 for SIGTERM, exit 143 in a shell; -2 for SIGINT)."""
+    import signal
+    import time
+
+    errors = tmp_path / "stderr.txt"
+    with errors.open("w") as stderr:
+        process = subprocess.Popen([sys.executable, "-m", "analytic", "--height", "0.2", "--json"],
+                                   stdout=subprocess.PIPE, stderr=stderr, text=True)
+        first = process.stdout.readline()  # the answer arrives whole, when the command flushes it at its end
+        time.sleep(0.02)  # within the interpreter's shutdown (about 0.1 s for this command here)
+        process.send_signal(getattr(signal, signum))
+        rest = process.stdout.read()
+        process.wait(timeout=30)
+    assert process.returncode == 0, errors.read_text()
+    assert "Traceback" not in errors.read_text() and json.loads(first + rest)["peak_midspan_moment_Nm"] > 0
+
+
 def test_a_report_height_above_the_models_range_is_refused():
     done = run("--heights", "1.5", "--out", "/nonexistent")
     assert done.returncode == 2 and "bump height h = 1.5 m: expected at most 1.037 m (the models' range" in done.stderr
