@@ -17,7 +17,7 @@ import argparse
 import time
 
 from models import builtin_parameter_file, load_parameters
-from models.cli import add_version_argument, argument_parser
+from models.cli import add_version_argument, argument_parser, interruptible
 from models.scenario import Drop
 
 from compare.registry import method_model, model_entry
@@ -278,6 +278,7 @@ def deck_rows(repeats: int, engines: bool) -> list[tuple[str, float, str]]:
     return rows
 
 
+@interruptible
 def main(argv=None) -> None:
     parser = argument_parser("compare.benchmark", description=__doc__.splitlines()[0])
     add_version_argument(parser)

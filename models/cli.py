@@ -50,6 +50,7 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
     def decorate(function):
         @functools.wraps(function)
         def wrapped(*args, **kwargs):
+            outermost = not interrupts.running()  # not a command's main run inside another command
             restore = interrupts.install()
             command = interrupts.is_command()
             try:
@@ -65,7 +66,7 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
                 # signal while the model is built): the signal, not an error of the command
                 return _interrupted(message)
             finally:
-                if command:
+                if command and outermost:
                     # its outcome is decided (its outputs final, its code chosen): a signal in the interpreter's
                     # shutdown (0.4-0.7 s after a report run) changes nothing; restored to the default, it killed
                     # the process (exit 143) over a complete new set

@@ -55,15 +55,22 @@ def is_command() -> bool:
 def install():
     """Handle SIGINT and SIGTERM with the recording handler; returns a function that restores the previous ones."""
     previous = {number: signal.signal(number, _handler) for number in (signal.SIGINT, signal.SIGTERM)}
+    outer = _state["running"]  # a command run inside another (the benchmark runs compare.run's main)
     _state["running"] = True  # the command has begun: a package imported from here on leaves the handler alone
 
     def restore():
-        _state["running"] = False
-        _state["requested"] = None  # the command is over: the next one (in this process) starts unsignalled
+        _state["running"] = outer
+        if not outer:
+            _state["requested"] = None  # the command is over: the next one (in this process) starts unsignalled
         for number, handler in previous.items():
             signal.signal(number, handler)
 
     return restore
+
+
+def running() -> bool:
+    """True while a command's main runs (between install and its restore)."""
+    return _state["running"]
 
 
 def requested() -> bool:

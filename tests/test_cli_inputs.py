@@ -305,6 +305,37 @@ def test_a_signal_after_a_command_has_answered_leaves_its_exit_code(signum, tmp_
     assert "Traceback" not in errors.read_text() and json.loads(first + rest)["peak_midspan_moment_Nm"] > 0
 
 
+def test_a_command_run_inside_another_leaves_the_outer_one_interruptible(monkeypatch):
+    """The benchmark runs compare.run's main inside its own: the inner command's end puts back the outer's handler;
+    only the outermost command's end ignores the signals (for the interpreter's shutdown)."""
+    import signal
+
+    from models import cli, interrupts
+
+    monkeypatch.setattr(interrupts, "is_command", lambda: True)  # as `python -m compare.benchmark`
+    monkeypatch.setitem(interrupts._state, "running", False)     # restored after the test: no command ran here
+    seen = {}
+
+    @cli.interruptible
+    def inner():
+        return 0
+
+    @cli.interruptible
+    def outer():
+        inner()
+        seen["after the inner command"] = signal.getsignal(signal.SIGTERM)
+        return 0
+
+    before = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        assert outer() == 0
+        assert seen["after the inner command"] is interrupts._handler
+        assert [signal.getsignal(number) for number in before] == [signal.SIG_IGN, signal.SIG_IGN]
+    finally:
+        for number, handler in before.items():
+            signal.signal(number, handler)
+
+
 def test_a_report_height_above_the_models_range_is_refused():
     done = run("--heights", "1.5", "--out", "/nonexistent")
     assert done.returncode == 2 and "bump height h = 1.5 m: expected at most 1.037 m (the models' range" in done.stderr
