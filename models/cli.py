@@ -3,7 +3,6 @@
 import argparse
 import json
 import re
-import signal
 import sys
 from pathlib import Path
 
@@ -50,11 +49,9 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
     def decorate(function):
         @functools.wraps(function)
         def wrapped(*args, **kwargs):
-            outermost = not interrupts.running()  # not a command's main run inside another command
-            restore = interrupts.install()
-            command = interrupts.is_command()
+            end = interrupts.install()
             try:
-                if command:
+                if interrupts.is_command():
                     interrupts.raise_if_requested()  # a signal in the imports that a library's bare except swallowed
                 return function(*args, **kwargs)
             except KeyboardInterrupt:
@@ -66,13 +63,7 @@ def interruptible(main=None, *, message: str = "interrupted: nothing written"):
                 # signal while the model is built): the signal, not an error of the command
                 return _interrupted(message)
             finally:
-                if command and outermost:
-                    # its outcome is decided (its outputs final, its code chosen): a signal in the interpreter's
-                    # shutdown (0.4-0.7 s after a report run) changes nothing; restored to the default, it killed
-                    # the process (exit 143) over a complete new set
-                    _ignore_signals()
-                else:
-                    restore()
+                end()
 
         return wrapped
 
@@ -83,16 +74,11 @@ def _interrupted(message: str) -> int:
     """The end of an interrupted command: its message; as a command, exit 130 at once (signals ignored from here)."""
     command = interrupts.is_command()
     if command:
-        _ignore_signals()
+        interrupts.ignore()
     print(message, file=sys.stderr)
     if command:
         _exit_now(INTERRUPTED)
     return INTERRUPTED
-
-
-def _ignore_signals() -> None:
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, signal.SIG_IGN)
 
 
 def _exit_now(code: int) -> None:

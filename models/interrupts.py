@@ -53,24 +53,32 @@ def is_command() -> bool:
 
 
 def install():
-    """Handle SIGINT and SIGTERM with the recording handler; returns a function that restores the previous ones."""
+    """Handle SIGINT and SIGTERM with the recording handler; returns the function that ends the command: the previous
+    handlers back, except at the end of the outermost command of a process (`python -m ...`, a console script),
+    whose outcome is then decided: from there the signals are ignored (put back to the defaults, a signal in the
+    interpreter's shutdown, 0.4-0.7 s after a report run, ended the process with 143 over a complete new set). A
+    command run inside another (the benchmark runs compare.run's main) gives the outer one its handler back."""
     previous = {number: signal.signal(number, _handler) for number in (signal.SIGINT, signal.SIGTERM)}
-    outer = _state["running"]  # a command run inside another (the benchmark runs compare.run's main)
+    outer = _state["running"]
     _state["running"] = True  # the command has begun: a package imported from here on leaves the handler alone
 
-    def restore():
+    def end():
+        if not outer and is_command():
+            ignore()
+            return
         _state["running"] = outer
         if not outer:
             _state["requested"] = None  # the command is over: the next one (in this process) starts unsignalled
         for number, handler in previous.items():
             signal.signal(number, handler)
 
-    return restore
+    return end
 
 
-def running() -> bool:
-    """True while a command's main runs (between install and its restore)."""
-    return _state["running"]
+def ignore() -> None:
+    """SIGINT and SIGTERM ignored: a command whose outcome is decided (answered, or ending as interrupted)."""
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.SIG_IGN)
 
 
 def requested() -> bool:
