@@ -53,6 +53,14 @@ TIRE_FUNCTIONS = ("symbolic", "python")
 # "increment", the Newton increment (Exudyn's newton.residualMode 1, its absolute tolerance the relative one), which
 # Exudyn's documentation advises where round-off keeps a small residual from the relative goal (the deck: deck.py)
 NEWTON_CONVERGENCE = ("residual", "increment")
+# Newton's goal in a time step: the residual at 1e-4 of the step's first. The model is linear but for the tires and
+# the ANCF's geometric terms, so one iteration nearly solves a step; at 1e-6 a second one only confirmed it. Measured
+# against a run converged to 1e-12 (the increment) on the Section 4.1, short and heavy girders and Section 4.1 with
+# E I x 100 and x 0.05, h = 0.1 and 0.25 m, and on three crossings: every peak (moment, deflection, tire forces)
+# within 7e-5, against 1e-7 at 1e-6; 1.0-1.15 iterations a step instead of 1.9-2.0 (1.5-1.8 on the soft girder),
+# -30 % of a drop's time (-17 % of a crossing's). The default step's own error against step / 16 on those girders:
+# 5e-4 .. 7.7e-3 on the peak moment, 1e-5 .. 3.5e-4 on the deflection and the tire forces (README).
+NEWTON_RELATIVE_TOLERANCE = 1e-4
 
 
 def contact_period_s(params) -> float:
@@ -82,7 +90,7 @@ class ExudynSettings(EngineSettings):
     max_step_s: float | None = None
     output_step_s: float | None = None  # None: every time step
     spectral_radius: float = 0.9
-    newton_relative_tolerance: float = 1e-6
+    newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
     newton_convergence: str = "residual"  # or "increment" (NEWTON_CONVERGENCE)
     newton_max_iterations: int = 25  # Exudyn's own; past it a step is halved
     static_relative_tolerance: float = STATIC_RELATIVE_TOLERANCE  # the static state's Newton (its residual / load)
