@@ -257,3 +257,25 @@ def test_the_python_and_the_symbolic_tire_law_are_one_law(section41):
     for quantity in ("peak_midspan_deflection_m", "peak_midspan_moment_Nm"):
         assert getattr(runs["python"], quantity) == pytest.approx(getattr(runs["symbolic"], quantity), rel=1e-9)
     assert runs["python"].contact.rear.landings_s == pytest.approx(runs["symbolic"].contact.rear.landings_s, abs=1e-9)
+
+
+NEWTON_ERROR = 1e-4  # on the peaks: below the default step's own error on the moment (5e-4 .. 7.7e-3, README)
+
+
+def test_newtons_default_goal_holds_the_peaks_of_a_converged_newton(section41):
+    """Newton stops at a residual NEWTON_RELATIVE_TOLERANCE (1e-4) of the step's first: the lift-off drop's peaks
+    (moment, deflection, both tire forces, through the front wheel's flight) within NEWTON_ERROR of a Newton
+    converged on its increment to 1e-10 m (measured 7e-6 .. 4.1e-5 on this drop; 1 s covers its peaks). The model
+    is nearly linear, so even one iteration a step holds this (a goal of 1e-3 .. 1e-1 gives one: 1.7e-5 .. 7.5e-5);
+    1e-4 takes a second where the first leaves more (the contact's switches), halving the tire forces' error."""
+    from multibody.exudyn.model import NEWTON_RELATIVE_TOLERANCE
+
+    default = simulate_drop(section41, 0.25, ExudynSettings(duration_s=1.0))
+    converged = simulate_drop(section41, 0.25, ExudynSettings(duration_s=1.0, newton_convergence="increment",
+                                                              newton_relative_tolerance=1e-10))
+    assert default.settings["newton_relative_tolerance"] == NEWTON_RELATIVE_TOLERANCE
+    assert default.contact.front.liftoffs_s  # the front wheel's flight is in the window
+    for quantity in ("peak_midspan_moment_Nm", "peak_midspan_deflection_m"):
+        assert getattr(default, quantity) == pytest.approx(getattr(converged, quantity), rel=NEWTON_ERROR)
+    for tire in ("front_tire_force_N", "rear_tire_force_N"):
+        assert getattr(default, tire).max() == pytest.approx(getattr(converged, tire).max(), rel=NEWTON_ERROR)
