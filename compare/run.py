@@ -14,6 +14,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from models import interrupts
 from models.cli import (
     INTERRUPTED, add_parameter_arguments, add_version_argument, argument_parser, fail, given, interruptible,
 )
@@ -111,8 +112,9 @@ def check_output_folder(out: Path) -> None:
         existing = existing.parent
     if not existing.is_dir():
         raise ParameterError(f"--out {out}: {existing} is a file; expected a folder path")
-    try:  # a probe folder, removed at once: permissions alone do not tell (root, read-only mounts, /proc)
-        os.rmdir(tempfile.mkdtemp(prefix=".bump_audit.probe.", dir=existing))
+    try:  # a probe folder, removed at once: permissions alone do not tell (root, read-only mounts, /proc); a signal
+        with interrupts.deferred():  # between its making and its removal is raised after the removal (none left)
+            os.rmdir(tempfile.mkdtemp(prefix=".bump_audit.probe.", dir=existing))
     except OSError as error:
         raise ParameterError(f"--out {out}: {existing} is not writable ({error.strerror})") from None
 

@@ -57,6 +57,85 @@ def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
     assert "old" in outcomes  # at least one signal arrived mid-run
 
 
+def _signal_after(function):
+    """function, then a SIGTERM to this process, whose handler runs as the wrapper returns (inside the caller's
+    step: the window between a folder's making or renaming and its record)."""
+    import os
+
+    def signalled(*args, **kwargs):
+        result = function(*args, **kwargs)
+        os.kill(os.getpid(), signal.SIGTERM)
+        return result
+
+    return signalled
+
+
+def test_a_signal_inside_the_write_probe_leaves_no_probe_folder(tmp_path, monkeypatch):
+    """--out is checked by making and removing a probe folder; a signal between the two (seen once in a CI run: a
+    '.bump_audit.probe.*' folder left beside the set) is raised after the removal."""
+    import tempfile
+
+    from compare import run as run_module
+    from models import interrupts
+
+    monkeypatch.setattr(run_module.tempfile, "mkdtemp", _signal_after(tempfile.mkdtemp))
+    end = interrupts.install()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_module.check_output_folder(tmp_path)
+    finally:
+        end()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_signal_as_the_staging_folder_is_made_leaves_no_folder(tmp_path, monkeypatch):
+    """The staging folder made and recorded in one step (a signal in between left a '.bump_audit.*.partial' folder
+    until the next run's recovery); the set is not entered, and its lock is released."""
+    import tempfile
+
+    from compare.report import output
+    from models import interrupts
+
+    monkeypatch.setattr(output.tempfile, "mkdtemp", _signal_after(tempfile.mkdtemp))
+    end = interrupts.install()
+    try:
+        with pytest.raises(KeyboardInterrupt), output.ReportSet(str(tmp_path), "bump_audit"):
+            pytest.fail("the set is not entered after the signal")
+    finally:
+        end()
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("swap", ["_exchange", "rename"])
+def test_a_signal_as_the_new_set_is_put_in_place_is_after_the_commit(tmp_path, monkeypatch, swap):
+    """The new set put in place (by the atomic exchange, or the two renames where the system has none) and the
+    commit recorded in one step: a signal there is raised after it, so the run knows its new set is written
+    (before, it reported 'nothing written' over the new set). No staging or old folder is left."""
+    import os
+
+    from compare.report import output
+    from models import interrupts
+
+    with output.ReportSet(str(tmp_path), "bump_audit") as files:
+        files.path("who.txt").write_text("old")
+        files.commit()
+    if swap == "_exchange":
+        monkeypatch.setattr(output, "_exchange", _signal_after(output._exchange))
+    else:
+        monkeypatch.setattr(output, "_exchange", lambda first, second: False)
+        monkeypatch.setattr(output.os, "rename", _signal_after(os.rename))
+    end = interrupts.install()
+    report = output.ReportSet(str(tmp_path), "bump_audit")
+    try:
+        with pytest.raises(KeyboardInterrupt), report as files:
+            files.path("who.txt").write_text("new")
+            files.commit()
+    finally:
+        end()
+    assert report.committed and (tmp_path / "bump_audit" / "who.txt").read_text() == "new"
+    assert [p.name for p in tmp_path.iterdir()] == ["bump_audit"]
+
+
 WRITER = """
 import sys, time
 from compare.report.output import ReportSet

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from models import interrupts
 from models.cli import json_default
 
 MANIFEST = "manifest.json"
@@ -52,9 +53,14 @@ class ReportSet:
         except BlockingIOError:
             self.announce(f"waiting: another run is writing into {self.parent}")
             fcntl.flock(self._lock, fcntl.LOCK_EX)
-        self._recover()
-        self.staging = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".partial", dir=self.parent))
-        os.chmod(self.staging, umask_mode())
+        try:
+            self._recover()
+            with interrupts.deferred():  # the folder made and recorded in one step: a signal is raised after
+                self.staging = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".partial", dir=self.parent))
+            os.chmod(self.staging, umask_mode())
+        except BaseException:  # __exit__ is not called when __enter__ raises
+            self.__exit__(None, None, None)
+            raise
         return self
 
     def path(self, filename: str) -> Path:
@@ -65,18 +71,22 @@ class ReportSet:
         entries = {p.name: {"bytes": p.stat().st_size, "sha256": hashlib.sha256(p.read_bytes()).hexdigest()}
                    for p in sorted(self.staging.iterdir())}
         (self.staging / MANIFEST).write_text(json.dumps({"files": entries}, indent=2))
-        if not self.final.exists():
-            os.rename(self.staging, self.final)
-            self.committed = True
-        elif _exchange(self.staging, self.final):
-            self.committed = True  # the new set is in place: what follows only removes the old one
-            shutil.rmtree(self.staging)  # now the old set
-        else:
-            old = self.staging.with_suffix(".old")
-            os.rename(self.final, old)
-            os.rename(self.staging, self.final)
-            self.committed = True
-            shutil.rmtree(old)
+        replaced = None  # where the old set is once the new one is in place
+        try:
+            with interrupts.deferred():  # the set put in place and recorded as committed in one step
+                if not self.final.exists():
+                    os.rename(self.staging, self.final)
+                elif _exchange(self.staging, self.final):
+                    replaced = self.staging
+                else:
+                    old = self.staging.with_suffix(".old")
+                    os.rename(self.final, old)
+                    os.rename(self.staging, self.final)
+                    replaced = old
+                self.committed = True
+        finally:  # a signal deferred to the block's end still leaves no old set behind
+            if replaced is not None:
+                shutil.rmtree(replaced)
 
     def __exit__(self, *_exc_info) -> None:
         """Remove the staging folder: the partial new set, or after the exchange the rest of the old one."""

@@ -193,13 +193,17 @@ def main(argv=None) -> int:
     from compare.sweep.pages import sweep_verdict, write_sweep_report
 
     data["verdict"] = sweep_verdict(spec, data)
+    report = ReportSet(args.out, NAME)
     try:
-        with ReportSet(args.out, NAME) as files:
+        with report as files:
             write_csv(files.path("sweep_cases.csv"), _columns(result["records"]))
             write_csv(files.path("sweep_errors.csv"), _columns(errors))
             write_sweep_report(files.path("sweep.pdf"), spec, data, errors)
             write_json(files.path("sweep.json"), data)
             files.commit()
+    except KeyboardInterrupt:  # a signal after the commit leaves the new set and the run's own exit code
+        if not report.committed:
+            raise
     except OSError as error:
         print(f"error: --out {str(args.out)!r}: the report set could not be written ({error.strerror or error}); "
               "the cache keeps every result: a re-run into a writable folder only writes the report", file=sys.stderr)
