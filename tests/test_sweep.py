@@ -155,13 +155,16 @@ def test_error_rows_judge_the_reduction_rule(tmp_path):
     assert result["within_10_percent_fraction"] == pytest.approx(1 / 3)
 
 
-def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch, checked_layout, capsys):
+def test_the_command_writes_the_table_and_the_report(tmp_path, monkeypatch, checked_layout, capsys, client):
     """The table, the JSON and the PDF (every page through the layout check); stdout the verdict's headline, the
-    lines under it and the flags, as the JSON holds them."""
+    lines under it and the flags, as the JSON holds them. On a running cluster (--scheduler): the command's cases
+    on its workers, and the cluster left running for its other users."""
     vary = '"bridge.span_m" = { choice = [16.0, 20.0] }\n' \
            '"test.rear_axle_position_m" = { fraction_of = "bridge.span_m", value = 0.5 }'
     spec = write_spec(tmp_path, sampling='plan = "grid"', vary=vary)
-    assert sweep_main(["--spec", str(spec), "--workers", "1", "--out", str(tmp_path / "out")]) == 0
+    address = client.scheduler.address
+    assert sweep_main(["--spec", str(spec), "--scheduler", address, "--out", str(tmp_path / "out")]) == 0
+    assert client.submit(sum, [1, 2]).result(timeout=30) == 3  # the scheduler and its workers still serve
     verdict = json.loads((tmp_path / "out" / "bump_audit_sweep" / "sweep.json").read_text())["verdict"]
     printed = capsys.readouterr().out.rstrip("\n").split("\n")
     assert printed == [verdict["headline"], *verdict["answer"], *verdict["flags"]]
