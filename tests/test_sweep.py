@@ -122,6 +122,37 @@ def test_the_cache_computes_only_new_cases(tmp_path, client):
     assert (third["computed"], third["cached"]) == (2, 4)  # the 28 m span, for both readings
 
 
+def test_a_signal_while_a_record_is_cached_keeps_it_whole(tmp_path, monkeypatch):
+    """A SIGTERM between writing a record and renaming it into place (sent from inside the write) is raised after
+    the rename: the record is in the cache, no '.part' file beside it."""
+    import os
+    import signal
+    from pathlib import Path
+
+    from models import interrupts
+
+    spec = load_spec(write_spec(tmp_path, sampling='plan = "grid"', vary='"bridge.span_m" = { choice = [16.0] }'))
+    case = case_specs(spec)[0]
+    cache = Cache(tmp_path / "cache")
+    written = Path.write_text
+
+    def signalled(self, *args, **kwargs):
+        result = written(self, *args, **kwargs)
+        os.kill(os.getpid(), signal.SIGTERM)
+        return result
+
+    monkeypatch.setattr(Path, "write_text", signalled)
+    end = interrupts.install()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            cache.put({"key": case.key(), "case": 0})
+    finally:
+        end()
+    monkeypatch.undo()
+    assert cache.get(case) == {"key": case.key(), "case": 0}
+    assert [path.suffix for path in (tmp_path / "cache").iterdir()] == [".json"]
+
+
 def test_a_failing_case_is_recorded_and_the_others_complete(tmp_path, client):
     vary = '"test.rear_axle_position_m" = { choice = [10.0, 17.0] }'  # 17 + 4.27 m: the front axle is off the span
     spec = load_spec(write_spec(tmp_path, sampling='plan = "grid"', vary=vary))

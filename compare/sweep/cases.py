@@ -14,6 +14,7 @@ import sys
 import time
 from pathlib import Path
 
+from models import interrupts
 from models.scenario import Drop
 
 from compare.registry import DEFAULT_READING, method_model, model_entry
@@ -152,7 +153,10 @@ class Cache:
         return None
 
     def put(self, record: dict) -> None:
+        """The record written whole, then renamed into place: one step that a signal does not cut (raised after it),
+        so an interrupted sweep keeps each finished record and leaves no '.part' file."""
         path = self.folder / f"{record['key']}.json"
         temporary = path.with_suffix(".part")
-        temporary.write_text(json.dumps(record, allow_nan=False))
-        os.replace(temporary, path)
+        with interrupts.deferred():
+            temporary.write_text(json.dumps(record, allow_nan=False))
+            os.replace(temporary, path)
