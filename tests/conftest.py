@@ -119,6 +119,20 @@ def run_in_process(main, *argv, umask: int | None = None) -> Finished:
     return Finished(code, out.getvalue(), err.getvalue())
 
 
+def signal_after(function):
+    """function, then a SIGTERM to this process, whose handler runs as the wrapper returns: inside the caller's step
+    (the window between a file's or folder's making or renaming and its record). Also a method's replacement
+    (monkeypatch.setattr(Path, "write_text", signal_after(Path.write_text)))."""
+    import signal
+
+    def signalled(*args, **kwargs):
+        result = function(*args, **kwargs)
+        os.kill(os.getpid(), signal.SIGTERM)
+        return result
+
+    return signalled
+
+
 @contextlib.contextmanager
 def layout_checked():
     """Every report page written inside is checked for its layout (compare/report/layout.py: overlapping axes,

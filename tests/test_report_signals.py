@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import signal_after
 
 RUN = [sys.executable, "-m", "compare.run"]
 SIGNAL_EXIT_S = 2.0  # the issue's bound: a signalled run ends, workers included, within 2 s
@@ -57,19 +58,6 @@ def test_a_signalled_run_leaves_the_old_set_or_the_new_one(tmp_path):
     assert "old" in outcomes  # at least one signal arrived mid-run
 
 
-def _signal_after(function):
-    """function, then a SIGTERM to this process, whose handler runs as the wrapper returns (inside the caller's
-    step: the window between a folder's making or renaming and its record)."""
-    import os
-
-    def signalled(*args, **kwargs):
-        result = function(*args, **kwargs)
-        os.kill(os.getpid(), signal.SIGTERM)
-        return result
-
-    return signalled
-
-
 def test_a_signal_inside_the_write_probe_leaves_no_probe_folder(tmp_path, monkeypatch):
     """--out is checked by making and removing a probe folder; a signal between the two (seen once in a CI run: a
     '.bump_audit.probe.*' folder left beside the set) is raised after the removal."""
@@ -78,7 +66,7 @@ def test_a_signal_inside_the_write_probe_leaves_no_probe_folder(tmp_path, monkey
     from compare import run as run_module
     from models import interrupts
 
-    monkeypatch.setattr(run_module.tempfile, "mkdtemp", _signal_after(tempfile.mkdtemp))
+    monkeypatch.setattr(run_module.tempfile, "mkdtemp", signal_after(tempfile.mkdtemp))
     end = interrupts.install()
     try:
         with pytest.raises(KeyboardInterrupt):
@@ -96,7 +84,7 @@ def test_a_signal_as_the_staging_folder_is_made_leaves_no_folder(tmp_path, monke
     from compare.report import output
     from models import interrupts
 
-    monkeypatch.setattr(output.tempfile, "mkdtemp", _signal_after(tempfile.mkdtemp))
+    monkeypatch.setattr(output.tempfile, "mkdtemp", signal_after(tempfile.mkdtemp))
     end = interrupts.install()
     try:
         with pytest.raises(KeyboardInterrupt), output.ReportSet(str(tmp_path), "bump_audit"):
@@ -120,10 +108,10 @@ def test_a_signal_as_the_new_set_is_put_in_place_is_after_the_commit(tmp_path, m
         files.path("who.txt").write_text("old")
         files.commit()
     if swap == "_exchange":
-        monkeypatch.setattr(output, "_exchange", _signal_after(output._exchange))
+        monkeypatch.setattr(output, "_exchange", signal_after(output._exchange))
     else:
         monkeypatch.setattr(output, "_exchange", lambda first, second: False)
-        monkeypatch.setattr(output.os, "rename", _signal_after(os.rename))
+        monkeypatch.setattr(output.os, "rename", signal_after(os.rename))
     end = interrupts.install()
     report = output.ReportSet(str(tmp_path), "bump_audit")
     try:

@@ -125,23 +125,15 @@ def test_the_cache_computes_only_new_cases(tmp_path, client):
 def test_a_signal_while_a_record_is_cached_keeps_it_whole(tmp_path, monkeypatch):
     """A SIGTERM between writing a record and renaming it into place (sent from inside the write) is raised after
     the rename: the record is in the cache, no '.part' file beside it."""
-    import os
-    import signal
     from pathlib import Path
 
+    from conftest import signal_after
     from models import interrupts
 
     spec = load_spec(write_spec(tmp_path, sampling='plan = "grid"', vary='"bridge.span_m" = { choice = [16.0] }'))
     case = case_specs(spec)[0]
     cache = Cache(tmp_path / "cache")
-    written = Path.write_text
-
-    def signalled(self, *args, **kwargs):
-        result = written(self, *args, **kwargs)
-        os.kill(os.getpid(), signal.SIGTERM)
-        return result
-
-    monkeypatch.setattr(Path, "write_text", signalled)
+    monkeypatch.setattr(Path, "write_text", signal_after(Path.write_text))
     end = interrupts.install()
     try:
         with pytest.raises(KeyboardInterrupt):
