@@ -114,13 +114,15 @@ def test_the_engines_agree_on_a_crossing_of_the_report(section41, height_m, spee
 
 
 def test_a_crossing_step_beyond_the_travel_rule_is_refused(section41):
-    """30 km/h: the wheel may travel 0.7 mm a step, so 0.1 ms (0.83 mm) is refused before any computation, with
-    the largest step allowed."""
+    """30 km/h over a block: the wheel may travel 0.7 mm a step, so 0.1 ms (0.83 mm) is refused before any
+    computation, with the largest step allowed; on a smooth deck (no profile to resolve) the drop's 0.25 ms."""
     from multibody.mujoco import MujocoSettings
-    from multibody.mujoco.crossing import simulate_crossing
+    from multibody.mujoco.crossing import CROSSING_MAX_STEP_S, crossing_largest_step_s, simulate_crossing
 
+    block = Crossing(8.333, 0.5, 1.0, Obstacle(0.1, 8.0, 0.6, 0.3))
     with pytest.raises(ValueError, match=r"step_s = 0\.0001 s: expected at most 8\.4e-05 s for a crossing at 8\.333"):
-        simulate_crossing(section41, Crossing(8.333, 0.5, 1.0), MujocoSettings(step_s=1e-4))
+        simulate_crossing(section41, block, MujocoSettings(step_s=1e-4))
+    assert crossing_largest_step_s(Crossing(8.333, 0.5, 1.0)) == CROSSING_MAX_STEP_S
 
 
 @pytest.mark.parametrize("make, message", [

@@ -31,7 +31,10 @@ STATIC_TOLERANCE_M = 1e-9
 CROSSING_MAX_STEP_S = 2.5e-4   # the crossing's step, at most (the drop's): with the tire law, 1/16 ms moves the
                                 # report's block crossings (0.2-0.25 m, 10-30 km/h) by at most 0.02 % in peak
                                 # deflection and moment
-TRAVEL_PER_STEP_M = 7e-4        # and the wheel travels at most this far a step: the profile resolved in space
+TRAVEL_PER_STEP_M = 7e-4        # and over an obstacle the wheel travels at most this far a step: the profile
+                                # resolved in space (a smooth deck has none: the load moves v dt, 4 mm at 16 m/s
+                                # and 0.25 ms, along links of 0.3-1 m; Fryba's moving force at 16 and 54 m/s: DAF
+                                # and residual as at the travel limit, the peak moment within 5e-4)
 
 
 class CrossingModel:
@@ -89,8 +92,11 @@ class CrossingModel:
 
 
 def crossing_largest_step_s(crossing: Crossing) -> float:
-    """The largest step the crossing is validated at [s]: min(CROSSING_MAX_STEP_S, TRAVEL_PER_STEP_M / v),
-    so that the wheel's passage over the profile's features is resolved in time and space."""
+    """The largest step the crossing is validated at [s]: min(CROSSING_MAX_STEP_S, TRAVEL_PER_STEP_M / v) over an
+    obstacle, so that the wheel's passage over the profile's features is resolved in time and space;
+    CROSSING_MAX_STEP_S on a smooth deck (no profile to resolve)."""
+    if crossing.obstacle is None:
+        return CROSSING_MAX_STEP_S
     return min(CROSSING_MAX_STEP_S, TRAVEL_PER_STEP_M / crossing.speed_m_s)
 
 
