@@ -98,8 +98,8 @@ def test_a_dead_scheduler_is_a_clear_error_within_seconds():
     from compare.sweep.command import client_for
     from models.errors import ParameterError
 
-    with pytest.raises(ParameterError, match=r"--scheduler 'tcp://127\.0\.0\.1:9': no dask scheduler answered within 1 s"):
-        client_for("tcp://127.0.0.1:9", 1, timeout_s=1)
+    with pytest.raises(ParameterError, match=r"--scheduler 'tcp://127\.0\.0\.1:9': no dask scheduler answered within 0\.2 s"):
+        client_for("tcp://127.0.0.1:9", 1, timeout_s=0.2)
 
 
 @pytest.mark.parametrize("target", ["/nonexistent/folder/bump.xml", "/tmp"])

@@ -126,28 +126,37 @@ def test_a_signal_as_the_new_set_is_put_in_place_is_after_the_commit(tmp_path, m
 
 WRITER = """
 import sys, time
+from pathlib import Path
 from compare.report.output import ReportSet
 with ReportSet(sys.argv[1], "bump_audit") as files:
     files.path("who.txt").write_text(sys.argv[2])
-    time.sleep(float(sys.argv[3]))
+    go = Path(sys.argv[3]) if len(sys.argv) > 3 else None
+    while go is not None and not go.exists():  # the set held until the test says go
+        time.sleep(0.01)
     files.commit()
 """
 
 
 def test_a_second_run_into_the_same_folder_waits(tmp_path):
     """Every command writes through compare.output.ReportSet: two writers into one folder, the second
-    started while the first holds the set, end with the second's whole set and no staging folder left."""
-    first = subprocess.Popen([sys.executable, "-c", WRITER, str(tmp_path), "first", "1.5"], stderr=subprocess.PIPE, text=True)
+    started while the first holds the set (the first commits only once the second has said it waits), end with
+    the second's whole set and no staging folder left."""
+    out, go = tmp_path / "out", tmp_path / "go"
+    first = subprocess.Popen([sys.executable, "-c", WRITER, str(out), "first", str(go)], stderr=subprocess.PIPE, text=True)
     deadline = time.perf_counter() + 30
-    while not list(tmp_path.glob(".bump_audit.*.partial")) and time.perf_counter() < deadline:
+    while not list(out.glob(".bump_audit.*.partial")) and time.perf_counter() < deadline:
         time.sleep(0.02)
-    second = subprocess.Popen([sys.executable, "-c", WRITER, str(tmp_path), "second", "0"], stderr=subprocess.PIPE, text=True)
+    try:
+        second = subprocess.Popen([sys.executable, "-c", WRITER, str(out), "second"], stderr=subprocess.PIPE, text=True)
+        said = second.stderr.readline()  # its first line: the wait (the set is held until go)
+    finally:
+        go.touch()  # the first never holds the set past the test
     codes = first.wait(timeout=60), second.wait(timeout=60)
     assert codes == (0, 0)
-    assert "waiting: another run is writing into" in second.stderr.read()
-    manifest_is_whole(tmp_path / "bump_audit")
-    assert (tmp_path / "bump_audit" / "who.txt").read_text() == "second"
-    assert [p.name for p in tmp_path.iterdir()] == ["bump_audit"]
+    assert "waiting: another run is writing into" in said, said + second.stderr.read()
+    manifest_is_whole(out / "bump_audit")
+    assert (out / "bump_audit" / "who.txt").read_text() == "second"
+    assert [p.name for p in out.iterdir()] == ["bump_audit"]
 
 
 def children_of(pid: int) -> list[int]:

@@ -237,7 +237,7 @@ def test_a_changed_parent_of_the_base_file_recomputes_and_a_damaged_record_is_re
 
 
 def test_a_cluster_without_workers_ends_the_sweep_with_an_error_and_keeps_the_cache(tmp_path):
-    """No worker for the stated time (here 1 s): a SweepError naming it, not a silent wait for ever."""
+    """No worker for the stated time (here 0.3 s): a SweepError naming it, not a silent wait for ever."""
     from distributed import Client, LocalCluster
 
     from compare.sweep.command import SweepError
@@ -245,6 +245,6 @@ def test_a_cluster_without_workers_ends_the_sweep_with_an_error_and_keeps_the_ca
     spec = load_spec(write_spec(tmp_path, sampling='plan = "grid"', vary='"bridge.span_m" = { choice = [16.0, 20.0] }'))
     with LocalCluster(n_workers=0, processes=False, dashboard_address=":0") as cluster, Client(cluster) as empty:
         start = time.perf_counter()
-        with pytest.raises(SweepError, match="no worker for 1 s"):
-            run_sweep(spec, tmp_path / "cache", client=empty, progress=None, workers_lost_s=1.0)
+        with pytest.raises(SweepError, match="no worker for 0.3 s"):
+            run_sweep(spec, tmp_path / "cache", client=empty, progress=None, workers_lost_s=0.3)
         assert time.perf_counter() - start < 15
