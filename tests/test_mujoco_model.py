@@ -232,3 +232,40 @@ def test_the_static_state_is_solved_exactly_whatever_the_stepping_solver(section
                    for solver in ("PGS", "Newton"))
     assert pgs.midspan_deflection_m[0] == pytest.approx(newton.midspan_deflection_m[0], rel=1e-9)
     assert pgs.peak_midspan_deflection_m == pytest.approx(newton.peak_midspan_deflection_m, rel=1e-6)
+
+
+class _Algebraic:
+    """A stand-in for (MjModel, MjData): qacc = g(qpos) for the static Newton (static._newton_static) alone."""
+
+    def __init__(self, residual, size):
+        self.nv, self.qpos, self.qvel, self.qacc = size, np.zeros(size), np.zeros(size), np.zeros(size)
+        self.residual, self.evaluations = residual, 0
+
+    def forward(self, m, d):
+        self.evaluations += 1
+        self.qacc[:] = self.residual(self.qpos)
+
+
+def test_the_static_newton_takes_a_new_jacobian_where_the_kept_one_stops_contracting():
+    """qacc = 1 - q - q^3 per coordinate from q = 0 (strongly nonlinear: the first Jacobian's steps shrink by
+    about 0.3, not CHORD_CONTRACTION): the root 0.6823278 to 1e-12, in fewer than the 20 iterations and with
+    more than one Jacobian (3 evaluations each); on a linear qacc one Jacobian: its finite differences are exact
+    to about 1e-9 (FD_STEP's round-off), so the second step is about 1e-9 and the third below the tolerance."""
+    from multibody.mujoco.static import _newton_static
+
+    cubic = _Algebraic(lambda q: 1.0 - q - q**3, 3)
+    iterations = _newton_static(cubic, cubic, np.arange(3), 1e-12, cubic.forward)
+    assert cubic.qpos == pytest.approx(np.full(3, 0.6823278038280193), abs=1e-12)
+    assert iterations < 20 and cubic.evaluations > iterations + 1 + 2 * 3
+    linear = _Algebraic(lambda q: np.array([2.0, -1.0]) - np.array([[3.0, 1.0], [1.0, 2.0]]) @ q, 2)
+    assert _newton_static(linear, linear, np.arange(2), 1e-12, linear.forward) == 3
+    assert linear.qpos == pytest.approx(np.linalg.solve([[3.0, 1.0], [1.0, 2.0]], [2.0, -1.0]), abs=1e-12)
+    assert linear.evaluations == 3 + 2 + 1  # three residuals, one Jacobian (two columns), the final forward
+
+
+def test_a_singular_static_jacobian_is_a_named_engine_error():
+    from multibody.mujoco.static import _newton_static
+
+    free = _Algebraic(lambda q: np.array([1.0 - q[0], 0.0]), 2)  # the second coordinate moves nothing
+    with pytest.raises(EngineError, match="the static Newton's Jacobian is singular"):
+        _newton_static(free, free, np.arange(2), 1e-12, free.forward)

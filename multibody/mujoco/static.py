@@ -1,7 +1,10 @@
 """The static state on the obstacle: Newton's method on qacc(q) = 0, at a stable step, tires calibrated."""
 
+import warnings
+
 import mujoco
 import numpy as np
+import scipy.linalg
 
 from models.errors import EngineError
 
@@ -13,6 +16,7 @@ from .tires import calibrate_tires
 STATIC_TOLERANCE = 1e-12      # Newton step norm [m, rad] at which the static state is accepted
 STATIC_MAX_ITERATIONS = 20
 FD_STEP = 1e-7                # finite-difference step of the static Jacobian [m, rad]
+CHORD_CONTRACTION = 0.1       # the Jacobian is kept while each Newton step is at most this share of the last
 
 
 def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE, forward=mujoco.mj_forward) -> int:
@@ -21,7 +25,10 @@ def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE, forward
     (the deck's: its tires' forces applied first).
 
     The Jacobian d qacc / d q is finite-differenced column by column (every joint is
-    a hinge or a slide, so qpos and qvel have the same size).
+    a hinge or a slide, so qpos and qvel have the same size: n + 1 forward evaluations) and kept while the
+    steps it gives shrink by CHORD_CONTRACTION or more an iteration (the chord method: one evaluation an
+    iteration; the model is linear but for its small rotations, so the steps shrink by about 1e-3 and a deck of
+    300 degrees of freedom needs one Jacobian, not three); a step that shrinks less takes a new one.
     """
     d.qvel[:] = 0.0
     dofs = np.arange(m.nv) if dofs is None else np.asarray(dofs)
@@ -30,27 +37,45 @@ def solve_static(m, d, dofs=None, tolerance_m: float = STATIC_TOLERANCE, forward
 
 
 def _newton_static(m, d, dofs, tolerance_m: float, forward) -> int:
+    factors, last_norm = None, np.inf
     for iteration in range(1, STATIC_MAX_ITERATIONS + 1):
         forward(m, d)
         residual = d.qacc[dofs].copy()
-        jacobian = np.empty((len(dofs), len(dofs)))
         base = d.qpos.copy()
-        for column, j in enumerate(dofs):
-            d.qpos[:] = base
-            d.qpos[j] += FD_STEP
-            forward(m, d)
-            jacobian[:, column] = (d.qacc[dofs] - residual) / FD_STEP
+        if factors is None:
+            factors = _factored_jacobian(m, d, dofs, residual, base, forward)
         step = np.zeros(m.nv)
-        try:
-            step[dofs] = np.linalg.solve(jacobian, -residual)
-        except np.linalg.LinAlgError:
-            raise EngineError(ENGINE, 0.0, "the static Newton's Jacobian is singular (a stiffness or mass so far "
-                              "from the others that the finite differences lose it)") from None
+        step[dofs] = scipy.linalg.lu_solve(factors, -residual)
+        norm = float(np.linalg.norm(step))
         d.qpos[:] = base + step
-        if np.linalg.norm(step) < tolerance_m:
+        if norm < tolerance_m:
             forward(m, d)
             return iteration
+        if norm > CHORD_CONTRACTION * last_norm:
+            factors = None  # the kept Jacobian no longer contracts: a new one at the next iterate
+        last_norm = norm
     raise EngineError(ENGINE, 0.0, f"static state not found in {STATIC_MAX_ITERATIONS} Newton iterations")
+
+
+def _factored_jacobian(m, d, dofs, residual, base, forward):
+    """The LU factors of d qacc / d q over dofs at qpos = base (forward differences of FD_STEP); qpos left at base."""
+    jacobian = np.empty((len(dofs), len(dofs)))
+    for column, j in enumerate(dofs):
+        d.qpos[:] = base
+        d.qpos[j] += FD_STEP
+        forward(m, d)
+        jacobian[:, column] = (d.qacc[dofs] - residual) / FD_STEP
+    d.qpos[:] = base
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
+        try:
+            factors = scipy.linalg.lu_factor(jacobian, check_finite=True)
+        except (scipy.linalg.LinAlgWarning, ValueError, np.linalg.LinAlgError):
+            factors = None
+    if factors is None or not np.all(np.isfinite(factors[0])) or np.any(np.diag(factors[0]) == 0.0):
+        raise EngineError(ENGINE, 0.0, "the static Newton's Jacobian is singular (a stiffness or mass so far "
+                          "from the others that the finite differences lose it)")
+    return factors
 
 
 def static_model(params, height_m: float, settings: MujocoSettings) -> tuple[BumpModel, float]:
