@@ -160,10 +160,11 @@ def test_method_limits_on_the_non_monotonic_case_are_first_crossings(deck, readi
         assert len([c for c in found.crossings_m if c < 0.3]) >= 3 and found.non_monotonic
 
 
-@pytest.mark.parametrize("engine", ["exudyn", "mujoco"])
+@pytest.mark.parametrize("engine", ["exudyn", pytest.param("mujoco", marks=pytest.mark.long)])
 def test_engine_limits_on_the_non_monotonic_case_are_first_crossings(deck, engine):
     """The guided search against a brute-force scan of the engine's own M(h): every 2 cm below its limit stays
-    below M_s, and the limit + 1 mm reaches it."""
+    below M_s, and the limit + 1 mm reaches it. The search is one for every model (analytic/limit.py through the
+    registry): the suite runs it on Exudyn (1.2-1.9 s), pytest -m long on MuJoCo too (2.8-4.7 s: 35 drops)."""
     from compare.registry import model_entry
 
     entry = model_entry(engine)

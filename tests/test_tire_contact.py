@@ -60,7 +60,8 @@ def test_front_wheel_lifts_off_and_both_engines_agree(liftoff_drops, law, zeta):
 REFINEMENT_DURATION_S = 1.0  # holds the peak (at 0.87 s) and the front wheel's first flight
 
 
-@pytest.mark.parametrize("refine", [dict(step_s=5e-4), dict(element_count=80)])
+# the halved step in the suite, the doubled mesh (a full-resolution run) with pytest -m long
+@pytest.mark.parametrize("refine", [dict(step_s=5e-4), pytest.param(dict(element_count=80), marks=pytest.mark.long)])
 def test_lift_off_case_is_converged_in_exudyn(section41, refine):
     """Halved step, doubled elements: the peak moves less than 0.2 %, the front lift-off less than 2 ms."""
     default = exudyn_drop(section41, LIFTOFF_HEIGHT_M, ExudynSettings(duration_s=REFINEMENT_DURATION_S))
@@ -68,7 +69,7 @@ def test_lift_off_case_is_converged_in_exudyn(section41, refine):
     assert_converged(default, finer)
 
 
-@pytest.mark.parametrize("refine", [dict(step_s=5e-5), dict(link_count=60)])
+@pytest.mark.parametrize("refine", [dict(step_s=5e-5), pytest.param(dict(link_count=60), marks=pytest.mark.long)])
 def test_lift_off_case_is_converged_in_mujoco(section41, refine):
     """Halved step, doubled links (at its own stable step, a quarter of the default's)."""
     default = mujoco_drop(section41, LIFTOFF_HEIGHT_M, MujocoSettings(duration_s=REFINEMENT_DURATION_S))
