@@ -211,7 +211,7 @@ def test_a_signal_inside_the_engines_solver_is_an_interrupt_not_an_engine_failur
     """SIGTERM while the engine integrates a 60 s drop: a KeyboardInterrupt within SIGNAL_EXIT_S of the signal,
     never an EngineError (Exudyn used to report 'SolveSystem returned a result with an exception set'); the
     engine's own messages (Exudyn's "DYNAMIC SOLVER FAILED" banner) on stderr, stdout only what the script printed."""
-    delay_s = 1.5
+    delay_s = 0.5  # the 60 s solve starts within 0.03 s of the timer (the model built and its static state)
     done = subprocess.run([sys.executable, "-c", SOLVER_INTERRUPT, engine, str(delay_s)], capture_output=True,
                           text=True, timeout=60)
     assert done.returncode == 130, done.stderr[-2000:]
