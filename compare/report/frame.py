@@ -67,7 +67,7 @@ def rendered_pages(data: dict, histories: dict, pages):
 
     The frame: A4 landscape, the title in TITLE_BAND, the footer in FOOTER_BAND; the axes a page makes with
     axes_grid are fitted between its text and the footer (fit_axes), a legend that covers data moved off it
-    (uncover_data) and the page fitted again. With BUMP_AUDIT_CHECK_LAYOUT=1 (the
+    (uncover_data) and the page fitted again where the legend went out of its axes. With BUMP_AUDIT_CHECK_LAYOUT=1 (the
     tests) every page is checked (compare/report/layout.py) and a page with overlapping axes, text off the
     page, in the footer band, over other text or below 8 pt, or a legend over most of its axes or over data is
     an error."""
@@ -79,7 +79,7 @@ def rendered_pages(data: dict, histories: dict, pages):
         figure.suptitle(title, fontsize=14, x=0.02, y=0.985, ha="left", va="top")
         draw(figure, data, histories)
         fit_axes(figure)
-        if uncover_data(figure):  # a legend over a curve, a marker or a bar moved off it
+        if uncover_data(figure):  # a legend over a curve, a marker or a bar moved off it, out of its axes
             fit_axes(figure)
         _footer(figure, data, number, len(pages))
         if check:

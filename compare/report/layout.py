@@ -44,8 +44,9 @@ def fit_axes(figure) -> None:
 
 def uncover_data(figure) -> bool:
     """Move each legend that covers data (data_under) to matplotlib's best place inside its axes or, where that
-    covers data too and the page's axes are fitted (axes_grid), just outside the axes' right edge; True if one
-    moved (the page is then fitted again). A page that places its own axes gives a shared legend its own room."""
+    covers data too and the page's axes are fitted (axes_grid), just outside the axes' right edge; True if a moved
+    legend reaches out of its axes (the page is then fitted again: a legend inside its axes is inside their tight
+    box, so a move within them changes no fit). A page that places its own axes gives a shared legend its own room."""
     renderer = figure.canvas.get_renderer()
     fitted = getattr(figure, "_bump_fit_rect", None) is not None  # axes_grid's: room beside an axes is made by fitting
 
@@ -54,7 +55,7 @@ def uncover_data(figure) -> bool:
         visible = legend is not None and legend.get_visible()
         return legend if visible and data_under(axes, legend.get_window_extent(renderer), renderer) else None
 
-    moved = False
+    refit = False
     for axes in figure.axes:
         legend = covering(axes)
         if legend is None:
@@ -63,8 +64,14 @@ def uncover_data(figure) -> bool:
         if covering(axes) is not None and fitted:
             legend.set_loc("upper left")
             legend.set_bbox_to_anchor((1.01, 1.0), transform=axes.transAxes)
-        moved = True
-    return moved
+        refit = refit or not _inside(legend.get_window_extent(renderer), axes.bbox)
+    return refit
+
+
+def _inside(box, frame) -> bool:
+    """box within frame (display units), up to TOLERANCE_PX."""
+    return (box.x0 >= frame.x0 - TOLERANCE_PX and box.y0 >= frame.y0 - TOLERANCE_PX
+            and box.x1 <= frame.x1 + TOLERANCE_PX and box.y1 <= frame.y1 + TOLERANCE_PX)
 
 
 def layout_problems(figure) -> list[str]:
