@@ -111,8 +111,9 @@ def test_the_engines_cross_the_deck_as_modal_deck(block_crossing, engine):
     5 ms (the girder crossing's own check, tests/test_crossing.py, at the same bounds), the front tires' force at
     the start within 2e-5 (the static states equal; the first sample is at speed, its dampers carrying d v w_x with
     each model's slope under the wheel: measured 8e-6 Exudyn, 5e-6 MuJoCo, against 1e-15 without that term).
-    Measured: MuJoCo moments +0.3..+1.2 %, deflections +0.4..+0.6 %, lift-offs within 1 ms; Exudyn +0.4..+1.3 % /
-    -0.3..-0.4 %, within 0.9 ms (at fine settings, against modal_deck at 24 harmonics: both within 0.24 %).
+    Measured (2026-12-23): MuJoCo moments +0.3..+1.6 %, deflections +0.04..+0.19 %, lift-offs within 0.1 ms; Exudyn
+    -0.6..+1.8 % / -0.3..-0.2 %, within 0.9 ms (at fine settings, against modal_deck at 24 harmonics: both within
+    0.24 %, measured earlier).
     At 30 km/h MuJoCo's two slabs farthest from the truck part by 3-5 % at these settings, both models'
     discretisation: modal_deck converges to 342.3 kN m (48 harmonics at 0.1 ms; 338 at its default, 333 quick),
     MuJoCo from above like 1 / n (351.6 / 348.7 / 347.0 / 345.9 kN m at 16 / 20 / 26 / 34 links: extrapolated
