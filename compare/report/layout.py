@@ -68,12 +68,6 @@ def uncover_data(figure) -> bool:
     return refit
 
 
-def _inside(box, frame) -> bool:
-    """box within frame (display units), up to TOLERANCE_PX."""
-    return (box.x0 >= frame.x0 - TOLERANCE_PX and box.y0 >= frame.y0 - TOLERANCE_PX
-            and box.x1 <= frame.x1 + TOLERANCE_PX and box.y1 <= frame.y1 + TOLERANCE_PX)
-
-
 def layout_problems(figure) -> list[str]:
     """What is wrong with the drawn page (empty if nothing)."""
     renderer = figure.canvas.get_renderer()
@@ -212,6 +206,7 @@ def _name(axes) -> str:
 
 
 def _inside(box, page) -> bool:
+    """box within page (or any frame: an axes' box; display units), up to TOLERANCE_PX."""
     return (box.x0 >= page.x0 - TOLERANCE_PX and box.y0 >= page.y0 - TOLERANCE_PX
             and box.x1 <= page.x1 + TOLERANCE_PX and box.y1 <= page.y1 + TOLERANCE_PX)
 
