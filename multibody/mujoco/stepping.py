@@ -63,7 +63,7 @@ def sampled_steps(m, d, count: int, steps_per_sample: int):
 def _check_health(m, d) -> None:
     """An EngineError on a non-finite state or on any MuJoCo warning so far (MuJoCo resets the state on a
     bad acceleration and only warns: a warning is a failure, caught at the sample it happened before)."""
-    if not np.all(np.isfinite(d.qpos)):
+    if not np.isfinite(d.qpos).all():  # the method, not np.all: 2 us against 5 us a sample
         raise EngineError(ENGINE, d.time, "the state became non-finite (unstable step?)")
     counts = d.warning.number  # one array read (~1 us; a loop over the warnings costs ~0.1 ms)
     if counts.any():
