@@ -269,3 +269,20 @@ def test_a_singular_static_jacobian_is_a_named_engine_error():
     free = _Algebraic(lambda q: np.array([1.0 - q[0], 0.0]), 2)  # the second coordinate moves nothing
     with pytest.raises(EngineError, match="the static Newton's Jacobian is singular"):
         _newton_static(free, free, np.arange(2), 1e-12, free.forward)
+
+
+def test_the_health_check_names_a_non_finite_state_and_a_warning():
+    """Every sample's check (stepping._check_health): a NaN coordinate, then any MuJoCo warning, is an EngineError."""
+    from multibody.mujoco.stepping import _check_health
+
+    m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><body><joint type="slide"/><geom size="0.1"/></body>'
+                                       '</worldbody></mujoco>')
+    d = mujoco.MjData(m)
+    _check_health(m, d)
+    d.qpos[0] = np.nan
+    with pytest.raises(EngineError, match="the state became non-finite"):
+        _check_health(m, d)
+    d.qpos[0] = 0.0
+    d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number = 1
+    with pytest.raises(EngineError, match="MuJoCo warning mjWARN_BADQACC"):
+        _check_health(m, d)
