@@ -2,8 +2,6 @@
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -77,7 +75,11 @@ def test_bad_height_and_reading_are_refused(section41):
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "analytic", *args], capture_output=True, text=True)
+    """python -m analytic's main in this process (the command's own process: tests/test_cli_inputs.py)."""
+    from analytic.__main__ import main
+    from conftest import run_in_process
+
+    return run_in_process(main, *args)
 
 
 def test_cli_json_summary():

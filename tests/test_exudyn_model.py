@@ -2,12 +2,10 @@
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
-from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
+from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced, run_in_process
 
 from analytic.beam import static_state
 from models.errors import EngineError
@@ -193,8 +191,9 @@ def test_an_interrupt_inside_a_user_function_stays_an_interrupt():
 
 
 def test_cli_json_summary():
-    done = subprocess.run([sys.executable, "-m", "multibody.exudyn", "--height", "0.2", "--duration", "0.8", "--json"],
-                          capture_output=True, text=True)
+    from multibody.exudyn.__main__ import main  # python -m multibody.exudyn (its own process: test_cli_inputs.py)
+
+    done = run_in_process(main, "--height", "0.2", "--duration", "0.8", "--json")
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     assert summary["model"] == "exudyn"

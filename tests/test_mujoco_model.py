@@ -8,10 +8,11 @@ import sys
 import mujoco
 import numpy as np
 import pytest
-from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced
+from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced, run_in_process
 
 from analytic.beam import static_state
 from multibody.mujoco import MujocoSettings, simulate_drop
+from multibody.mujoco.__main__ import main as cli_main  # python -m multibody.mujoco (its own process: test_cli_inputs.py)
 from models.errors import EngineError
 from multibody.mujoco.bump import CONTACT_IMPEDANCE
 from multibody.mujoco.checks import (
@@ -122,8 +123,7 @@ def test_the_exported_model_drops_in_the_viewer_as_the_cli_does(tmp_path, sectio
     """The viewer-ready file (multibody/mujoco/viewer.py): sources kept, reset to its keyframe, the obstacle's
     control set to 0, 2 s stepped: the peak mid-span deflection is the CLI's within 0.5 % (the issue's bound)."""
     path = tmp_path / "bump.xml"
-    done = subprocess.run([sys.executable, "-m", "multibody.mujoco", "--export", str(path), "--height", "0.2"],
-                          capture_output=True, text=True)
+    done = run_in_process(cli_main, "--export", str(path), "--height", "0.2")
     assert done.returncode == 0, done.stderr
     assert "bridge.span_m = 20.0  [Sec. 4.1]" in path.read_text()
     model = mujoco.MjModel.from_xml_path(str(path))
@@ -139,14 +139,14 @@ def test_the_exported_model_drops_in_the_viewer_as_the_cli_does(tmp_path, sectio
         mujoco.mj_forward(model, data)
         peak = max(peak, -data.site_xpos[site][2])
     assert all(warning.number == 0 for warning in data.warning)
-    cli = json.loads(subprocess.run([sys.executable, "-m", "multibody.mujoco", "--height", "0.2", "--json"],
-                                    capture_output=True, text=True, check=True).stdout)
+    cli = json.loads(run_in_process(cli_main, "--height", "0.2", "--json").stdout)
     assert peak == pytest.approx(cli["peak_midspan_deflection_m"], rel=5e-3)
     visual_geoms = int(np.sum(model.geom_group == 1))  # the deck of every link, two supports, obstacle, body
     assert visual_geoms >= MujocoSettings().link_count + 4 and model.ncam == 1 and model.nlight >= 1
 
 
 def test_cli_json_summary():
+    """The command as its own process (the one test that starts python -m multibody.mujoco)."""
     done = subprocess.run([sys.executable, "-m", "multibody.mujoco", "--height", "0.2", "--duration", "0.6", "--json"],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
