@@ -12,7 +12,7 @@ from conftest import assert_phi_is_a_beam_of_m_over_phi, replaced, run_in_proces
 
 from analytic.beam import static_state
 from multibody.mujoco import MujocoSettings, simulate_drop
-from multibody.mujoco.__main__ import main as cli_main  # python -m multibody.mujoco (its own process: test_cli_inputs.py)
+from multibody.mujoco.__main__ import main as cli_main  # python -m multibody.mujoco (its own process: test_cli_json_summary)
 from models.errors import EngineError
 from multibody.mujoco.bump import CONTACT_IMPEDANCE
 from multibody.mujoco.checks import (

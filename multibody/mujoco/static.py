@@ -66,15 +66,15 @@ def _factored_jacobian(m, d, dofs, residual, base, forward):
         forward(m, d)
         jacobian[:, column] = (d.qacc[dofs] - residual) / FD_STEP
     d.qpos[:] = base
+    singular = EngineError(ENGINE, 0.0, "the static Newton's Jacobian is singular (a stiffness or mass so far "
+                           "from the others that the finite differences lose it)")
+    if not np.isfinite(jacobian).all():
+        raise singular
     with warnings.catch_warnings():
-        warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
-        try:
-            factors = scipy.linalg.lu_factor(jacobian, check_finite=True)
-        except (scipy.linalg.LinAlgWarning, ValueError, np.linalg.LinAlgError):
-            factors = None
-    if factors is None or not np.all(np.isfinite(factors[0])) or np.any(np.diag(factors[0]) == 0.0):
-        raise EngineError(ENGINE, 0.0, "the static Newton's Jacobian is singular (a stiffness or mass so far "
-                          "from the others that the finite differences lose it)")
+        warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)  # a zero pivot: the error below names it
+        factors = scipy.linalg.lu_factor(jacobian, check_finite=False)
+    if np.any(np.diag(factors[0]) == 0.0):
+        raise singular
     return factors
 
 
