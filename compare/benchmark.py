@@ -86,9 +86,10 @@ def exudyn_rows(params, repeats: int) -> list[tuple[str, float, str]]:
 
     reference = drop(entry.settings(element_count=80))
     rows = []
-    for label, changes in (("default (40 elements, sparse LU, symbolic tire law)", {}),
+    for label, changes in (("default (40 elements, Gauss orders 7 / 3, sparse LU, symbolic tire law)", {}),
                            ("tire law as a Python user function", {"tire_function": "python"}),
                            ("dense LU", {"linear_solver": "dense"}),
+                           ("the ANCF cable's full Gauss orders (9 / 5)", {"element_integration": "full"}),
                            ("20 elements", {"element_count": 20}),
                            ("front tire two-sided (one user function fewer)", {"front_tire": "two_sided"})):
         settings = entry.settings(**changes)

@@ -124,6 +124,7 @@ def test_dropped_mass_closed_form(section41):
     (dict(front_tire="sticky"), "front_tire"),
     (dict(newton_convergence="energy"), r"newton_convergence = 'energy': expected one of"),
     (dict(static_relative_tolerance=0.0), "static_relative_tolerance"),
+    (dict(element_integration="exact"), r"element_integration = 'exact': expected one of"),
 ])
 def test_bad_settings_are_refused(settings, message):
     with pytest.raises(ValueError, match=message):
@@ -135,6 +136,41 @@ def test_the_decks_tires_are_python_force_elements():
 
     with pytest.raises(ValueError, match=r"tire_function = 'symbolic': the deck's tires are Python force elements"):
         ExudynDeckSettings(tire_function="symbolic")
+
+
+def test_the_decks_slabs_take_no_cable_integration():
+    from multibody.exudyn.deck import ExudynDeckSettings
+
+    with pytest.raises(ValueError, match=r"element_integration = 'full': the girder's ANCF cable's Gauss orders"):
+        ExudynDeckSettings(element_integration="full")
+
+
+def test_the_reduced_gauss_orders_give_the_full_orders_peaks():
+    """Gauss orders 7 / 3 (axial / bending) against Exudyn's 9 / 5: exact for the small-strain element's integrands,
+    so the peaks agree to the geometric terms and round-off (measured on seven girders, Section 4.1 with E I x 100 and
+    x 0.05, h = 0.1 and 0.25 m, and VBI-2D's crossings: 1.4e-6 at most, on this girder)."""
+    from models import load_parameters
+
+    params = load_parameters("models/data/cases/short_light_girder.toml")
+    reduced, full = (simulate_drop(params, 0.25, ExudynSettings(element_integration=orders)) for orders in ("reduced", "full"))
+    for name in ("peak_midspan_moment_Nm", "peak_midspan_deflection_m"):
+        assert getattr(reduced, name) == pytest.approx(getattr(full, name), rel=1e-5)
+    assert max(reduced.rear_tire_force_N) == pytest.approx(max(full.rear_tire_force_N), rel=1e-5)
+
+
+def test_a_stiff_girders_static_state_converges_at_80_elements(section41):
+    """VBI-2D's girder (E A / load large: the static residual's round-off floor 2e-7..3.3e-7 of the first residual at
+    80 elements) stands the truck at rest: the static goal lies above that floor (STATIC_RELATIVE_TOLERANCE; at 1e-7
+    this state had never converged), and the state is the two point loads' closed form."""
+    params = section41.with_values({
+        "bridge.span_m": 25.0, "bridge.youngs_modulus_Pa": 3.5e10, "bridge.second_moment_of_area_m4": 1.3901,
+        "bridge.density_kg_m3": 2500.0, "bridge.cross_section_area_m2": 18358.0 / 2500.0,
+        "bridge.distribution_coefficient": 1.0, "test.rear_axle_position_m": 12.5}, "the test")
+    response = simulate_drop(params, 0.0, ExudynSettings(element_count=80, duration_s=0.01))
+    front, rear = params.static_axle_loads_N()
+    loads = [(params.front_axle_x_m, front), (params.rear_axle_x_m, rear)]
+    deflection, _ = static_state(12.5, loads, 25.0, params.bridge.bending_stiffness_Nm2)
+    assert response.midspan_deflection_m[0] == pytest.approx(deflection, rel=CLOSED_FORM)
 
 
 def test_output_step_below_the_automatic_step_is_refused(section41):

@@ -86,6 +86,9 @@ class ExudynDeckSettings(ExudynSettings):
         if self.tire_function != "python":
             raise ValueError(f"tire_function = {self.tire_function!r}: the deck's tires are Python force elements "
                              "(multibody/exudyn/deck_tires.py); expected 'python'")
+        if self.element_integration != ExudynSettings.element_integration:
+            raise ValueError(f"element_integration = {self.element_integration!r}: the girder's ANCF cable's Gauss "
+                             "orders; the deck's slabs are 3D beams with their own (expected the default)")
 
     def check_inputs(self, params) -> None:
         if params.deck is None:

@@ -31,11 +31,16 @@ from models.span import span_stations_m
 from ..common import (  # released_tire_force: the one compression-only law (here also for the crossing)
     BODY_HEIGHT_M, WHEEL_HEIGHT_M, attached_tires, check_axles_inside_span, engine_response, released_tire_force,
 )
-from .beam import ExudynBeam, build_beam
+from .beam import ELEMENT_INTEGRATION, ExudynBeam, build_beam
 
 ENGINE = "exudyn"
 esym = exu.symbolic
-STATIC_RELATIVE_TOLERANCE = 1e-7
+# The static state's Newton goal: its residual / the first one. The residual's round-off floor grows with the element
+# count and the axial stiffness (measured, Newton iterations 3-25 on a 1 mm drop: 1e-9..1.4e-8 at 40 elements on the
+# Section 4.1, Section 5, short, heavy and user girders; 5e-8..1.3e-7 on VBI-2D's girder at 40 and 2e-7..3.3e-7 at 80
+# elements, alike at either element_integration): 1e-7 had lain inside that floor, so VBI-2D's static state converged
+# only where an iteration's round-off dipped below it, and at 80 elements never. The second iteration reaches the floor.
+STATIC_RELATIVE_TOLERANCE = 1e-6
 STATIC_ABSOLUTE_TOLERANCE = 1e-4  # N; wheel loads are ~1e5 N
 MAX_STEP_S = 2.5e-4               # a drop's automatic step never exceeds this (its peak moment's convergence: README)
 CROSSING_MAX_STEP_S = 1e-3        # a crossing's (verified against VBI-2D and Fryba at this step: tests/)
@@ -96,6 +101,7 @@ class ExudynSettings(EngineSettings):
     static_relative_tolerance: float = STATIC_RELATIVE_TOLERANCE  # the static state's Newton (its residual / load)
     linear_solver: str = "sparse"  # Exudyn's EigenSparse LU (same results as "dense", 2-4x faster at 40-80 elements)
     tire_function: str = "symbolic"  # the released tire law as an exudyn.symbolic function, or "python"
+    element_integration: str = "reduced"  # the ANCF cable's Gauss orders (ELEMENT_INTEGRATION)
 
     def __post_init__(self):
         super().__post_init__()
@@ -119,6 +125,7 @@ class ExudynSettings(EngineSettings):
         check_positive("newton_max_iterations", self.newton_max_iterations, integer=True)
         check_positive("static_relative_tolerance", self.static_relative_tolerance)
         check_choice("tire_function", self.tire_function, TIRE_FUNCTIONS)
+        check_choice("element_integration", self.element_integration, tuple(ELEMENT_INTEGRATION))
         check_choice("linear_solver", self.linear_solver, tuple(LINEAR_SOLVERS))
 
     def check_inputs(self, params) -> None:
