@@ -5,6 +5,7 @@ Euler-Bernoulli two-point-load state), result fields and their sign conventions,
 that adds to the static state, and bad input refused with the parameter named.
 """
 
+import dataclasses
 import re
 
 import numpy as np
@@ -84,12 +85,14 @@ def test_a_drop_adds_to_the_static_state_and_a_bad_height_is_named(name, section
 
 @pytest.fixture(scope="module")
 def crossings(section41):
-    """Every crossing model of the registry over a 5 cm block at 36 km/h (quick settings): {name: Response}."""
-    from compare.crossing.study import crossing_case
+    """Every crossing model of the registry over a 5 cm block at 36 km/h (quick settings), the study's crossing
+    but 0.2 s of its ring-down (the fields, not the free vibration, are on trial): {name: Response}."""
+    from compare.crossing.study import RING_DOWN_S, crossing_case
 
     params = section41.with_values({"test.obstacle_up_ramp_m": 0.6, "test.obstacle_top_m": 0.3,
                                     "test.obstacle_down_ramp_m": 0.0})
     crossing = crossing_case(params, 0.05, 10.0)
+    crossing = dataclasses.replace(crossing, duration_s=crossing.duration_s - RING_DOWN_S + 0.2)
     return {name: model_entry(name).run(params, crossing, model_entry(name).settings(quick=True))
             for name in CROSSING_MODELS}
 

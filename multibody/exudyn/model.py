@@ -79,7 +79,9 @@ def contact_period_s(params) -> float:
     return min(2.0 * math.pi * math.sqrt(mass / stiffness) for mass, stiffness in hops)
 
 
-MAX_ELEMENTS = 160  # tested: 160 elements solve; 200 fail in the static step
+# The element counts taken: the static residual's round-off floor rises with the count and the axial stiffness (at
+# the static goal of 1e-6: Section 4.1 solves to 600 elements, VBI-2D's stiffer girder to 200 and fails at 320)
+MAX_ELEMENTS = 160
 
 
 @dataclass(frozen=True)
@@ -107,8 +109,8 @@ class ExudynSettings(EngineSettings):
         super().__post_init__()
         check_positive("element_count", self.element_count, integer=True)
         if not 4 <= self.element_count <= MAX_ELEMENTS:
-            raise ValueError(f"element_count = {self.element_count}: expected 4 to {MAX_ELEMENTS} elements (from about "
-                             "200 the ANCF cable's static solve fails: its axial stiffness over ever shorter elements)")
+            raise ValueError(f"element_count = {self.element_count}: expected 4 to {MAX_ELEMENTS} elements (beyond, a "
+                             "stiff girder's static solve fails: the ANCF cable's round-off over ever shorter elements)")
         if self.max_step_s is not None:
             check_positive("max_step_s", self.max_step_s)
         if self.output_step_s is not None:
