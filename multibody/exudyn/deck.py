@@ -59,10 +59,9 @@ NEWTON_CONVERGENCE = "increment"
 NEWTON_RELATIVE_TOLERANCE = 1e-3
 NEWTON_MAX_ITERATIONS = 10        # a step that stalls is halved sooner (the same peaks as with 25, 10-25 % less time)
 DECK_MAX_STEP_S = 1e-3            # the girder's drop takes 0.25 ms (its moment's convergence); the deck's moves 0.3 %
-# The static state's Newton: at 40 elements a slab's residual has a floor of 1.1-1.3e-7 of the load (roundoff, the
-# stiffness contrast), which the girder's 1e-7 met only by chance (17 iterations on the 7-slab deck); 1e-6 is 0.1 N
-# on the 1e5 N wheel loads.
-DECK_STATIC_RELATIVE_TOLERANCE = 1e-6
+# The static state's Newton: the girder's goal, 1e-6 of the first residual (model.py STATIC_RELATIVE_TOLERANCE). At 40
+# elements a slab's residual has a floor of 1.1-1.3e-7 of the load (roundoff, the stiffness contrast), which a goal of
+# 1e-7 met only by chance (17 iterations on the 7-slab deck); 1e-6 is 0.1 N on the 1e5 N wheel loads.
 STORE = dict(storeInternal=True, writeToFile=False)
 
 
@@ -76,7 +75,6 @@ class ExudynDeckSettings(ExudynSettings):
     newton_relative_tolerance: float = NEWTON_RELATIVE_TOLERANCE
     newton_convergence: str = NEWTON_CONVERGENCE
     newton_max_iterations: int = NEWTON_MAX_ITERATIONS
-    static_relative_tolerance: float = DECK_STATIC_RELATIVE_TOLERANCE
     vehicle_roll: str = "rigid"
     tire_function: str = "python"
 
