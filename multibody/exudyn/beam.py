@@ -29,7 +29,7 @@ from ..common import equivalent_beam, stations_with_nodes_at
 # bending one, exact for the small-strain element's integrands (the cubic's curvature is linear, its axial strain
 # quadratic, their products of degree 2 and 4); "full" 9 and 5, Exudyn's default. Measured (seven girders, Section
 # 4.1 with E I x 100 and x 0.05, h = 0.1 and 0.25 m, VBI-2D's two crossings): every peak (moment, deflection, tire
-# forces) of the two within 1.4e-6, a drop about 9 % faster reduced (python -m compare.benchmark).
+# forces) of the two within 1.4e-6, a drop about 8 % faster reduced (alternating runs; python -m compare.benchmark).
 ELEMENT_INTEGRATION = {"reduced": 1, "full": 0}
 
 
