@@ -110,8 +110,8 @@ class ExudynSettings(EngineSettings):
         check_positive("element_count", self.element_count, integer=True)
         if not 4 <= self.element_count <= MAX_ELEMENTS:
             raise ValueError(f"element_count = {self.element_count}: expected 4 to {MAX_ELEMENTS} elements (beyond, "
-                             "untested: a stiff girder's static solve fails from a few hundred, VBI-2D's at 320, the "
-                             "ANCF cable's round-off over ever shorter elements)")
+                             "a stiff girder's static solve can fail: VBI-2D's girder fails at 320, the ANCF cable's "
+                             "round-off over ever shorter elements)")
         if self.max_step_s is not None:
             check_positive("max_step_s", self.max_step_s)
         if self.output_step_s is not None:
