@@ -16,8 +16,8 @@ threadpool_limits(limits=1)
 
 # The suite's processes (this one, the test workers, and the commands, pool and cluster workers the tests start)
 # write and reuse compiled bytecode even where the environment says not to (PYTHONDONTWRITEBYTECODE, set on this
-# machine): else each of them compiles the suite's modules again (about 0.2 s a process; measured on a clean clone,
-# 152 -> 142 s of CPU for the whole suite). The bytecode goes to __pycache__ (ignored by git), as by default.
+# machine): else each of them compiles the suite's modules again (0.1-0.2 s a process; the process-heavy test files run
+# side by side with and without this: 1.1-1.4 s of CPU less). The bytecode goes to __pycache__ (ignored by git).
 os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 sys.dont_write_bytecode = False
 
@@ -35,6 +35,15 @@ def section41():
 @pytest.fixture(scope="session")
 def section5():
     return load_parameters(builtin_parameter_file("tan2017_section5"))
+
+
+def vbi2d_girder(params):
+    """VBI-2D's verification girder (its published sprung-mass examples): 25 m, undamped, E = 3.5e10 Pa,
+    I = 1.3901 m^4, 18358 kg/m, phi = 1; the rear axle at mid-span. The rest of params (the vehicle) kept."""
+    return params.with_values({
+        "bridge.span_m": 25.0, "bridge.youngs_modulus_Pa": 3.5e10, "bridge.second_moment_of_area_m4": 1.3901,
+        "bridge.density_kg_m3": 2500.0, "bridge.cross_section_area_m2": 18358.0 / 2500.0, "bridge.damping_ratio": 0.0,
+        "bridge.distribution_coefficient": 1.0, "test.rear_axle_position_m": 12.5}, "VBI-2D's verification girder")
 
 
 def replaced(params, section, **values):

@@ -26,10 +26,9 @@ def _run(name, params, scenario):
 
 @pytest.fixture(scope="module")
 def vbi_girder(section41):
-    return section41.with_values({
-        "bridge.span_m": 25.0, "bridge.youngs_modulus_Pa": 3.5e10, "bridge.second_moment_of_area_m4": 1.3901,
-        "bridge.density_kg_m3": 2500.0, "bridge.cross_section_area_m2": 18358.0 / 2500.0, "bridge.damping_ratio": 0.0,
-        "bridge.distribution_coefficient": 1.0, "test.rear_axle_position_m": 12.5})
+    from conftest import vbi2d_girder
+
+    return vbi2d_girder(section41)
 
 
 def vbi_crossing(params, ramp: bool) -> Crossing:

@@ -162,10 +162,9 @@ def test_a_stiff_girders_static_state_converges_at_80_elements(section41):
     """VBI-2D's girder (E A / load large: the static residual's round-off floor 2e-7..3.3e-7 of the first residual at
     80 elements) stands the truck at rest: the static goal lies above that floor (STATIC_RELATIVE_TOLERANCE; at 1e-7
     this state had never converged), and the state is the two point loads' closed form."""
-    params = section41.with_values({
-        "bridge.span_m": 25.0, "bridge.youngs_modulus_Pa": 3.5e10, "bridge.second_moment_of_area_m4": 1.3901,
-        "bridge.density_kg_m3": 2500.0, "bridge.cross_section_area_m2": 18358.0 / 2500.0,
-        "bridge.distribution_coefficient": 1.0, "test.rear_axle_position_m": 12.5}, "the test")
+    from conftest import vbi2d_girder
+
+    params = vbi2d_girder(section41)
     response = simulate_drop(params, 0.0, ExudynSettings(element_count=80, duration_s=0.01))
     front, rear = params.static_axle_loads_N()
     loads = [(params.front_axle_x_m, front), (params.rear_axle_x_m, rear)]
